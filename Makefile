@@ -1,0 +1,79 @@
+# hodge - Hodge decompositions of discrete forms on tetrahedral meshes.
+#
+#   make            build lib/libhodge.a and the commands in cmd/
+#   make check      run the bats test suite (ends with "N passed, N failed")
+#   make bench      benchmarks (not part of check)
+#   make demo       the README's main job on a bundled mesh
+#   make install PREFIX=/usr/local [DESTDIR=...]
+#   make clean
+
+PREFIX ?= /usr/local
+BINDIR ?= $(PREFIX)/bin
+LIBDIR ?= $(PREFIX)/lib
+INCDIR ?= $(PREFIX)/include
+MANDIR ?= $(PREFIX)/share/man
+
+CC ?= cc
+CFLAGS ?= -O2 -g
+WARN = -Wall -Wextra -Wshadow -Wno-unused-parameter
+PKG_CONFIG ?= pkg-config
+
+# SuiteSparse 5.x on Debian ships no .pc files: try pkg-config first,
+# then the Debian include path.
+SS_CFLAGS := $(shell $(PKG_CONFIG) --cflags cholmod 2>/dev/null || echo -I/usr/include/suitesparse)
+SS_LIBS := $(shell $(PKG_CONFIG) --libs cholmod umfpack 2>/dev/null || echo -lumfpack -lcholmod -lsuitesparseconfig)
+ARPACK_CFLAGS := $(shell $(PKG_CONFIG) --cflags arpack 2>/dev/null)
+ARPACK_LIBS := $(shell $(PKG_CONFIG) --libs arpack 2>/dev/null || echo -larpack)
+BLAS_LIBS := $(shell $(PKG_CONFIG) --libs lapack blas 2>/dev/null || echo -llapack -lblas)
+
+ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -fopenmp $(WARN) -Ilib \
+	$(SS_CFLAGS) $(ARPACK_CFLAGS) $(CFLAGS)
+LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(BLAS_LIBS) -fopenmp -lm
+
+LIBSRC = $(wildcard lib/*.c)
+LIBOBJ = $(LIBSRC:.c=.o)
+CMDSRC = $(wildcard cmd/*.c)
+CMDS = $(CMDSRC:.c=)
+MAN1 = $(wildcard man/*.1)
+MAN57 = $(wildcard man/*.5) $(wildcard man/*.7)
+
+all: $(CMDS)
+
+lib/%.o: lib/%.c lib/hodge.h
+	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+lib/libhodge.a: $(LIBOBJ)
+	rm -f $@
+	ar rcs $@ $(LIBOBJ)
+
+cmd/%: cmd/%.c lib/libhodge.a
+	$(CC) $(ALL_CFLAGS) -o $@ $< lib/libhodge.a $(LDLIBS) $(LDFLAGS)
+
+scripts/genmesh: scripts/genmesh.c
+	$(CC) -std=c11 -O2 $(WARN) -o $@ $< -lm
+
+check: all scripts/genmesh
+	tests/run
+
+bench: all scripts/genmesh
+	scripts/bench
+
+demo: all
+	scripts/demo
+
+install: all
+	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR) \
+		$(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(MANDIR)/man7
+	install -m 755 $(CMDS) $(DESTDIR)$(BINDIR)
+	install -m 644 lib/libhodge.a $(DESTDIR)$(LIBDIR)
+	install -m 644 lib/hodge.h $(DESTDIR)$(INCDIR)
+	install -m 644 $(MAN1) $(DESTDIR)$(MANDIR)/man1
+	for f in $(MAN57); do \
+		s=$${f##*.}; install -m 644 $$f $(DESTDIR)$(MANDIR)/man$$s; done
+
+clean:
+	rm -f lib/*.o lib/libhodge.a $(CMDS) scripts/genmesh
+	rm -rf tests/tmp
+
+.PHONY: all check bench demo install clean
+.SECONDARY: $(LIBOBJ)

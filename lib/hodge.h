@@ -1,0 +1,301 @@
+/*
+ * hodge.h - the one public header of libhodge.
+ *
+ * Five-component Hodge decompositions of discrete 1- and 2-forms on
+ * tetrahedral meshes (Zhao, Desbrun, Wei, Tong, ACM TOG 38(6), 2019).
+ *
+ * Every symbol carries the prefix hodge_ (types hodge_*, macros HODGE_*).
+ * Library calls take a hodge_ctx that carries the status and the message
+ * of the first error, so errors travel up to the command instead of
+ * exiting deep inside (as cholmod_common does).
+ *
+ * Conventions, fixed once (see hodge.7):
+ *  - indices are 0-based inside the library; the stream (Matrix Market)
+ *    is 1-based as that format requires;
+ *  - simplices are oriented by their sorted vertex indices;
+ *  - "tangential"/"normal" always use the *form* convention of the paper
+ *    (a tangential vector field is a normal 2-form).
+ */
+#ifndef HODGE_H
+#define HODGE_H
+
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+
+/* Exit statuses shared by all commands (documented in hodge.7). */
+enum {
+	HODGE_OK = 0,
+	HODGE_EDATA = 1,  /* malformed or invalid input: mesh, stream, values */
+	HODGE_EUSAGE = 2, /* bad command line */
+	HODGE_ENUM = 3,   /* numerical failure: indefinite star, no gap, ... */
+	HODGE_EIO = 4,    /* cannot open, read or write a file */
+	HODGE_ENOMEM = 5  /* out of memory */
+};
+
+/* ---- context (err.c) ---------------------------------------------- */
+
+typedef struct hodge_ctx {
+	const char *prog; /* program name used in messages */
+	int status;       /* HODGE_OK or the code of the first error */
+	char msg[1024];   /* the first error's message, without "prog: " */
+	int quiet;        /* suppress warnings and notes */
+	FILE *log;        /* where warnings and notes go (stderr) */
+} hodge_ctx;
+
+void hodge_ctx_init(hodge_ctx *c, const char *prog);
+/* Record an error (the first one wins) and return -1. */
+int hodge_fail(hodge_ctx *c, int status, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+/* A warning or a note on the log: "prog: message\n". */
+void hodge_warn(hodge_ctx *c, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+/* Print the recorded error as "prog: message" on stderr, return status. */
+int hodge_report(const hodge_ctx *c);
+/* malloc/calloc/realloc that record HODGE_ENOMEM on failure. */
+void *hodge_malloc(hodge_ctx *c, size_t n, size_t size);
+void *hodge_calloc(hodge_ctx *c, size_t n, size_t size);
+void *hodge_realloc(hodge_ctx *c, void *p, size_t n, size_t size);
+
+/* Strict number parsing for command lines and text: the whole string
+ * must be a number in range, else -1 (no context: callers word the
+ * message). */
+int hodge_parse_long(const char *s, long lo, long hi, long *out);
+int hodge_parse_double(const char *s, double *out);
+
+/* ---- meshes (mesh*.c) --------------------------------------------- */
+
+typedef enum {
+	HODGE_FMT_AUTO = 0,
+	HODGE_FMT_TETGEN,
+	HODGE_FMT_GMSH,
+	HODGE_FMT_MEDIT
+} hodge_mesh_format;
+
+/*
+ * A tetrahedral mesh as read, then validated.  After hodge_mesh_read()
+ * returns 0, vertices no tet uses have been dropped (with a warning) and
+ * tet[] refers to the kept vertices, 0-based.
+ */
+typedef struct hodge_mesh {
+	int nv, nt;
+	double *xyz;  /* 3*nv coordinates */
+	int *tet;     /* 4*nt vertex indices, as given (not sorted) */
+	long *vid;    /* nv: the vertex's number in the input file */
+	long *tid;    /* nt: the tet's number (or ordinal) in the input file */
+	long *tline;  /* nt: the line of the tet in its file (for messages) */
+	char *tfile;  /* the file the tets came from (TetGen: the .ele) */
+	/* Tagged boundary triangles from the file (Gmsh physical tags,
+	 * MEDIT references); later stages use them for mixed boundary
+	 * conditions.  Triangles that are not boundary faces are an error. */
+	int ntri;
+	int *tri;     /* 3*ntri vertex indices (kept numbering) */
+	int *tri_tag; /* ntri physical tags (> 0) */
+	long *triline; /* ntri: the line of the triangle in tfile */
+	hodge_mesh_format format;
+	char *name;   /* file name used in messages ("<stdin>" for stdin) */
+} hodge_mesh;
+
+/*
+ * Read a mesh.  path NULL or "-" means stdin.  A TetGen path may name
+ * foo, foo.node or foo.ele.  Validates as documented in hodge-ops.1 and
+ * reports the first problem with file, line and object.
+ */
+int hodge_mesh_read(hodge_ctx *c, const char *path, hodge_mesh_format fmt,
+    hodge_mesh *m);
+void hodge_mesh_free(hodge_mesh *m);
+const char *hodge_mesh_format_name(hodge_mesh_format f);
+int hodge_mesh_format_parse(const char *s, hodge_mesh_format *f);
+
+/* Format-specific readers, on an open stream; used by hodge_mesh_read. */
+int hodge_read_tetgen(hodge_ctx *c, FILE *node, const char *nodename,
+    FILE *ele, const char *elename, hodge_mesh *m);
+int hodge_read_gmsh(hodge_ctx *c, FILE *f, const char *name, hodge_mesh *m);
+int hodge_read_medit(hodge_ctx *c, FILE *f, const char *name, hodge_mesh *m);
+/* Checks and clean-up shared by all readers (mesh.c). */
+int hodge_mesh_validate(hodge_ctx *c, hodge_mesh *m);
+
+/*
+ * The text scanner shared by the mesh readers (mesh.c); not meant for
+ * the commands.  The whole file is held in memory and cut into tokens
+ * separated by white space; each token knows its line.
+ */
+typedef struct hodge_scan {
+	hodge_ctx *c;
+	const char *name;  /* file name for messages */
+	char *buf;         /* the text, NUL-terminated */
+	size_t len, pos;   /* length, next unread byte */
+	long line;         /* line of buf[pos] */
+	const char *tok;   /* the current token (not NUL-terminated) */
+	size_t toklen;
+	long tokline;      /* line of the current token */
+	int comments;      /* '#' starts a comment to the end of the line */
+	int held;          /* hodge_scan_unget: return tok once more */
+	char show[48];     /* hodge_scan_show's copy of the token */
+} hodge_scan;
+
+int hodge_scan_load(hodge_ctx *c, hodge_scan *s, FILE *f, const char *name,
+    int comments);
+void hodge_scan_free(hodge_scan *s);
+/* 1: the next token is in tok; 0: end of the text. */
+int hodge_scan_next(hodge_scan *s);
+void hodge_scan_unget(hodge_scan *s);
+/* The current token equals word, ignoring case. */
+int hodge_scan_is(const hodge_scan *s, const char *word);
+/* The current token as a short string for messages. */
+const char *hodge_scan_show(hodge_scan *s);
+/* Record "name:tokline: message" as HODGE_EDATA, return -1. */
+int hodge_scan_fail(hodge_scan *s, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+/* The next token as an integer in [lo, hi] or a real number; what names
+ * the expected value in the message.  Reals may be nan or inf. */
+int hodge_scan_long(hodge_scan *s, long lo, long hi, const char *what,
+    long *v);
+int hodge_scan_real(hodge_scan *s, const char *what, double *v);
+/* A count of records, each at least minbytes long in the text: a count
+ * the rest of the text cannot hold is an error, not a huge allocation. */
+int hodge_scan_count(hodge_scan *s, const char *what, size_t minbytes,
+    long *n);
+/* x y z of a vertex (numbered vid in messages): finite reals. */
+int hodge_scan_xyz(hodge_scan *s, long vid, double *xyz);
+
+/* Signed volume of the tet (a,b,c,d): det[b-a, c-a, d-a] / 6. */
+double hodge_tet_volume(const double *a, const double *b, const double *c,
+    const double *d);
+
+/* ---- the simplicial complex (complex.c) --------------------------- */
+
+/*
+ * Vertices, edges, faces, tets, all oriented by sorted vertex indices.
+ * Incidence matrices D0 (E x V), D1 (F x E), D2 (T x F) are implicit:
+ *   D0: edge (i,j)      -> -1 at i, +1 at j
+ *   D1: face (i,j,k)    -> +(j,k) -(i,k) +(i,j)   (fe[3f+0..2], signs + - +)
+ *   D2: tet (i,j,k,l)   -> +(j,k,l) -(i,k,l) +(i,j,l) -(i,j,k)
+ *                                                 (tf[4t+0..3], + - + -)
+ * Edges and faces are sorted lexicographically; tets keep the order of
+ * the input mesh (tet t here is tet t of the mesh), their vertices sorted.
+ */
+typedef struct hodge_complex {
+	int n[4];        /* nv, ne, nf, nt */
+	int *edge;       /* 2*ne sorted vertex pairs */
+	int *face;       /* 3*nf sorted vertex triples */
+	int *tet;        /* 4*nt sorted vertex quadruples */
+	int *fe;         /* 3*nf: edges of face (j,k),(i,k),(i,j) */
+	int *tf;         /* 4*nt: faces of tet opposite vertex 0..3 */
+	int *te;         /* 6*nt: edges of tet, local 01 02 03 12 13 23 */
+	int *ftag;       /* nf: tag of the face from the mesh file, 0 if none */
+	double *xyz;     /* 3*nv (shared with the mesh, not owned) */
+	unsigned char *bnd[4]; /* boundary flags per dimension (bnd[3] all 0) */
+	int nb[4];       /* number of boundary simplices per dimension */
+	int ncomp;       /* connected components (beta0) */
+	int *comp;       /* nv: component of each vertex, 0..ncomp-1 */
+	int nbcomp;      /* boundary components (faces joined by edges) */
+	int *bcomp;      /* nf: boundary component of a boundary face, else -1 */
+	long euler;      /* V - E + F - T */
+	int betti[4];
+	uint64_t hash;   /* content hash of the mesh (geometry + tets) */
+	char id[17];     /* hash as 16 hex digits: the mesh= of every object */
+} hodge_complex;
+
+int hodge_complex_build(hodge_ctx *c, const hodge_mesh *m, hodge_complex *k);
+void hodge_complex_free(hodge_complex *k);
+
+/* ---- Hodge stars (star.c) ----------------------------------------- */
+
+typedef enum {
+	HODGE_STAR_AUTO = 0,       /* per dimension, first positive of the chain */
+	HODGE_STAR_CIRCUM,         /* signed circumcentric duals */
+	HODGE_STAR_CIRCUM_UNSIGNED,/* same pieces, summed without sign */
+	HODGE_STAR_BARY            /* barycentric duals */
+} hodge_star_kind;
+
+typedef struct hodge_star {
+	double *s[4];              /* diagonal of S0..S3 */
+	hodge_star_kind kind[4];   /* the kind used per dimension */
+	int nonpos[4];             /* non-positive entries of the kind used */
+	int nonpos_circum[4];      /* non-positive entries of the signed star */
+} hodge_star;
+
+int hodge_star_build(hodge_ctx *c, const hodge_complex *k,
+    hodge_star_kind kind, hodge_star *s);
+void hodge_star_free(hodge_star *s);
+const char *hodge_star_name(hodge_star_kind k);
+int hodge_star_parse(const char *s, hodge_star_kind *k);
+
+/* ---- Matrix Market objects and the stream (mm.c, stream.c) -------- */
+
+typedef enum { HODGE_MM_COORD, HODGE_MM_ARRAY } hodge_mm_layout;
+typedef enum { HODGE_MM_REAL, HODGE_MM_INTEGER } hodge_mm_field;
+typedef enum { HODGE_MM_GENERAL, HODGE_MM_SYMMETRIC } hodge_mm_symmetry;
+
+#define HODGE_NAMELEN 64
+
+/*
+ * One named object of the stream.  Coordinate objects hold nnz triplets
+ * (0-based i[], j[], values v[]); symmetric ones hold the lower triangle
+ * only.  Array objects hold nrows*ncols values, column-major, in v[].
+ * Integer objects keep their values in v[] as doubles (exact below 2^53).
+ * The metadata lines are "%hodge key=value ..." comments after the
+ * Matrix Market banner, which scipy and Octave skip.
+ */
+typedef struct hodge_obj {
+	char name[HODGE_NAMELEN];  /* name=  e.g. D1, S2, vertices */
+	char mesh[17];             /* mesh=  16 hex digits, "" if absent */
+	char rows[HODGE_NAMELEN];  /* rows=  index set of the rows, e.g. edges */
+	char cols[HODGE_NAMELEN];  /* cols=  index set of the columns */
+	char kind[HODGE_NAMELEN];  /* kind=  e.g. the star kind, "" if none */
+	hodge_mm_layout layout;
+	hodge_mm_field field;
+	hodge_mm_symmetry symmetry;
+	long nrows, ncols, nnz;    /* nnz = nrows*ncols for arrays */
+	int *i, *j;                /* coordinate only */
+	double *v;
+	long line;                 /* line of the banner in its input */
+} hodge_obj;
+
+void hodge_obj_init(hodge_obj *o);
+void hodge_obj_free(hodge_obj *o);
+/* Allocate i/j/v for the object's layout and sizes (already set). */
+int hodge_obj_alloc(hodge_ctx *c, hodge_obj *o);
+
+/* Write one object.  Doubles are printed in the shortest form that reads
+ * back bit-exact.  Returns 0, or -1 with HODGE_EIO recorded. */
+int hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o);
+
+/* Buffered, strict reader of a stream of objects. */
+typedef struct hodge_reader hodge_reader;
+hodge_reader *hodge_reader_open(hodge_ctx *c, FILE *f, const char *name);
+/* 1: an object was read into o; 0: clean end of input; -1: error
+ * (message names the file, the line and the object). */
+int hodge_reader_next(hodge_reader *r, hodge_obj *o);
+void hodge_reader_close(hodge_reader *r);
+
+/* A set of objects read from one or more inputs, all of one mesh. */
+typedef struct hodge_set {
+	int n, cap;
+	hodge_obj *obj;
+	char mesh[17];
+} hodge_set;
+
+void hodge_set_init(hodge_set *s);
+void hodge_set_free(hodge_set *s);
+/* Read a whole stream into s; objects of another mesh are an error. */
+int hodge_set_read(hodge_ctx *c, hodge_set *s, FILE *f, const char *name);
+/* Take ownership of o (o is reset).  Same-name objects replace. */
+int hodge_set_add(hodge_ctx *c, hodge_set *s, hodge_obj *o);
+hodge_obj *hodge_set_find(hodge_set *s, const char *name);
+/* Find or fail with a message naming the missing object. */
+hodge_obj *hodge_set_need(hodge_ctx *c, hodge_set *s, const char *name,
+    const char *from);
+/* Check that o is of the set's mesh (the first object with a mesh id
+ * fixes it, in s->mesh); the message names file and o's banner line.
+ * For stages that read a stream object by object. */
+int hodge_set_check(hodge_ctx *c, hodge_set *s, const hodge_obj *o,
+    const char *file);
+
+/* Objects of the complex and the stars, as emitted by hodge-ops. */
+int hodge_emit_complex(hodge_ctx *c, FILE *f, const hodge_complex *k,
+    const hodge_mesh *m, const hodge_star *s);
+
+#endif

@@ -1,0 +1,486 @@
+/* mm.c - Matrix Market objects: life cycle and the exact, fast writer. */
+#include <errno.h>
+#include <float.h>
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <omp.h>
+
+#include "hodge.h"
+
+/* Entries per formatting chunk, and a bound on one formatted entry:
+ * two 10-digit indices, a 24-character double, two spaces, a newline. */
+#define CHUNK    32768
+#define ENTRYMAX 64
+
+static const char *layout_word[] = { "coordinate", "array" };
+static const char *field_word[] = { "real", "integer" };
+static const char *sym_word[] = { "general", "symmetric" };
+
+void
+hodge_obj_init(hodge_obj *o)
+{
+	memset(o, 0, sizeof *o);
+	o->layout = HODGE_MM_COORD;
+	o->field = HODGE_MM_REAL;
+	o->symmetry = HODGE_MM_GENERAL;
+}
+
+void
+hodge_obj_free(hodge_obj *o)
+{
+	free(o->i);
+	free(o->j);
+	free(o->v);
+	hodge_obj_init(o);
+}
+
+int
+hodge_obj_alloc(hodge_ctx *c, hodge_obj *o)
+{
+	size_t n;
+
+	if (o->nrows < 0 || o->ncols < 0 || o->nrows > INT_MAX ||
+	    o->ncols > INT_MAX)
+		return hodge_fail(c, HODGE_EDATA,
+		    "object '%s': bad size %ld x %ld", o->name, o->nrows,
+		    o->ncols);
+	if (o->layout == HODGE_MM_ARRAY) {
+		if (o->ncols && o->nrows > LONG_MAX / o->ncols)
+			return hodge_fail(c, HODGE_ENOMEM,
+			    "object '%s': %ld x %ld values are too many",
+			    o->name, o->nrows, o->ncols);
+		o->nnz = o->nrows * o->ncols;
+	} else if (o->nnz < 0)
+		return hodge_fail(c, HODGE_EDATA,
+		    "object '%s': bad entry count %ld", o->name, o->nnz);
+	free(o->i);
+	free(o->j);
+	free(o->v);
+	o->i = o->j = NULL;
+	n = (size_t)o->nnz;
+	/* Zeroed, so that emitters may fill sparse arrays. */
+	if (!(o->v = hodge_calloc(c, n, sizeof *o->v)))
+		return -1;
+	if (o->layout == HODGE_MM_COORD &&
+	    (!(o->i = hodge_calloc(c, n, sizeof *o->i)) ||
+	    !(o->j = hodge_calloc(c, n, sizeof *o->j)))) {
+		free(o->i);
+		free(o->v);
+		o->i = NULL;
+		o->v = NULL;
+		return -1;
+	}
+	return 0;
+}
+
+/* ---- number formatting -------------------------------------------- */
+
+static const char digits2[] =
+    "0001020304050607080910111213141516171819"
+    "2021222324252627282930313233343536373839"
+    "4041424344454647484950515253545556575859"
+    "6061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+/* Decimal digits of u at p; returns the end. */
+static char *
+fmt_u64(char *p, uint64_t u)
+{
+	char tmp[24], *t = tmp + sizeof tmp;
+	size_t n;
+
+	while (u >= 100) {
+		t -= 2;
+		memcpy(t, digits2 + 2 * (u % 100), 2);
+		u /= 100;
+	}
+	if (u >= 10) {
+		t -= 2;
+		memcpy(t, digits2 + 2 * u, 2);
+	} else
+		*--t = (char)('0' + u);
+	n = (size_t)(tmp + sizeof tmp - t);
+	memcpy(p, t, n);
+	return p + n;
+}
+
+/*
+ * Lay out the significant digits d[0..n-1] (d[0] != 0, no trailing
+ * zeros) with decimal exponent x as printf's %.Pg would, so that the
+ * output is the one the brute-force "%.*g, then strtod" search gives.
+ */
+static char *
+layout_g(char *p, int neg, const char *d, int n, int x, int prec)
+{
+	int k;
+
+	if (neg)
+		*p++ = '-';
+	if (x < -4 || x >= prec) {
+		*p++ = d[0];
+		if (n > 1) {
+			*p++ = '.';
+			memcpy(p, d + 1, (size_t)n - 1);
+			p += n - 1;
+		}
+		*p++ = 'e';
+		*p++ = x < 0 ? '-' : '+';
+		k = x < 0 ? -x : x;
+		if (k < 10)
+			*p++ = '0';
+		return fmt_u64(p, (uint64_t)k);
+	}
+	if (x < 0) {
+		*p++ = '0';
+		*p++ = '.';
+		for (k = x + 1; k < 0; k++)
+			*p++ = '0';
+		memcpy(p, d, (size_t)n);
+		return p + n;
+	}
+	for (k = 0; k <= x; k++)
+		*p++ = k < n ? d[k] : '0';
+	if (n > x + 1) {
+		*p++ = '.';
+		memcpy(p, d + x + 1, (size_t)(n - x - 1));
+		p += n - x - 1;
+	}
+	return p;
+}
+
+/* The digits and exponent of printf's "%.*e" of v (v > 0). */
+static int
+sci_digits(double v, int prec, char *d, int *x)
+{
+	char s[40], *e;
+	int n = 0;
+
+	snprintf(s, sizeof s, "%.*e", prec - 1, v);
+	for (e = s; *e != 'e'; e++)
+		if (*e != '.')
+			d[n++] = *e;
+	*x = atoi(e + 1);
+	return n;
+}
+
+#ifdef __SIZEOF_INT128__
+__extension__ typedef unsigned __int128 u128;
+
+static const uint64_t pow10_u64[] = {
+	1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL,
+	10000000ULL, 100000000ULL, 1000000000ULL, 10000000000ULL,
+	100000000000ULL, 1000000000000ULL, 10000000000000ULL,
+	100000000000000ULL, 1000000000000000ULL, 10000000000000000ULL,
+	100000000000000000ULL, 1000000000000000000ULL,
+	10000000000000000000ULL
+};
+
+static u128
+pow10_u128(int k)
+{
+	return k <= 19 ? pow10_u64[k] : (u128)pow10_u64[19] * pow10_u64[k - 19];
+}
+
+/*
+ * The shortest-form search done exactly in 128-bit integers, for the
+ * values a mesh produces most (v in [1e-6, 2^53), not integral): with
+ * v = m 2^-s, m 10^k = T 2^s + R gives the 17 leading digits T of v
+ * and the exact rest R, so rounding to 15 or 16 digits is exact too,
+ * ties included; and a candidate D 10^-k reads back as v exactly when
+ * it lies in v's rounding interval, which needs no strtod.  Returns the
+ * precision used, or 0 when v is out of this range.
+ */
+static int
+shortest_exact(double v, char *d, int *nd, int *x)
+{
+	uint64_t bits, m, t, q, tp, unit, D;
+	u128 p, r, h, five, a, lo, hi;
+	int be, s, k, prec, up, wide, n;
+
+	memcpy(&bits, &v, sizeof bits);
+	be = (int)(bits >> 52 & 0x7ff);
+	if (be == 0 || !(v >= 1e-6 && v < 9007199254740992.0))
+		return 0;
+	m = (bits & ((1ULL << 52) - 1)) | 1ULL << 52;
+	s = 1075 - be;
+	k = 16 - (int)floor(log10(v));
+	for (n = 0; n < 2; n++) {
+		if (s < 1 || s > 80 || k < 1 || k > 22)
+			return 0;
+		p = (u128)m * pow10_u128(k);
+		t = (uint64_t)(p >> s);
+		if (t < pow10_u64[16])
+			k++;
+		else if (t >= pow10_u64[17])
+			k--;
+		else
+			break;
+	}
+	if (n == 2 || s + 2 - k < 0 || s + 2 - k > 60)
+		return 0;
+	r = p & (((u128)1 << s) - 1);
+	h = (u128)1 << (s - 1);
+	five = pow10_u128(k) >> k;
+	/* At a power of two the gap below v is half the gap above. */
+	wide = m == 1ULL << 52 && be > 1;
+	lo = ((wide ? 4 * m : 2 * m) - 1) * five;
+	hi = ((wide ? 4 * m : 2 * m) + 1 + wide) * five;
+	for (prec = 15; prec <= 17; prec++) {
+		unit = pow10_u64[17 - prec];
+		q = t / unit;
+		if (prec == 17)
+			up = r > h || (r == h && (q & 1));
+		else {
+			uint64_t rem = t % unit, half = unit / 2;
+
+			up = rem > half || (rem == half && (r || (q & 1)));
+		}
+		tp = q + (uint64_t)up;
+		D = tp * unit;
+		a = (u128)D << (s + 1 + wide - k);
+		/* Ties between doubles go to the even mantissa. */
+		if (prec == 17 || (m & 1 ? lo < a && a < hi :
+		    lo <= a && a <= hi))
+			break;
+	}
+	*x = 16 - k;
+	if (tp == pow10_u64[prec]) {
+		tp /= 10;
+		++*x;
+	}
+	n = (int)(fmt_u64(d, tp) - d);
+	while (n > 1 && d[n - 1] == '0')
+		n--;
+	*nd = n;
+	return prec;
+}
+#endif
+
+/*
+ * Shortest of %.15g, %.16g, %.17g that strtod reads back as v.  One
+ * snprintf gives 17 digits; 15 and 16 are rounded from them, except
+ * when the dropped digits are an exact half, where rounding twice
+ * could differ from printf's rounding of v itself.  A normal double
+ * that has a shorter form gets it from %.15g (trailing zeros go), but
+ * a subnormal one may not (5e-324), so those try every precision.
+ */
+static char *
+fmt_real(char *p, double v)
+{
+	char d17[20], d[20], out[40];
+	char *end;
+	int neg, x17, x, prec, n, k;
+
+	if (v == 0) {
+		if (signbit(v))
+			*p++ = '-';
+		*p++ = '0';
+		return p;
+	}
+	neg = v < 0;
+	if (neg)
+		v = -v;
+	if (v < 1e15 && v == floor(v)) {
+		/* Integral: what %.15g prints, without the detour. */
+		if (neg)
+			*p++ = '-';
+		return fmt_u64(p, (uint64_t)v);
+	}
+#ifdef __SIZEOF_INT128__
+	if ((prec = shortest_exact(v, d, &n, &x))) {
+		end = layout_g(out, 0, d, n, x, prec);
+		goto done;
+	}
+#endif
+	sci_digits(v, 17, d17, &x17);
+	for (prec = v < DBL_MIN ? 1 : 15; prec <= 17; prec++) {
+		x = x17;
+		memcpy(d, d17, 17);
+		if (prec < 15)
+			sci_digits(v, prec, d, &x);
+		else if (prec < 17) {
+			int half = d17[prec] == '5' &&
+			    (prec == 16 || d17[16] == '0');
+
+			if (half)
+				sci_digits(v, prec, d, &x);
+			else if (d17[prec] >= '5') {
+				for (k = prec - 1; k >= 0 && d[k] == '9'; k--)
+					d[k] = '0';
+				if (k >= 0)
+					d[k]++;
+				else {
+					d[0] = '1';
+					x++;
+				}
+			}
+		}
+		for (n = prec; n > 1 && d[n - 1] == '0'; n--)
+			;
+		end = layout_g(out, 0, d, n, x, prec);
+		*end = '\0';
+		if (prec == 17 || strtod(out, NULL) == v)
+			break;
+	}
+done:
+	if (neg)
+		*p++ = '-';
+	memcpy(p, out, (size_t)(end - out));
+	return p + (end - out);
+}
+
+static char *
+fmt_value(char *p, double v, hodge_mm_field field)
+{
+	if (field == HODGE_MM_INTEGER && v == floor(v) &&
+	    fabs(v) <= 9007199254740992.0) {
+		if (v < 0) {
+			*p++ = '-';
+			v = -v;
+		}
+		return fmt_u64(p, (uint64_t)v);
+	}
+	/* Not an integer: print it exactly; the reader will object. */
+	return fmt_real(p, v);
+}
+
+/* Format entries [k0, k1) of o into buf; returns the length. */
+static size_t
+fmt_chunk(char *buf, const hodge_obj *o, long k0, long k1)
+{
+	char *p = buf;
+	long k;
+
+	for (k = k0; k < k1; k++) {
+		if (o->layout == HODGE_MM_COORD) {
+			p = fmt_u64(p, (uint64_t)o->i[k] + 1);
+			*p++ = ' ';
+			p = fmt_u64(p, (uint64_t)o->j[k] + 1);
+			*p++ = ' ';
+		}
+		p = fmt_value(p, o->v[k], o->field);
+		*p++ = '\n';
+	}
+	return (size_t)(p - buf);
+}
+
+static int
+write_error(hodge_ctx *c, int err)
+{
+	return hodge_fail(c, HODGE_EIO, "write error: %s", strerror(err));
+}
+
+static int
+write_header(hodge_ctx *c, FILE *f, const hodge_obj *o)
+{
+	const char *key[] = { "name", "mesh", "rows", "cols", "kind" };
+	const char *val[] = { o->name, o->mesh, o->rows, o->cols, o->kind };
+	size_t k;
+	int any = 0;
+
+	fprintf(f, "%%%%MatrixMarket matrix %s %s %s\n",
+	    layout_word[o->layout], field_word[o->field],
+	    sym_word[o->symmetry]);
+	for (k = 0; k < sizeof key / sizeof key[0]; k++)
+		if (val[k][0])
+			fprintf(f, "%s%s=%s", any++ ? " " : "%hodge ", key[k],
+			    val[k]);
+	if (any)
+		fputc('\n', f);
+	if (o->layout == HODGE_MM_COORD)
+		fprintf(f, "%ld %ld %ld\n", o->nrows, o->ncols, o->nnz);
+	else
+		fprintf(f, "%ld %ld\n", o->nrows, o->ncols);
+	if (ferror(f))
+		return write_error(c, errno);
+	return 0;
+}
+
+/* A symmetric array is written as its lower triangle, column by column:
+ * rare enough to do serially. */
+static int
+write_symarray(hodge_ctx *c, FILE *f, const hodge_obj *o, char *buf)
+{
+	char *p = buf;
+	long i, j, n = o->nrows;
+
+	for (j = 0; j < n; j++)
+		for (i = j; i < n; i++) {
+			p = fmt_value(p, o->v[i + j * n], o->field);
+			*p++ = '\n';
+			if (p - buf > (long)(CHUNK - 1) * ENTRYMAX) {
+				if (fwrite(buf, 1, (size_t)(p - buf), f) !=
+				    (size_t)(p - buf))
+					return write_error(c, errno);
+				p = buf;
+			}
+		}
+	if (p > buf && fwrite(buf, 1, (size_t)(p - buf), f) !=
+	    (size_t)(p - buf))
+		return write_error(c, errno);
+	return 0;
+}
+
+int
+hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o)
+{
+	char **buf;
+	long nchunk, ch;
+	int nt, t, err = 0, rc = 0;
+
+	if (write_header(c, f, o) < 0)
+		return -1;
+	nchunk = (o->nnz + CHUNK - 1) / CHUNK;
+	nt = omp_get_max_threads();
+	if (nt > nchunk)
+		nt = nchunk > 0 ? (int)nchunk : 1;
+	if (!(buf = hodge_calloc(c, (size_t)nt, sizeof *buf)))
+		return -1;
+	for (t = 0; t < nt; t++)
+		if (!(buf[t] = hodge_malloc(c, CHUNK, ENTRYMAX))) {
+			rc = -1;
+			goto out;
+		}
+	if (o->layout == HODGE_MM_ARRAY && o->symmetry == HODGE_MM_SYMMETRIC) {
+		rc = write_symarray(c, f, o, buf[0]);
+		goto out;
+	}
+	/*
+	 * Each thread formats one chunk into its own buffer, then waits its
+	 * turn to write it: formatting overlaps writing, and the output is
+	 * in order.  After a failed write the rest is only skipped, since
+	 * an ordered loop cannot be left early.
+	 */
+#pragma omp parallel for ordered schedule(static, 1) num_threads(nt) \
+    if (nt > 1)
+	for (ch = 0; ch < nchunk; ch++) {
+		char *b = buf[omp_get_thread_num()];
+		long k0 = ch * CHUNK;
+		long k1 = k0 + CHUNK < o->nnz ? k0 + CHUNK : o->nnz;
+		size_t len = 0;
+		int failed;
+
+#pragma omp atomic read
+		failed = err;
+		if (!failed)
+			len = fmt_chunk(b, o, k0, k1);
+#pragma omp ordered
+		{
+			if (!err && fwrite(b, 1, len, f) != len) {
+				failed = errno ? errno : EIO;
+#pragma omp atomic write
+				err = failed;
+			}
+		}
+	}
+	if (err)
+		rc = write_error(c, err);
+out:
+	for (t = 0; t < nt; t++)
+		free(buf[t]);
+	free(buf);
+	return rc;
+}
