@@ -116,50 +116,6 @@ int hodge_read_medit(hodge_ctx *c, FILE *f, const char *name, hodge_mesh *m);
 /* Checks and clean-up shared by all readers (mesh.c). */
 int hodge_mesh_validate(hodge_ctx *c, hodge_mesh *m);
 
-/*
- * The text scanner shared by the mesh readers (mesh.c); not meant for
- * the commands.  The whole file is held in memory and cut into tokens
- * separated by white space; each token knows its line.
- */
-typedef struct hodge_scan {
-	hodge_ctx *c;
-	const char *name;  /* file name for messages */
-	char *buf;         /* the text, NUL-terminated */
-	size_t len, pos;   /* length, next unread byte */
-	long line;         /* line of buf[pos] */
-	const char *tok;   /* the current token (not NUL-terminated) */
-	size_t toklen;
-	long tokline;      /* line of the current token */
-	int comments;      /* '#' starts a comment to the end of the line */
-	int held;          /* hodge_scan_unget: return tok once more */
-	char show[48];     /* hodge_scan_show's copy of the token */
-} hodge_scan;
-
-int hodge_scan_load(hodge_ctx *c, hodge_scan *s, FILE *f, const char *name,
-    int comments);
-void hodge_scan_free(hodge_scan *s);
-/* 1: the next token is in tok; 0: end of the text. */
-int hodge_scan_next(hodge_scan *s);
-void hodge_scan_unget(hodge_scan *s);
-/* The current token equals word, ignoring case. */
-int hodge_scan_is(const hodge_scan *s, const char *word);
-/* The current token as a short string for messages. */
-const char *hodge_scan_show(hodge_scan *s);
-/* Record "name:tokline: message" as HODGE_EDATA, return -1. */
-int hodge_scan_fail(hodge_scan *s, const char *fmt, ...)
-    __attribute__((format(printf, 2, 3)));
-/* The next token as an integer in [lo, hi] or a real number; what names
- * the expected value in the message.  Reals may be nan or inf. */
-int hodge_scan_long(hodge_scan *s, long lo, long hi, const char *what,
-    long *v);
-int hodge_scan_real(hodge_scan *s, const char *what, double *v);
-/* A count of records, each at least minbytes long in the text: a count
- * the rest of the text cannot hold is an error, not a huge allocation. */
-int hodge_scan_count(hodge_scan *s, const char *what, size_t minbytes,
-    long *n);
-/* x y z of a vertex (numbered vid in messages): finite reals. */
-int hodge_scan_xyz(hodge_scan *s, long vid, double *xyz);
-
 /* Signed volume of the tet (a,b,c,d): det[b-a, c-a, d-a] / 6. */
 double hodge_tet_volume(const double *a, const double *b, const double *c,
     const double *d);
@@ -297,5 +253,80 @@ int hodge_set_check(hodge_ctx *c, hodge_set *s, const hodge_obj *o,
 /* Objects of the complex and the stars, as emitted by hodge-ops. */
 int hodge_emit_complex(hodge_ctx *c, FILE *f, const hodge_complex *k,
     const hodge_mesh *m, const hodge_star *s);
+
+/* ---- sparse matrices (sparse.c) ----------------------------------- */
+
+/* Compressed sparse rows, 0-based, columns sorted within a row. */
+typedef struct hodge_csr {
+	int nrows, ncols;
+	long *p;     /* nrows+1 row starts */
+	int *j;      /* column of each entry */
+	double *x;   /* value of each entry */
+} hodge_csr;
+
+int hodge_csr_alloc(hodge_ctx *c, hodge_csr *a, int nrows, int ncols,
+    long nnz);
+void hodge_csr_free(hodge_csr *a);
+int hodge_csr_from_triplets(hodge_ctx *c, hodge_csr *a, int nrows,
+    int ncols, long nnz, const int *ti, const int *tj, const double *tx);
+int hodge_csr_from_obj(hodge_ctx *c, hodge_csr *a, const hodge_obj *o);
+int hodge_csr_transpose(hodge_ctx *c, const hodge_csr *a, hodge_csr *t);
+/* Rows with rmap[r] >= 0 and columns with cmap[j] >= 0, renumbered;
+ * a NULL map keeps all (P_r A P_c^T). */
+int hodge_csr_select(hodge_ctx *c, const hodge_csr *a, const int *rmap,
+    int nr, const int *cmap, int nc, hodge_csr *s);
+/* a := a diag(s) */
+void hodge_csr_scale_cols(hodge_csr *a, const double *s);
+/* out = sum_t b[t]^T diag(w[t]) b[t] (w[t] NULL: identity), lower
+ * triangle only if lower; parallel over rows. */
+int hodge_csr_btwb(hodge_ctx *c, int nterm, const hodge_csr *const *b,
+    const double *const *w, int lower, hodge_csr *out);
+
+/* ---- operators of a stream (ops.c) -------------------------------- */
+
+/* D_k, diagonal S_k, boundary masks and face tags taken from a set and
+ * checked against each other (sizes, diagonality). */
+typedef struct hodge_ops {
+	int n[4];                 /* nv, ne, nf, nt */
+	hodge_csr D[3];           /* D0, D1, D2 */
+	double *S[4];             /* diagonals of S0..S3 */
+	char kind[4][HODGE_NAMELEN]; /* star kind per dimension */
+	unsigned char *bnd[4];    /* boundary masks (bnd[3] all 0) */
+	int nb[4];                /* boundary simplices per dimension */
+	int *ftag;                /* face tags, 0 = none */
+	char mesh[17];
+} hodge_ops;
+
+int hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from,
+    hodge_ops *op);
+void hodge_ops_free(hodge_ops *op);
+/* First non-positive entry of S_d (-1 if none); count if non-NULL. */
+long hodge_ops_nonpos(const hodge_ops *op, int d, long *count);
+
+/* ---- Laplacians (lap.c) ------------------------------------------- */
+
+/* Boundary conditions, in the form convention of the paper. */
+typedef enum {
+	HODGE_BC_TANGENTIAL = 0, /* L_{k,t}: all simplices kept */
+	HODGE_BC_NORMAL,         /* L_{k,n}: boundary simplices dropped */
+	HODGE_BC_REGION          /* L_{k,A}: simplices of region A dropped */
+} hodge_bc;
+
+/* The restriction P_{k,X} for every k: map[d][i] = row of simplex i in
+ * the restricted operators (-1: dropped), idx[d][r] = simplex of row r. */
+typedef struct hodge_restrict {
+	hodge_bc bc;
+	int n[4];
+	int *map[4];
+	int *idx[4];
+} hodge_restrict;
+
+/* region: nf flags of the boundary faces of A (HODGE_BC_REGION only). */
+int hodge_restrict_make(hodge_ctx *c, const hodge_ops *op, hodge_bc bc,
+    const unsigned char *region, hodge_restrict *r);
+void hodge_restrict_free(hodge_restrict *r);
+/* L_{k,X}, lower triangle, indexed by the kept k-simplices of r. */
+int hodge_laplacian(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int k, hodge_csr *L);
 
 #endif

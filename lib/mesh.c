@@ -8,7 +8,7 @@
 #include <string.h>
 #include <strings.h>
 
-#include "hodge.h"
+#include "impl.h"
 
 /* ---- the text scanner ---------------------------------------------- */
 
@@ -547,6 +547,7 @@ static int
 dropunused(hodge_ctx *c, hodge_mesh *m)
 {
 	int *map, i, k, n = 0, first = -1;
+	long firstid;
 	char at[600];
 
 	if (!(map = hodge_calloc(c, (size_t)m->nv, sizeof *map)))
@@ -560,6 +561,7 @@ dropunused(hodge_ctx *c, hodge_mesh *m)
 		free(map);
 		return 0;
 	}
+	firstid = vnum(m, first);
 	for (i = 0; i < 3 * m->ntri; i++)
 		if (!map[m->tri[i]]) {
 			hodge_fail(c, HODGE_EDATA, "%s: tagged triangle uses "
@@ -585,8 +587,7 @@ dropunused(hodge_ctx *c, hodge_mesh *m)
 		m->tri[i] = map[m->tri[i]];
 	hodge_warn(c, "%s: dropped %d %s that no tetrahedron uses "
 	    "(first: input vertex %ld)", m->name ? m->name : mfile(m),
-	    m->nv - n, m->nv - n == 1 ? "vertex" : "vertices",
-	    m->vid ? m->vid[first] : (long)first);
+	    m->nv - n, m->nv - n == 1 ? "vertex" : "vertices", firstid);
 	m->nv = n;
 	free(map);
 	return 0;

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
+#include "impl.h"
 
 enum { ESKIP, ETET, ETRI, EBAD };
 
@@ -429,13 +429,15 @@ checktype(gmsh *g, long type, long ln)
 {
 	const struct etype *e = etype(type);
 
+	if (e && e->kind != EBAD)
+		return e;
 	g->s.tokline = ln;
 	if (!e)
 		hodge_scan_fail(&g->s, "unknown element type %ld", type);
-	else if (e->kind == EBAD)
+	else
 		hodge_scan_fail(&g->s, "element type %ld (%s): only "
 		    "tetrahedra are supported", type, e->name);
-	return e && e->kind != EBAD ? e : NULL;
+	return NULL;
 }
 
 static int
@@ -483,10 +485,11 @@ surfphys(gmsh *g, long etag, long ln, long *phys)
 		return 0;
 	f = bsearch(&key, g->surf, (size_t)g->nsurf, sizeof *g->surf,
 	    surfcmp);
-	g->s.tokline = ln;
-	if (!f)
+	if (!f) {
+		g->s.tokline = ln;
 		return hodge_scan_fail(&g->s, "surface %ld is not in "
 		    "$Entities", etag);
+	}
 	if (f->nphys > 1)
 		hodge_warn(g->s.c, "%s:%ld: surface %ld has %d physical tags; "
 		    "using the first (%ld)", g->s.name, f->line, etag,
@@ -708,6 +711,14 @@ sections(gmsh *g)
 		} else if (g->v4 && hodge_scan_is(s, "$Entities")) {
 			if (entities(g) < 0 || expect(s, "$EndEntities") < 0)
 				return -1;
+		} else if (hodge_scan_is(s, "$PartitionedEntities")) {
+			/* blocks would name partition entities, whose
+			 * physical tags we do not read */
+			return hodge_scan_fail(s, "partitioned meshes are not "
+			    "supported; save the mesh unpartitioned");
+		} else if (s->toklen > 4 && strncmp(s->tok, "$End", 4) == 0) {
+			return hodge_scan_fail(s, "%s without its section",
+			    hodge_scan_show(s));
 		} else if (skipsection(s) < 0)
 			return -1;
 	}

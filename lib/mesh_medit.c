@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
+#include "impl.h"
 
 /*
  * MEDIT is token-based: a keyword, a count, then count entries of a

@@ -85,25 +85,29 @@ static const char digits2[] =
     "6061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
-/* Decimal digits of u at p; returns the end. */
+/* Decimal digits of u at p; returns the end.  Written from the end
+ * back, two digits at a time, once the length is known. */
 static char *
 fmt_u64(char *p, uint64_t u)
 {
-	char tmp[24], *t = tmp + sizeof tmp;
-	size_t n;
+	uint64_t t;
+	char *q;
+	int n = 1;
 
+	for (t = u; t >= 10; t /= 10)
+		n++;
+	q = p + n;
 	while (u >= 100) {
-		t -= 2;
-		memcpy(t, digits2 + 2 * (u % 100), 2);
+		q -= 2;
+		q[0] = digits2[2 * (u % 100)];
+		q[1] = digits2[2 * (u % 100) + 1];
 		u /= 100;
 	}
 	if (u >= 10) {
-		t -= 2;
-		memcpy(t, digits2 + 2 * u, 2);
+		q[-2] = digits2[2 * u];
+		q[-1] = digits2[2 * u + 1];
 	} else
-		*--t = (char)('0' + u);
-	n = (size_t)(tmp + sizeof tmp - t);
-	memcpy(p, t, n);
+		q[-1] = (char)('0' + u);
 	return p + n;
 }
 

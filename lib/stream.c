@@ -15,7 +15,8 @@
 #define MAXBATCH (1 << 17)
 #define MAXSHOW  40
 
-#define BANNER_FORM "'%%MatrixMarket matrix <coordinate|array> " \
+/* Used inside formats, hence the doubled percent signs. */
+#define BANNER_FORM "'%%%%MatrixMarket matrix <coordinate|array> " \
 	"<real|integer> <general|symmetric>'"
 
 struct hodge_reader {
@@ -420,6 +421,10 @@ parse_meta(hodge_reader *r, hodge_obj *o, const char *s, const char *e)
 		if (n == 0)
 			return bad(r, r->line, o, "empty value for %%hodge key "
 			    "'%s'", keys[k]);
+		if (k == 1 && !is_meshid(eq + 1, we))
+			return bad(r, r->line, o, "bad mesh id '%s' (expected "
+			    "16 lowercase hexadecimal digits)",
+			    show(eq + 1, we, q));
 		if (n >= cap[k])
 			return bad(r, r->line, o, "%%hodge value '%s' for key "
 			    "'%s' is longer than %zu characters",
@@ -430,10 +435,6 @@ parse_meta(hodge_reader *r, hodge_obj *o, const char *s, const char *e)
 				    "for key '%s' has a character other than "
 				    "printable ASCII", show(eq + 1, we, q),
 				    keys[k]);
-		if (k == 1 && !is_meshid(eq + 1, we))
-			return bad(r, r->line, o, "bad mesh id '%s' (expected "
-			    "16 lowercase hexadecimal digits)",
-			    show(eq + 1, we, q));
 		memcpy(v, eq + 1, n);
 		v[n] = '\0';
 		if (vals[k][0] && strcmp(vals[k], v) != 0)
@@ -454,23 +455,19 @@ parse_size(hodge_reader *r, hodge_obj *o, const char *s, const char *e,
 	unsigned long long u[3];
 	long long nr, nc, most;
 	char q[MAXSHOW + 4];
-	int n, want = o->layout == HODGE_MM_COORD ? 3 : 2, k;
+	int n, want = o->layout == HODGE_MM_COORD ? 3 : 2, k, rc;
 
 	for (n = 0; n < 4 && (w[n] = word(&p, e, &we[n])); n++)
 		;
-	for (k = 0; k < n && k < want; k++)
-		if (scan_uint(w[k], we[k], LLONG_MAX / 16, &u[k]) == -1)
-			break;
-	if (n != want || k < want)
+	for (k = 0, rc = 0; k < want && n == want && rc == 0; k++)
+		rc = scan_uint(w[k], we[k], k < 2 ? INT_MAX : LONG_MAX, &u[k]);
+	if (n != want || rc == -1)
 		return bad(r, r->line, o, "bad size line '%s': expected '%s'",
 		    show(s, e, q), want == 3 ? "rows columns entries" :
 		    "rows columns");
-	for (k = 0; k < want; k++)
-		if (scan_uint(w[k], we[k], k < 2 ? INT_MAX : LONG_MAX,
-		    &u[k]) < 0)
-			return bad(r, r->line, o, "size line '%s': %s too "
-			    "large", show(s, e, q), k < 2 ?
-			    "dimension" : "entry count");
+	if (rc == -2)
+		return bad(r, r->line, o, "size line '%s': %s too large",
+		    show(s, e, q), k <= 2 ? "dimension" : "entry count");
 	nr = (long long)u[0];
 	nc = (long long)u[1];
 	if (o->symmetry == HODGE_MM_SYMMETRIC && nr != nc)
@@ -507,7 +504,7 @@ read_header(hodge_reader *r, hodge_obj *o, long *lines)
 		if ((rc = next_line(r, &s, &e)) < 0)
 			return -1;
 		if (rc == 0)
-			return bad(r, r->line, NULL, "%s: unexpected end of "
+			return bad(r, r->line + 1, NULL, "%s: unexpected end of "
 			    "input before the size line",
 			    objref(o, ref, sizeof ref));
 		if (s == e)
@@ -633,12 +630,63 @@ parse_entry(hodge_obj *o, long k, long lines, const char *s, const char *e,
 	return 0;
 }
 
+/*
+ * The common form of an entry line (single spaces, as hodge and scipy
+ * write it) without parse_entry's word splitting.  Anything else, all
+ * errors included, is left to parse_entry, which decides.  e is at the
+ * line's newline or at the NUL after the buffer: both stop the scans.
+ */
+static int
+fast_entry(hodge_obj *o, long k, const char *p, const char *e)
+{
+	unsigned long long u[2];
+	const char *w;
+	double v;
+	int t, n, rc;
+
+	if (o->layout == HODGE_MM_COORD) {
+		for (t = 0; t < 2; t++) {
+			while (*p == ' ')
+				p++;
+			for (u[t] = 0, n = 0; isdigit_(*p); p++, n++)
+				u[t] = u[t] * 10 + (unsigned)(*p - '0');
+			if (n == 0 || n > 10 || *p != ' ')
+				return -1;
+		}
+		/* An index of 0 wraps around and fails too. */
+		if (u[0] - 1 >= (unsigned long long)o->nrows ||
+		    u[1] - 1 >= (unsigned long long)o->ncols ||
+		    (o->symmetry == HODGE_MM_SYMMETRIC && u[0] < u[1]))
+			return -1;
+	}
+	while (*p == ' ')
+		p++;
+	for (w = p; w < e && !isblank_(*w) && *w != '\r'; w++)
+		;
+	rc = o->field == HODGE_MM_INTEGER ? parse_int(p, w, &v) :
+	    parse_real(p, w, &v);
+	if (rc < 0)
+		return -1;
+	while (w < e && (isblank_(*w) || *w == '\r'))
+		w++;
+	if (w != e)
+		return -1;
+	if (o->layout == HODGE_MM_COORD) {
+		o->i[k] = (int)u[0] - 1;
+		o->j[k] = (int)u[1] - 1;
+	}
+	o->v[k] = v;
+	return 0;
+}
+
 /* Room for at least n entries; grown as they arrive, so that a size
  * line promising more than the input holds costs no huge allocation. */
 static int
 reserve(hodge_reader *r, hodge_obj *o, long *cap, long n, long lines)
 {
 	long c = *cap;
+	double *v;
+	int *i;
 
 	if (n <= c)
 		return 0;
@@ -647,12 +695,17 @@ reserve(hodge_reader *r, hodge_obj *o, long *cap, long n, long lines)
 		c = n;
 	if (c > lines)
 		c = lines;
-	if (!(o->v = hodge_realloc(r->c, o->v, (size_t)c, sizeof *o->v)))
+	if (!(v = hodge_realloc(r->c, o->v, (size_t)c, sizeof *v)))
 		return -1;
-	if (o->layout == HODGE_MM_COORD &&
-	    (!(o->i = hodge_realloc(r->c, o->i, (size_t)c, sizeof *o->i)) ||
-	    !(o->j = hodge_realloc(r->c, o->j, (size_t)c, sizeof *o->j))))
-		return -1;
+	o->v = v;
+	if (o->layout == HODGE_MM_COORD) {
+		if (!(i = hodge_realloc(r->c, o->i, (size_t)c, sizeof *i)))
+			return -1;
+		o->i = i;
+		if (!(i = hodge_realloc(r->c, o->j, (size_t)c, sizeof *i)))
+			return -1;
+		o->j = i;
+	}
 	*cap = c;
 	return 0;
 }
@@ -673,7 +726,8 @@ read_entries(hodge_reader *r, hodge_obj *o, long lines)
 	while (k < lines) {
 		p = r->pos;
 		r->ls[0] = p;
-		for (n = 0; n < MAXBATCH && k + n < lines; ) {
+		/* p passes the end only after a last line without newline. */
+		for (n = 0; n < MAXBATCH && k + n < lines && p <= r->len; ) {
 			q = memchr(r->buf + p, '\n', r->len - p);
 			if (!q) {
 				if (!r->eof || p == r->len)
@@ -697,11 +751,15 @@ read_entries(hodge_reader *r, hodge_obj *o, long lines)
 		first = n;
 #pragma omp parallel for reduction(min:first) schedule(static) \
     if (n > 4096)
-		for (t = 0; t < n; t++)
-			if (parse_entry(o, k + t, lines, r->buf + r->ls[t],
-			    r->buf + r->ls[t + 1] - 1, NULL, 0) < 0 &&
+		for (t = 0; t < n; t++) {
+			const char *s = r->buf + r->ls[t];
+			const char *e = r->buf + r->ls[t + 1] - 1;
+
+			if (fast_entry(o, k + t, s, e) < 0 &&
+			    parse_entry(o, k + t, lines, s, e, NULL, 0) < 0 &&
 			    t < first)
 				first = t;
+		}
 		if (first < n) {
 			parse_entry(o, k + first, lines,
 			    r->buf + r->ls[first],
@@ -716,33 +774,65 @@ read_entries(hodge_reader *r, hodge_obj *o, long lines)
 }
 
 /*
- * Duplicate (i,j) of a coordinate object whose entries start at line
- * line0.  Sorted input (by rows or by columns) shows none at a glance;
- * otherwise a counting sort by column, stable, and a last-seen mark per
- * row find them in O(nnz + nrows + ncols).
+ * The first duplicate, in entry order, of entries grouped by g (g never
+ * decreases), as entries k and *orig < k, or -1: small groups (a row
+ * of D1 has 3 entries) pairwise, large ones with the last entry seen
+ * for each value of h, which is of this group when not before its start.
  */
-static int
-check_duplicates(hodge_reader *r, hodge_obj *o, long line0)
+static long
+dup_grouped(hodge_reader *r, const hodge_obj *o, const int *g, const int *h,
+    long nh, long *orig)
 {
-	long *start = NULL, *ord = NULL, *mark = NULL;
-	long k, col, t, b, dup = -1, orig = -1;
-	int byrow = 1, bycol = 1, rc = -1;
+	long *mark = NULL, a, b, t, u, dup = -1;
 
-	for (k = 1; k < o->nnz && (byrow || bycol); k++) {
-		if (o->i[k] < o->i[k - 1] || (o->i[k] == o->i[k - 1] &&
-		    o->j[k] <= o->j[k - 1]))
-			byrow = 0;
-		if (o->j[k] < o->j[k - 1] || (o->j[k] == o->j[k - 1] &&
-		    o->i[k] <= o->i[k - 1]))
-			bycol = 0;
+	for (a = 0; a < o->nnz && dup < 0; a = b) {
+		for (b = a + 1; b < o->nnz && g[b] == g[a]; b++)
+			;
+		if (b - a <= 16) {
+			for (t = a + 1; t < b && dup < 0; t++)
+				for (u = a; u < t; u++)
+					if (h[u] == h[t]) {
+						dup = t;
+						*orig = u;
+						break;
+					}
+			continue;
+		}
+		if (!mark) {
+			if (!(mark = hodge_malloc(r->c, (size_t)nh,
+			    sizeof *mark)))
+				return -2;
+			for (t = 0; t < nh; t++)
+				mark[t] = -1;
+		}
+		for (t = a; t < b; t++) {
+			if (mark[h[t]] >= a) {
+				dup = t;
+				*orig = mark[h[t]];
+				break;
+			}
+			mark[h[t]] = t;
+		}
 	}
-	if (byrow || bycol)
-		return 0;
+	free(mark);
+	return dup;
+}
+
+/* The same for entries in no order: a stable counting sort by column,
+ * then the last entry seen per row, which is of this column if its
+ * column says so. */
+static long
+dup_any(hodge_reader *r, const hodge_obj *o, long *orig)
+{
+	long *start, *ord = NULL, *mark = NULL, k, col, t, b, dup = -1;
+
 	if (!(start = hodge_calloc(r->c, (size_t)o->ncols + 1,
 	    sizeof *start)) ||
 	    !(ord = hodge_malloc(r->c, (size_t)o->nnz, sizeof *ord)) ||
-	    !(mark = hodge_malloc(r->c, (size_t)o->nrows, sizeof *mark)))
+	    !(mark = hodge_malloc(r->c, (size_t)o->nrows, sizeof *mark))) {
+		dup = -2;
 		goto out;
+	}
 	for (k = 0; k < o->nnz; k++)
 		start[o->j[k] + 1]++;
 	for (col = 0; col < o->ncols; col++)
@@ -754,25 +844,49 @@ check_duplicates(hodge_reader *r, hodge_obj *o, long line0)
 		mark[t] = -1;
 	for (col = 0, b = 0; col < o->ncols; b = start[col++])
 		for (t = b; t < start[col]; t++) {
-			long row = o->i[ord[t]], m = mark[row];
+			long m = mark[o->i[ord[t]]];
 
 			if (m >= 0 && o->j[m] == col) {
 				if (dup < 0 || ord[t] < dup) {
 					dup = ord[t];
-					orig = m;
+					*orig = m;
 				}
 			} else
-				mark[row] = ord[t];
+				mark[o->i[ord[t]]] = ord[t];
 		}
-	rc = 0;
-	if (dup >= 0)
-		rc = bad(r, line0 + dup, o, "duplicate entry (%d,%d), first "
-		    "at line %ld", o->i[dup] + 1, o->j[dup] + 1, line0 + orig);
 out:
 	free(start);
 	free(ord);
 	free(mark);
-	return rc;
+	return dup;
+}
+
+/* Duplicate (i,j) entries of a coordinate object whose entries start at
+ * line line0, in O(nnz + nrows + ncols). */
+static int
+check_duplicates(hodge_reader *r, hodge_obj *o, long line0)
+{
+	long k, dup, orig = 0;
+	int byrow = 1, bycol = 1;
+
+	for (k = 1; k < o->nnz && (byrow || bycol); k++) {
+		if (o->i[k] < o->i[k - 1])
+			byrow = 0;
+		if (o->j[k] < o->j[k - 1])
+			bycol = 0;
+	}
+	if (byrow)
+		dup = dup_grouped(r, o, o->i, o->j, o->ncols, &orig);
+	else if (bycol)
+		dup = dup_grouped(r, o, o->j, o->i, o->nrows, &orig);
+	else
+		dup = dup_any(r, o, &orig);
+	if (dup == -2)
+		return -1;
+	if (dup >= 0)
+		return bad(r, line0 + dup, o, "duplicate entry (%d,%d), first "
+		    "at line %ld", o->i[dup] + 1, o->j[dup] + 1, line0 + orig);
+	return 0;
 }
 
 /* A symmetric array arrives as its packed lower triangle: unfold it. */
@@ -838,9 +952,13 @@ read_object(hodge_reader *r, hodge_obj *o)
 		if (r->nobj == 0)
 			return bad(r, r->line, NULL, "expected a Matrix Market "
 			    "banner " BANNER_FORM ", got '%s'", show(s, e, q));
-		return bad(r, r->line, NULL, "expected the banner of the next "
-		    "object or the end of input after the %ld entries of "
-		    "%s, got '%s'", r->prevlines, r->prev, show(s, e, q));
+		if (s == e)
+			return bad(r, r->line, NULL, "blank line after %s, "
+			    "where a banner or the end of input must follow",
+			    r->prev);
+		return bad(r, r->line, NULL, "expected a banner or the end of "
+		    "input after %s, whose size line gives %ld entries, got "
+		    "'%s'", r->prev, r->prevlines, show(s, e, q));
 	}
 	o->line = r->line;
 	if (parse_banner(r, o, s, e) < 0 || read_header(r, o, &lines) < 0)

@@ -4,6 +4,7 @@
 Usage: scripts/check-topology.py [options] MESH [MESH...]
 
   --expect B0,B1,B2   fail unless the Betti numbers are these
+  --rank              cross-check by Hodge Laplacians even if E > 40000
   --no-rank           skip the cross-check by Hodge Laplacians
   --positive          fail unless every tet has positive signed volume
   --tags T1,T2,...    fail unless the tagged triangles use exactly these
@@ -406,10 +407,11 @@ def nullity(m):
     while True:
         k = min(k, n - 2)
         a = m.tocsc().astype(float)
-        lu = splu((a + sp.identity(n, format="csc")).tocsc(),
-                  permc_spec="MMD_AT_PLUS_A")
+        lu = splu((a + 1e-3 * sp.identity(n, format="csc")).tocsc(),
+                  permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0,
+                  options=dict(SymmetricMode=True))
         op = LinearOperator((n, n), matvec=lu.solve, dtype=float)
-        w = eigsh(a, k=k, sigma=-1.0, which="LM", OPinv=op,
+        w = eigsh(a, k=k, sigma=-1e-3, which="LM", OPinv=op,
                   return_eigenvectors=False, v0=np.ones(n))
         z = int(np.sum(w < 1e-8))
         if z < k or k == n - 2:
@@ -554,7 +556,7 @@ def analyse(mesh, want_rank):
     r["tags"] = {int(k): int(v) for k, v in zip(*np.unique(tag, return_counts=True))}
 
     if want_rank is None:
-        want_rank = True
+        want_rank = ne <= 40000
     if want_rank and not probs:
         # Incidence matrices with the signs of hodge.h; the Betti numbers
         # are the nullities of the combinatorial Hodge Laplacians
@@ -599,6 +601,8 @@ def main(argv):
             expect = tuple(int(x) for x in next(it).split(","))
         elif a == "--tags":
             tags = sorted(int(x) for x in next(it).split(","))
+        elif a == "--rank":
+            want_rank = True
         elif a == "--no-rank":
             want_rank = False
         elif a == "--positive":

@@ -3,7 +3,8 @@
  * matrices under the BLAS / threading setup of the process, to choose
  * the BLAS variant and thread defaults for the hodge suite.
  *
- *   cholbench [-p scalar|vector] [-n NX[xNYxNZ]] [-r REPS] [-t NT] [-q]
+ *   cholbench [-p scalar|vector] [-n NX[xNYxNZ]] [-r REPS] [-T SECS]
+ *             [-t NT] [-q]
  *
  *   -p scalar  P1 (linear FEM) Laplacian + lumped mass shift on a
  *              jittered Kuhn tetrahedral mesh of an NX*NY*NZ vertex grid
@@ -15,6 +16,8 @@
  *   -n G       grid vertices: NX (a cube) or NXxNYxNZ
  *              (default 48x48x48 scalar, 32x32x32 vector)
  *   -r REPS    numeric factorizations after the one analysis (default 3)
+ *   -T SECS    stop repeating once the factorizations took SECS in total
+ *              (at least one is done; default 60)
  *   -t NT      call openblas_set_num_threads(NT) at start-up if the loaded
  *              BLAS provides it (looked up with dlsym, so optional)
  *   -q         only print the RESULT line
@@ -27,7 +30,10 @@
  *
  * Output: one line
  *   RESULT key=value ...
- * fact_min / fact_med are the best / median of the REPS factorizations.
+ * fact_min / fact_med are the best / median of the REPS factorizations;
+ * cpu is this process's CPU time / wall time during them (2.0 = both
+ * cores busy, spinning included) and other the average number of CPUs
+ * used by other processes meanwhile (from /proc/stat; should be ~0).
  */
 #define _GNU_SOURCE
 #include <dlfcn.h>
@@ -265,6 +271,28 @@ static double omp_touch(const cholmod_sparse *A)
 	return sqrt(s);
 }
 
+/* machine-wide busy CPU seconds so far (from /proc/stat), to detect
+ * other processes competing for the 2 cores during a measurement */
+static double machine_busy(void)
+{
+	unsigned long long v[8] = {0};
+	FILE *f = fopen("/proc/stat", "r");
+	if (!f) return -1;
+	int k = fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu",
+	               &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7]);
+	fclose(f);
+	if (k < 4) return -1;
+	unsigned long long busy = v[0] + v[1] + v[2] + v[5] + v[6] + v[7];
+	return (double)busy / sysconf(_SC_CLK_TCK);
+}
+
+static double cputime(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+	return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
 	double x = *(const double *)a, y = *(const double *)b;
@@ -297,17 +325,19 @@ int main(int argc, char **argv)
 {
 	const char *prob = "scalar";
 	int reps = 3, nt = 0, quiet = 0, opt;
+	double tmax = 60;
 	const char *grid = NULL;
-	while ((opt = getopt(argc, argv, "p:n:r:t:q")) != -1) {
+	while ((opt = getopt(argc, argv, "p:n:r:T:t:q")) != -1) {
 		switch (opt) {
 		case 'p': prob = optarg; break;
 		case 'n': grid = optarg; break;
 		case 'r': reps = atoi(optarg); break;
+		case 'T': tmax = atof(optarg); break;
 		case 't': nt = atoi(optarg); break;
 		case 'q': quiet = 1; break;
 		default:
 			fprintf(stderr, "usage: cholbench [-p scalar|vector] [-n NX[xNYxNZ]] "
-			        "[-r REPS] [-t OPENBLAS_THREADS] [-q]\n");
+			        "[-r REPS] [-T SECS] [-t OPENBLAS_THREADS] [-q]\n");
 			return 2;
 		}
 	}
@@ -361,7 +391,8 @@ int main(int argc, char **argv)
 	if (!L || cm->status < CHOLMOD_OK) die("cholmod_analyze failed");
 	double fl = cm->fl, lnz = cm->lnz;
 
-	double tf[50], t_touch = 0, chk = 0;
+	double tf[50], t_touch = 0, chk = 0, wall = 0;
+	double mb0 = machine_busy(), cpu0 = cputime();
 	for (int r = 0; r < reps; r++) {
 		t0 = now();
 		chk += omp_touch(A);            /* libgomp workers now awake */
@@ -369,8 +400,16 @@ int main(int argc, char **argv)
 		t0 = now();
 		int ok = cholmod_factorize(A, L, cm);
 		tf[r] = now() - t0;
+		wall += tf[r];
 		if (!ok || cm->status != CHOLMOD_OK) die("cholmod_factorize failed");
+		if (wall > tmax && r + 1 < reps) { reps = r + 1; break; }
 	}
+	double mb1 = machine_busy(), cpu1 = cputime();
+	/* CPUs busy on behalf of this process, and of everything else, over
+	 * the factorization loop (the OpenMP touches are negligible) */
+	double own = (cpu1 - cpu0) / wall;
+	double other = mb0 < 0 ? -1 : ((mb1 - mb0) - (cpu1 - cpu0)) / wall;
+	if (other < 0 && mb0 >= 0) other = 0;
 	if (!L->is_super) die("factor is not supernodal");
 
 	t0 = now();
@@ -402,17 +441,18 @@ int main(int argc, char **argv)
 	}
 	const char *e1 = getenv("OMP_NUM_THREADS"), *e2 = getenv("OMP_WAIT_POLICY"),
 	           *e3 = getenv("OPENBLAS_NUM_THREADS");
-	printf("RESULT prob=%s grid=%dx%dx%d n=%ld nnzA=%ld lnz=%.0f gflop=%.2f "
+	printf("RESULT prob=%s grid=%dx%dx%d reps=%d n=%ld nnzA=%ld lnz=%.0f gflop=%.2f "
 	       "omp=%s wait=%s obenv=%s set=%d ompmax=%d/%d "
 	       "obpar=%d obthr=%d asm=%.3f touch=%.4f analyze=%.3f "
 	       "fact_first=%.3f fact_min=%.3f fact_med=%.3f gflops=%.1f "
-	       "solve=%.3f resid=%.1e err=%.1e ord=%s nsuper=%d chk=%.3g\n",
-	       prob, NX, NY, NZ, n, nzA, lnz, fl / 1e9,
+	       "solve=%.3f resid=%.1e err=%.1e ord=%s nsuper=%d cpu=%.2f "
+	       "other=%.2f chk=%.3g\n",
+	       prob, NX, NY, NZ, reps, n, nzA, lnz, fl / 1e9,
 	       e1 ? e1 : "-", e2 ? e2 : "-", e3 ? e3 : "-", set_called ? nt : 0,
 	       omp_before, omp_after, ob_par ? ob_par() : -1,
 	       ob_get ? ob_get() : -1, t_asm, t_touch / reps, t_an,
 	       first, fmin, fmed, fl / 1e9 / fmin, t_sol, rres, err,
-	       ordname(L->ordering), (int)L->nsuper, chk);
+	       ordname(L->ordering), (int)L->nsuper, own, other, chk);
 
 	int bad = !(rres < 1e-8);
 	if (bad) fprintf(stderr, "cholbench: residual too large: %g\n", rres);

@@ -1,0 +1,157 @@
+/*
+ * lap.c - the Laplacians of the paper, Sec. 3.4-3.6 and 5.3 (with the
+ * errata of paper-notes: the middle factor is an inverse star):
+ *
+ *   L_{k,X} = D_{k,X}^T S_{k+1,X} D_{k,X}
+ *           + S_{k,X} D_{k-1,X} S_{k-1,X}^{-1} D_{k-1,X}^T S_{k,X}
+ *
+ * with D_{k,X} = P_{k+1,X} D_k P_{k,X}^T and S_{k,X} = P_{k,X} S_k P_{k,X}^T,
+ * where P_{k,X} drops the k-simplices in X: nothing for t, the boundary
+ * for n, the closure of the boundary region A for L_{k,A}.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "hodge.h"
+
+void
+hodge_restrict_free(hodge_restrict *r)
+{
+	int d;
+
+	for (d = 0; d < 4; d++) {
+		free(r->map[d]);
+		free(r->idx[d]);
+	}
+	memset(r, 0, sizeof *r);
+}
+
+/* Number the simplices of dimension d that are not in drop[]. */
+static int
+number(hodge_ctx *c, hodge_restrict *r, int d, int n,
+    const unsigned char *drop)
+{
+	int i, m = 0;
+
+	r->map[d] = hodge_malloc(c, n, sizeof *r->map[d]);
+	r->idx[d] = hodge_malloc(c, n, sizeof *r->idx[d]);
+	if (!r->map[d] || !r->idx[d])
+		return -1;
+	for (i = 0; i < n; i++) {
+		r->map[d][i] = drop && drop[i] ? -1 : m;
+		if (r->map[d][i] >= 0)
+			r->idx[d][m++] = i;
+	}
+	r->n[d] = m;
+	return 0;
+}
+
+int
+hodge_restrict_make(hodge_ctx *c, const hodge_ops *op, hodge_bc bc,
+    const unsigned char *region, hodge_restrict *r)
+{
+	unsigned char *drop[4] = {0};
+	int d, f, rc = -1;
+
+	memset(r, 0, sizeof *r);
+	r->bc = bc;
+	if (bc == HODGE_BC_REGION) {
+		/* the closure of the region's faces */
+		for (d = 0; d < 3; d++)
+			if (!(drop[d] = hodge_calloc(c, op->n[d], 1)))
+				goto out;
+		for (f = 0; f < op->n[2]; f++) {
+			long q;
+			if (!region[f])
+				continue;
+			if (!op->bnd[2][f]) {
+				hodge_fail(c, HODGE_EDATA, "face %d is in the "
+				    "boundary region but is not a boundary "
+				    "face", f + 1);
+				goto out;
+			}
+			drop[2][f] = 1;
+			for (q = op->D[1].p[f]; q < op->D[1].p[f + 1]; q++) {
+				int e = op->D[1].j[q];
+				long z;
+				drop[1][e] = 1;
+				for (z = op->D[0].p[e]; z < op->D[0].p[e + 1]; z++)
+					drop[0][op->D[0].j[z]] = 1;
+			}
+		}
+	} else if (bc == HODGE_BC_NORMAL)
+		for (d = 0; d < 3; d++)
+			drop[d] = op->bnd[d];
+	for (d = 0; d < 4; d++)
+		if (number(c, r, d, op->n[d], d < 3 ? drop[d] : NULL) < 0)
+			goto out;
+	rc = 0;
+out:
+	if (bc == HODGE_BC_REGION)
+		for (d = 0; d < 3; d++)
+			free(drop[d]);
+	if (rc < 0)
+		hodge_restrict_free(r);
+	return rc;
+}
+
+/* The entries of S_d kept by the restriction (inverted if inv). */
+static double *
+star_kept(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int d,
+    int inv)
+{
+	double *w = hodge_malloc(c, r->n[d], sizeof *w);
+	int i;
+
+	if (w)
+		for (i = 0; i < r->n[d]; i++) {
+			double s = op->S[d][r->idx[d][i]];
+			w[i] = inv ? 1 / s : s;
+		}
+	return w;
+}
+
+int
+hodge_laplacian(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int k, hodge_csr *L)
+{
+	hodge_csr b1, b2, t2;
+	const hodge_csr *b[2];
+	const double *w[2];
+	double *w1 = NULL, *w2 = NULL, *sk = NULL;
+	int nterm = 0, rc = -1;
+
+	memset(&b1, 0, sizeof b1);
+	memset(&b2, 0, sizeof b2);
+	memset(&t2, 0, sizeof t2);
+	if (k < 3) {
+		/* D_{k,X}^T S_{k+1,X} D_{k,X} */
+		if (hodge_csr_select(c, &op->D[k], r->map[k + 1], r->n[k + 1],
+		    r->map[k], r->n[k], &b1) < 0 ||
+		    !(w1 = star_kept(c, op, r, k + 1, 0)))
+			goto out;
+		b[nterm] = &b1;
+		w[nterm++] = w1;
+	}
+	if (k > 0) {
+		/* B = D_{k-1,X}^T S_{k,X}, weighted by S_{k-1,X}^{-1} */
+		if (hodge_csr_select(c, &op->D[k - 1], r->map[k], r->n[k],
+		    r->map[k - 1], r->n[k - 1], &t2) < 0 ||
+		    hodge_csr_transpose(c, &t2, &b2) < 0 ||
+		    !(sk = star_kept(c, op, r, k, 0)) ||
+		    !(w2 = star_kept(c, op, r, k - 1, 1)))
+			goto out;
+		hodge_csr_scale_cols(&b2, sk);
+		b[nterm] = &b2;
+		w[nterm++] = w2;
+	}
+	rc = hodge_csr_btwb(c, nterm, b, w, 1, L);
+out:
+	hodge_csr_free(&b1);
+	hodge_csr_free(&b2);
+	hodge_csr_free(&t2);
+	free(w1);
+	free(w2);
+	free(sk);
+	return rc;
+}

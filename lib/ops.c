@@ -1,0 +1,149 @@
+/*
+ * ops.c - the operators of a stream (D_k, S_k, boundary masks, tags)
+ * taken from a set of objects and checked against each other, so that a
+ * later stage never multiplies matrices of different sizes or meshes.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "hodge.h"
+
+void
+hodge_ops_free(hodge_ops *op)
+{
+	int d;
+
+	for (d = 0; d < 3; d++)
+		hodge_csr_free(&op->D[d]);
+	for (d = 0; d < 4; d++) {
+		free(op->S[d]);
+		free(op->bnd[d]);
+	}
+	free(op->ftag);
+	memset(op, 0, sizeof *op);
+}
+
+/* An n x 1 integer array object with values in [lo, hi]. */
+static int
+column(hodge_ctx *c, hodge_set *s, const char *name, const char *from,
+    long n, int lo, int hi, int **out, unsigned char **mask)
+{
+	hodge_obj *o = hodge_set_need(c, s, name, from);
+	long i;
+
+	if (!o)
+		return -1;
+	if (o->layout != HODGE_MM_ARRAY || o->nrows != n || o->ncols != 1)
+		return hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld): "
+		    "expected an array of %ld x 1, got %ld x %ld", from, name,
+		    o->line, n, o->nrows, o->ncols);
+	if (out && !(*out = hodge_malloc(c, n, sizeof **out)))
+		return -1;
+	if (mask && !(*mask = hodge_malloc(c, n, 1)))
+		return -1;
+	for (i = 0; i < n; i++) {
+		double v = o->v[i];
+		if (v != (int)v || v < lo || v > hi)
+			return hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
+			    "(line %ld): entry %ld is %g, expected an integer "
+			    "in %d..%d", from, name, o->line, i + 1, v, lo, hi);
+		if (out)
+			(*out)[i] = (int)v;
+		if (mask)
+			(*mask)[i] = (unsigned char)v;
+	}
+	return 0;
+}
+
+int
+hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
+{
+	static const char *const dn[3] = {"D0", "D1", "D2"};
+	int d;
+
+	memset(op, 0, sizeof *op);
+	for (d = 0; d < 3; d++) {
+		hodge_obj *o = hodge_set_need(c, s, dn[d], from);
+		if (!o)
+			goto fail;
+		if (d == 0) {
+			op->n[0] = (int)o->ncols;
+			op->n[1] = (int)o->nrows;
+		} else if (o->ncols != op->n[d]) {
+			hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld) "
+			    "has %ld columns, but %s has %d rows", from, dn[d],
+			    o->line, o->ncols, dn[d - 1], op->n[d]);
+			goto fail;
+		}
+		op->n[d + 1] = (int)o->nrows;
+		if (hodge_csr_from_obj(c, &op->D[d], o) < 0)
+			goto fail;
+	}
+	for (d = 0; d < 4; d++) {
+		char name[4];
+		hodge_obj *o;
+		long i;
+
+		snprintf(name, sizeof name, "S%d", d);
+		if (!(o = hodge_set_need(c, s, name, from)))
+			goto fail;
+		if (o->layout != HODGE_MM_COORD || o->nrows != op->n[d] ||
+		    o->ncols != op->n[d] || o->nnz != op->n[d]) {
+			hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld): "
+			    "expected a diagonal %d x %d matrix", from, name,
+			    o->line, op->n[d], op->n[d]);
+			goto fail;
+		}
+		if (!(op->S[d] = hodge_calloc(c, op->n[d], sizeof *op->S[d])))
+			goto fail;
+		for (i = 0; i < o->nnz; i++) {
+			if (o->i[i] != o->j[i]) {
+				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
+				    "(line %ld): off-diagonal entry (%d,%d); "
+				    "only diagonal stars are supported", from,
+				    name, o->line, o->i[i] + 1, o->j[i] + 1);
+				goto fail;
+			}
+			op->S[d][o->i[i]] = o->v[i];
+		}
+		snprintf(op->kind[d], sizeof op->kind[d], "%s", o->kind);
+	}
+	for (d = 0; d < 3; d++) {
+		char name[16];
+		int i;
+
+		snprintf(name, sizeof name, "boundary%d", d);
+		if (column(c, s, name, from, op->n[d], 0, 1, NULL,
+		    &op->bnd[d]) < 0)
+			goto fail;
+		for (i = 0; i < op->n[d]; i++)
+			op->nb[d] += op->bnd[d][i];
+	}
+	if (!(op->bnd[3] = hodge_calloc(c, op->n[3], 1)))
+		goto fail;
+	if (column(c, s, "face_tag", from, op->n[2], 0, 1 << 30, &op->ftag,
+	    NULL) < 0)
+		goto fail;
+	snprintf(op->mesh, sizeof op->mesh, "%s", s->mesh);
+	return 0;
+fail:
+	hodge_ops_free(op);
+	return -1;
+}
+
+/* The first non-positive entry of S_d, or -1 if S_d is positive. */
+long
+hodge_ops_nonpos(const hodge_ops *op, int d, long *count)
+{
+	long i, first = -1, n = 0;
+
+	for (i = 0; i < op->n[d]; i++)
+		if (!(op->S[d][i] > 0)) {
+			if (first < 0)
+				first = i;
+			n++;
+		}
+	if (count)
+		*count = n;
+	return first;
+}

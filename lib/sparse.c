@@ -1,0 +1,270 @@
+/*
+ * sparse.c - compressed sparse row matrices: conversion from stream
+ * objects, transpose, selection of rows and columns, and the weighted
+ * products B^T W B that make up every Laplacian.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hodge.h"
+
+void
+hodge_csr_free(hodge_csr *a)
+{
+	if (!a)
+		return;
+	free(a->p);
+	free(a->j);
+	free(a->x);
+	memset(a, 0, sizeof *a);
+}
+
+int
+hodge_csr_alloc(hodge_ctx *c, hodge_csr *a, int nrows, int ncols, long nnz)
+{
+	memset(a, 0, sizeof *a);
+	a->nrows = nrows;
+	a->ncols = ncols;
+	a->p = hodge_calloc(c, (size_t)nrows + 1, sizeof *a->p);
+	a->j = hodge_malloc(c, nnz, sizeof *a->j);
+	a->x = hodge_malloc(c, nnz, sizeof *a->x);
+	if (!a->p || !a->j || !a->x) {
+		hodge_csr_free(a);
+		return -1;
+	}
+	return 0;
+}
+
+/* Counting sort of triplets by row, then by column within each row. */
+int
+hodge_csr_from_triplets(hodge_ctx *c, hodge_csr *a, int nrows, int ncols,
+    long nnz, const int *ti, const int *tj, const double *tx)
+{
+	long k, *next;
+	int r;
+
+	if (hodge_csr_alloc(c, a, nrows, ncols, nnz) < 0)
+		return -1;
+	if (!(next = hodge_malloc(c, (size_t)nrows + 1, sizeof *next))) {
+		hodge_csr_free(a);
+		return -1;
+	}
+	for (k = 0; k < nnz; k++)
+		a->p[ti[k] + 1]++;
+	for (r = 0; r < nrows; r++)
+		a->p[r + 1] += a->p[r];
+	memcpy(next, a->p, ((size_t)nrows + 1) * sizeof *next);
+	for (k = 0; k < nnz; k++) {
+		long d = next[ti[k]]++;
+		a->j[d] = tj[k];
+		a->x[d] = tx[k];
+	}
+	free(next);
+	/* rows are short (2-4 entries for D_k): insertion sort */
+	for (r = 0; r < nrows; r++) {
+		long lo = a->p[r], hi = a->p[r + 1], x, y;
+		for (x = lo + 1; x < hi; x++)
+			for (y = x; y > lo && a->j[y - 1] > a->j[y]; y--) {
+				int tj2 = a->j[y];
+				double tx2 = a->x[y];
+				a->j[y] = a->j[y - 1];
+				a->x[y] = a->x[y - 1];
+				a->j[y - 1] = tj2;
+				a->x[y - 1] = tx2;
+			}
+	}
+	return 0;
+}
+
+int
+hodge_csr_from_obj(hodge_ctx *c, hodge_csr *a, const hodge_obj *o)
+{
+	if (o->layout != HODGE_MM_COORD || o->symmetry != HODGE_MM_GENERAL)
+		return hodge_fail(c, HODGE_EDATA, "object '%s' (line %ld): "
+		    "expected a general coordinate matrix", o->name, o->line);
+	return hodge_csr_from_triplets(c, a, (int)o->nrows, (int)o->ncols,
+	    o->nnz, o->i, o->j, o->v);
+}
+
+int
+hodge_csr_transpose(hodge_ctx *c, const hodge_csr *a, hodge_csr *t)
+{
+	long k, *next;
+	int r;
+
+	if (hodge_csr_alloc(c, t, a->ncols, a->nrows, a->p[a->nrows]) < 0)
+		return -1;
+	if (!(next = hodge_malloc(c, (size_t)a->ncols + 1, sizeof *next))) {
+		hodge_csr_free(t);
+		return -1;
+	}
+	for (k = 0; k < a->p[a->nrows]; k++)
+		t->p[a->j[k] + 1]++;
+	for (r = 0; r < a->ncols; r++)
+		t->p[r + 1] += t->p[r];
+	memcpy(next, t->p, ((size_t)a->ncols + 1) * sizeof *next);
+	/* rows in order, so the columns of t come out sorted */
+	for (r = 0; r < a->nrows; r++)
+		for (k = a->p[r]; k < a->p[r + 1]; k++) {
+			long d = next[a->j[k]]++;
+			t->j[d] = r;
+			t->x[d] = a->x[k];
+		}
+	free(next);
+	return 0;
+}
+
+/*
+ * Keep the rows with rmap[r] >= 0 and the columns with cmap[j] >= 0,
+ * renumbered by the maps (NULL keeps all): P_r A P_c^T of the paper.
+ */
+int
+hodge_csr_select(hodge_ctx *c, const hodge_csr *a, const int *rmap, int nr,
+    const int *cmap, int nc, hodge_csr *s)
+{
+	long k, n = 0;
+	int r;
+
+	for (r = 0; r < a->nrows; r++)
+		if (!rmap || rmap[r] >= 0)
+			for (k = a->p[r]; k < a->p[r + 1]; k++)
+				n += !cmap || cmap[a->j[k]] >= 0;
+	if (hodge_csr_alloc(c, s, rmap ? nr : a->nrows, cmap ? nc : a->ncols,
+	    n) < 0)
+		return -1;
+	n = 0;
+	for (r = 0; r < a->nrows; r++) {
+		if (rmap && rmap[r] < 0)
+			continue;
+		for (k = a->p[r]; k < a->p[r + 1]; k++) {
+			if (cmap && cmap[a->j[k]] < 0)
+				continue;
+			s->j[n] = cmap ? cmap[a->j[k]] : a->j[k];
+			s->x[n++] = a->x[k];
+		}
+		s->p[(rmap ? rmap[r] : r) + 1] = n;
+	}
+	return 0;
+}
+
+/*
+ * C = sum_t B_t^T diag(w_t) B_t for up to two terms (B_t CSR, all with
+ * the same number of columns; w_t NULL means identity).  Row i of C
+ * gathers rows r of B_t that touch column i, so rows are independent
+ * and computed in parallel with one dense accumulator per thread.
+ * Only the lower triangle (j <= i) is kept when lower is set.
+ */
+int
+hodge_csr_btwb(hodge_ctx *c, int nterm, const hodge_csr *const *b,
+    const double *const *w, int lower, hodge_csr *out)
+{
+	hodge_csr bt[2];
+	int n = b[0]->ncols, t, fail = 0;
+	long *cnt = NULL;
+
+	memset(bt, 0, sizeof bt);
+	memset(out, 0, sizeof *out);
+	for (t = 0; t < nterm; t++)
+		if (hodge_csr_transpose(c, b[t], &bt[t]) < 0)
+			goto fail;
+	if (!(cnt = hodge_calloc(c, (size_t)n + 1, sizeof *cnt)))
+		goto fail;
+
+	/* pass 1: pattern sizes; pass 2: values */
+	for (int pass = 0; pass < 2; pass++) {
+		if (pass == 1) {
+			int i;
+			for (i = 0; i < n; i++)
+				cnt[i + 1] += cnt[i];
+			if (hodge_csr_alloc(c, out, n, n, cnt[n]) < 0)
+				goto fail;
+			memcpy(out->p, cnt, ((size_t)n + 1) * sizeof *cnt);
+		}
+#pragma omp parallel
+		{
+			int *mark = malloc((size_t)n * sizeof *mark);
+			double *acc = malloc((size_t)n * sizeof *acc);
+			int *list = malloc((size_t)n * sizeof *list);
+			int i;
+
+			if (!mark || !acc || !list) {
+#pragma omp atomic write
+				fail = 1;
+			} else
+				for (i = 0; i < n; i++)
+					mark[i] = -1;
+#pragma omp for schedule(dynamic, 256)
+			for (i = 0; i < n; i++) {
+				int len = 0, tt;
+				long q;
+
+				if (!mark || !acc || !list)
+					continue;
+				for (tt = 0; tt < nterm; tt++) {
+					const hodge_csr *B = b[tt], *T = &bt[tt];
+					for (q = T->p[i]; q < T->p[i + 1]; q++) {
+						int r = T->j[q];
+						double s = T->x[q] *
+						    (w[tt] ? w[tt][r] : 1);
+						long z;
+						for (z = B->p[r]; z < B->p[r + 1]; z++) {
+							int j = B->j[z];
+							if (lower && j > i)
+								continue;
+							if (mark[j] != i) {
+								mark[j] = i;
+								acc[j] = 0;
+								list[len++] = j;
+							}
+							acc[j] += s * B->x[z];
+						}
+					}
+				}
+				if (pass == 0) {
+					cnt[i + 1] = len;
+					continue;
+				}
+				/* sorted columns: scipy and CHOLMOD like them */
+				for (int x = 1; x < len; x++)
+					for (int y = x; y > 0 &&
+					    list[y - 1] > list[y]; y--) {
+						int tmp = list[y];
+						list[y] = list[y - 1];
+						list[y - 1] = tmp;
+					}
+				for (int x = 0; x < len; x++) {
+					out->j[out->p[i] + x] = list[x];
+					out->x[out->p[i] + x] = acc[list[x]];
+				}
+			}
+			free(mark);
+			free(acc);
+			free(list);
+		}
+		if (fail) {
+			hodge_fail(c, HODGE_ENOMEM, "out of memory in a sparse "
+			    "product");
+			goto fail;
+		}
+	}
+	for (t = 0; t < nterm; t++)
+		hodge_csr_free(&bt[t]);
+	free(cnt);
+	return 0;
+fail:
+	for (t = 0; t < nterm; t++)
+		hodge_csr_free(&bt[t]);
+	free(cnt);
+	hodge_csr_free(out);
+	return -1;
+}
+
+void
+hodge_csr_scale_cols(hodge_csr *a, const double *s)
+{
+	long k;
+
+	for (k = 0; k < a->p[a->nrows]; k++)
+		a->x[k] *= s[a->j[k]];
+}
