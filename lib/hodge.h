@@ -281,6 +281,9 @@ void hodge_csr_scale_cols(hodge_csr *a, const double *s);
  * triangle only if lower; parallel over rows. */
 int hodge_csr_btwb(hodge_ctx *c, int nterm, const hodge_csr *const *b,
     const double *const *w, int lower, hodge_csr *out);
+/* A CSR matrix as a coordinate object (lower triangle if symmetric). */
+int hodge_obj_from_csr(hodge_ctx *c, const hodge_csr *a,
+    hodge_mm_symmetry sym, hodge_obj *o);
 
 /* ---- operators of a stream (ops.c) -------------------------------- */
 

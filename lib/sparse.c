@@ -268,3 +268,30 @@ hodge_csr_scale_cols(hodge_csr *a, const double *s)
 	for (k = 0; k < a->p[a->nrows]; k++)
 		a->x[k] *= s[a->j[k]];
 }
+
+/* A CSR matrix as a coordinate object (the lower triangle is assumed
+ * when symmetric); name and metadata are left to the caller. */
+int
+hodge_obj_from_csr(hodge_ctx *c, const hodge_csr *a, hodge_mm_symmetry sym,
+    hodge_obj *o)
+{
+	long k;
+	int r;
+
+	hodge_obj_init(o);
+	o->layout = HODGE_MM_COORD;
+	o->field = HODGE_MM_REAL;
+	o->symmetry = sym;
+	o->nrows = a->nrows;
+	o->ncols = a->ncols;
+	o->nnz = a->p[a->nrows];
+	if (hodge_obj_alloc(c, o) < 0)
+		return -1;
+	for (r = 0; r < a->nrows; r++)
+		for (k = a->p[r]; k < a->p[r + 1]; k++) {
+			o->i[k] = r;
+			o->j[k] = a->j[k];
+			o->v[k] = a->x[k];
+		}
+	return 0;
+}
