@@ -297,6 +297,11 @@ typedef struct hodge_ops {
 	unsigned char *bnd[4];    /* boundary masks (bnd[3] all 0) */
 	int nb[4];                /* boundary simplices per dimension */
 	int *ftag;                /* face tags, 0 = none */
+	int *vcomp;               /* nv: connected component, 0-based */
+	int ncomp;
+	int *fbcomp;              /* nf: boundary component, -1 inside */
+	int nbcomp;
+	int betti[4];
 	char mesh[17];
 } hodge_ops;
 
@@ -331,5 +336,52 @@ void hodge_restrict_free(hodge_restrict *r);
 /* L_{k,X}, lower triangle, indexed by the kept k-simplices of r. */
 int hodge_laplacian(hodge_ctx *c, const hodge_ops *op,
     const hodge_restrict *r, int k, hodge_csr *L);
+
+/* ---- factorizations (factor.c) ------------------------------------ */
+
+/*
+ * Sparse Cholesky (CHOLMOD, supernodal) of the symmetric matrix whose
+ * lower triangle is A (CSR), plus shift * diag(d) when d is not NULL.
+ * CHOLMOD never prints: its errors land in the context.  A matrix that
+ * is not positive definite is HODGE_ENUM, naming the failing column.
+ */
+typedef struct hodge_factor hodge_factor;
+hodge_factor *hodge_factor_chol(hodge_ctx *c, const hodge_csr *A,
+    double shift, const double *d);
+/* Solve A X = B in place; B is n x ncol, column-major. */
+int hodge_factor_solve(hodge_ctx *c, hodge_factor *f, double *B, int ncol);
+void hodge_factor_free(hodge_factor *f);
+
+/* ---- eigenproblems (eig.c) ---------------------------------------- */
+
+/*
+ * The nev eigenpairs of A x = lambda diag(m) x closest to sigma (ARPACK
+ * dsaupd/dseupd, shift-invert mode 3 over a Cholesky factor of
+ * A - sigma diag(m)); A symmetric semidefinite (lower CSR), m > 0,
+ * sigma < 0 so that the shifted matrix stays definite.  vals[nev]
+ * ascending; vecs (n x nev, column-major, may be NULL) m-orthonormal.
+ */
+int hodge_eig_near(hodge_ctx *c, const hodge_csr *A, const double *m,
+    int nev, double sigma, double *vals, double *vecs);
+
+/* ---- cohomology generators (cohom.c) ------------------------------ */
+
+/*
+ * Spanning forest of a graph: nodes 0..nnodes-1, edge e joins ends[2e]
+ * and ends[2e+1] (an edge with ends[2e] < 0 is absent).  in_tree[e] is
+ * set to 1 for the forest's edges, 0 otherwise.  Returns the number of
+ * trees.
+ */
+int hodge_spanning_forest(hodge_ctx *c, int nnodes, int nedges,
+    const int *ends, unsigned char *in_tree);
+/*
+ * A basis Z (ncols x expect, column-major) of the null space of A (CSR,
+ * rows are constraints) among the vectors that vanish on the columns
+ * with fixed[j] set.  Used with A = D1 and fixed = a spanning tree of
+ * edges, its null space is a set of closed 1-cochains, one per class of
+ * H^1.  The dimension found must equal expect, else HODGE_ENUM.
+ */
+int hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
+    const unsigned char *fixed, int expect, double *Z);
 
 #endif

@@ -11,9 +11,11 @@
 #include "hodge.h"
 
 /* Entries per formatting chunk, and a bound on one formatted entry:
- * two 10-digit indices, a 24-character double, two spaces, a newline. */
-#define CHUNK    32768
+ * two 10-digit indices, a 24-character double, two spaces, a newline;
+ * chunks per thread in one round of formatting. */
+#define CHUNK    16384
 #define ENTRYMAX 64
+#define ROUND    8
 
 static const char *layout_word[] = { "coordinate", "array" };
 static const char *field_word[] = { "real", "integer" };
@@ -428,63 +430,58 @@ write_symarray(hodge_ctx *c, FILE *f, const hodge_obj *o, char *buf)
 	return 0;
 }
 
+static char *
+chunk_buf(char *buf, long t)
+{
+	return buf + (size_t)t * CHUNK * ENTRYMAX;
+}
+
 int
 hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o)
 {
-	char **buf;
-	long nchunk, ch;
-	int nt, t, err = 0, rc = 0;
+	char *buf;
+	size_t len[64 * ROUND];	/* up to 64 threads */
+	long nchunk, nbuf, c0, c1, ch, n;
+	int nt, rc = 0;
 
 	if (write_header(c, f, o) < 0)
 		return -1;
-	nchunk = (o->nnz + CHUNK - 1) / CHUNK;
+	/* An array holds all its values, whatever nnz says. */
+	n = o->layout == HODGE_MM_ARRAY ? o->nrows * o->ncols : o->nnz;
+	nchunk = (n + CHUNK - 1) / CHUNK;
 	nt = omp_get_max_threads();
-	if (nt > nchunk)
-		nt = nchunk > 0 ? (int)nchunk : 1;
-	if (!(buf = hodge_calloc(c, (size_t)nt, sizeof *buf)))
+	if (nt > 64)
+		nt = 64;
+	nbuf = (long)nt * ROUND < nchunk ? (long)nt * ROUND : nchunk;
+	if (!(buf = hodge_malloc(c, (size_t)(nbuf ? nbuf : 1),
+	    (size_t)CHUNK * ENTRYMAX)))
 		return -1;
-	for (t = 0; t < nt; t++)
-		if (!(buf[t] = hodge_malloc(c, CHUNK, ENTRYMAX))) {
-			rc = -1;
-			goto out;
-		}
 	if (o->layout == HODGE_MM_ARRAY && o->symmetry == HODGE_MM_SYMMETRIC) {
-		rc = write_symarray(c, f, o, buf[0]);
-		goto out;
+		rc = write_symarray(c, f, o, buf);
+		free(buf);
+		return rc;
 	}
 	/*
-	 * Each thread formats one chunk into its own buffer, then waits its
-	 * turn to write it: formatting overlaps writing, and the output is
-	 * in order.  After a failed write the rest is only skipped, since
-	 * an ordered loop cannot be left early.
+	 * Rounds of chunks: formatted in parallel, each into its own
+	 * buffer, then written in order.  Threads take chunks as they come
+	 * free, so that one thread the system puts aside (pipelines run
+	 * several stages at once) delays a round by a chunk at most.
 	 */
-#pragma omp parallel for ordered schedule(static, 1) num_threads(nt) \
-    if (nt > 1)
-	for (ch = 0; ch < nchunk; ch++) {
-		char *b = buf[omp_get_thread_num()];
-		long k0 = ch * CHUNK;
-		long k1 = k0 + CHUNK < o->nnz ? k0 + CHUNK : o->nnz;
-		size_t len = 0;
-		int failed;
+	for (c0 = 0; c0 < nchunk && rc == 0; c0 = c1) {
+		c1 = c0 + nbuf < nchunk ? c0 + nbuf : nchunk;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) \
+    if (nt > 1 && c1 - c0 > 1)
+		for (ch = c0; ch < c1; ch++) {
+			long k0 = ch * CHUNK, k1 = k0 + CHUNK < n ? k0 + CHUNK : n;
 
-#pragma omp atomic read
-		failed = err;
-		if (!failed)
-			len = fmt_chunk(b, o, k0, k1);
-#pragma omp ordered
-		{
-			if (!err && fwrite(b, 1, len, f) != len) {
-				failed = errno ? errno : EIO;
-#pragma omp atomic write
-				err = failed;
-			}
+			len[ch - c0] = fmt_chunk(chunk_buf(buf, ch - c0), o, k0,
+			    k1);
 		}
+		for (ch = c0; ch < c1 && rc == 0; ch++)
+			if (fwrite(chunk_buf(buf, ch - c0), 1, len[ch - c0], f) !=
+			    len[ch - c0])
+				rc = write_error(c, errno ? errno : EIO);
 	}
-	if (err)
-		rc = write_error(c, err);
-out:
-	for (t = 0; t < nt; t++)
-		free(buf[t]);
 	free(buf);
 	return rc;
 }

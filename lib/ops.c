@@ -20,6 +20,8 @@ hodge_ops_free(hodge_ops *op)
 		free(op->bnd[d]);
 	}
 	free(op->ftag);
+	free(op->vcomp);
+	free(op->fbcomp);
 	memset(op, 0, sizeof *op);
 }
 
@@ -59,7 +61,7 @@ int
 hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 {
 	static const char *const dn[3] = {"D0", "D1", "D2"};
-	int d;
+	int d, i, *bt = NULL;
 
 	memset(op, 0, sizeof *op);
 	for (d = 0; d < 3; d++) {
@@ -82,7 +84,7 @@ hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 	for (d = 0; d < 4; d++) {
 		char name[4];
 		hodge_obj *o;
-		long i;
+		long q;
 
 		snprintf(name, sizeof name, "S%d", d);
 		if (!(o = hodge_set_need(c, s, name, from)))
@@ -96,21 +98,20 @@ hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 		}
 		if (!(op->S[d] = hodge_calloc(c, op->n[d], sizeof *op->S[d])))
 			goto fail;
-		for (i = 0; i < o->nnz; i++) {
-			if (o->i[i] != o->j[i]) {
+		for (q = 0; q < o->nnz; q++) {
+			if (o->i[q] != o->j[q]) {
 				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
 				    "(line %ld): off-diagonal entry (%d,%d); "
 				    "only diagonal stars are supported", from,
-				    name, o->line, o->i[i] + 1, o->j[i] + 1);
+				    name, o->line, o->i[q] + 1, o->j[q] + 1);
 				goto fail;
 			}
-			op->S[d][o->i[i]] = o->v[i];
+			op->S[d][o->i[q]] = o->v[q];
 		}
 		snprintf(op->kind[d], sizeof op->kind[d], "%s", o->kind);
 	}
 	for (d = 0; d < 3; d++) {
 		char name[16];
-		int i;
 
 		snprintf(name, sizeof name, "boundary%d", d);
 		if (column(c, s, name, from, op->n[d], 0, 1, NULL,
@@ -124,9 +125,42 @@ hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 	if (column(c, s, "face_tag", from, op->n[2], 0, 1 << 30, &op->ftag,
 	    NULL) < 0)
 		goto fail;
+	if (column(c, s, "component", from, op->n[0], 1, op->n[0],
+	    &op->vcomp, NULL) < 0 ||
+	    column(c, s, "boundary_component", from, op->n[2], 0, op->n[2],
+	    &op->fbcomp, NULL) < 0 ||
+	    column(c, s, "betti", from, 4, 0, 1 << 30, &bt, NULL) < 0)
+		goto fail;
+	for (d = 0; d < 4; d++)
+		op->betti[d] = bt[d];
+	free(bt);
+	bt = NULL;
+	for (i = 0; i < op->n[0]; i++)
+		if (--op->vcomp[i] >= op->ncomp)
+			op->ncomp = op->vcomp[i] + 1;
+	for (i = 0; i < op->n[2]; i++) {
+		if (--op->fbcomp[i] >= op->nbcomp)
+			op->nbcomp = op->fbcomp[i] + 1;
+		if ((op->fbcomp[i] >= 0) != op->bnd[2][i]) {
+			hodge_fail(c, HODGE_EDATA, "%s: face %d: "
+			    "boundary_component and boundary2 disagree", from,
+			    i + 1);
+			goto fail;
+		}
+	}
+	if (op->betti[0] != op->ncomp ||
+	    op->betti[2] != op->nbcomp - op->ncomp) {
+		hodge_fail(c, HODGE_EDATA, "%s: the betti object (%d %d %d %d) "
+		    "disagrees with the %d components and %d boundary "
+		    "components of the stream", from, op->betti[0],
+		    op->betti[1], op->betti[2], op->betti[3], op->ncomp,
+		    op->nbcomp);
+		goto fail;
+	}
 	snprintf(op->mesh, sizeof op->mesh, "%s", s->mesh);
 	return 0;
 fail:
+	free(bt);
 	hodge_ops_free(op);
 	return -1;
 }

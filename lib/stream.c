@@ -749,7 +749,9 @@ read_entries(hodge_reader *r, hodge_obj *o, long lines)
 		if (reserve(r, o, &cap, k + n, lines) < 0)
 			return -1;
 		first = n;
-#pragma omp parallel for reduction(min:first) schedule(static) \
+		/* Dynamic, so that a thread put aside by the system (pipeline
+		 * stages run at once) holds up the batch by little. */
+#pragma omp parallel for reduction(min:first) schedule(dynamic, 4096) \
     if (n > 4096)
 		for (t = 0; t < n; t++) {
 			const char *s = r->buf + r->ls[t];
