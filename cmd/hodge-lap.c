@@ -10,6 +10,10 @@
 
 static const char *prog = "hodge-lap";
 
+/* New objects, written only once all are computed: a failing run
+ * leaves stdout empty. */
+static hodge_set out;
+
 #define MAXSPEC 16
 #define MAXTAGS 64
 
@@ -241,11 +245,8 @@ emit(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k,
 	snprintf(o.rows, sizeof o.rows, "%s", rows);
 	snprintf(o.cols, sizeof o.cols, "%s", rows);
 	snprintf(o.kind, sizeof o.kind, "%s", desc);
-	if (hodge_obj_write(c, stdout, &o) < 0) {
-		hodge_obj_free(&o);
+	if (hodge_set_add(c, &out, &o) < 0)
 		return -1;
-	}
-	hodge_obj_free(&o);
 	if (r->bc == HODGE_BC_TANGENTIAL)
 		return 0;
 	/* which simplex each row is: the map back for the user */
@@ -263,9 +264,7 @@ emit(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k,
 		return -1;
 	for (i = 0; i < r->n[k]; i++)
 		o.v[i] = r->idx[k][i] + 1;
-	i = hodge_obj_write(c, stdout, &o);
-	hodge_obj_free(&o);
-	return i;
+	return hodge_set_add(c, &out, &o);
 }
 
 int
@@ -301,10 +300,7 @@ main(int argc, char **argv)
 		    !(region = region_faces(&c, &o, &set, &op, from, desc,
 		    sizeof desc)))
 			return hodge_report(&c);
-	if (!o.only_new)
-		for (i = 0; i < set.n; i++)
-			if (hodge_obj_write(&c, stdout, &set.obj[i]) < 0)
-				return hodge_report(&c);
+	hodge_set_init(&out);
 	for (i = 0; i < o.nspec; i++) {
 		hodge_restrict r;
 		hodge_csr L;
@@ -317,6 +313,12 @@ main(int argc, char **argv)
 		hodge_csr_free(&L);
 		hodge_restrict_free(&r);
 	}
+	for (i = 0; !o.only_new && i < set.n; i++)
+		if (hodge_obj_write(&c, stdout, &set.obj[i]) < 0)
+			return hodge_report(&c);
+	for (i = 0; i < out.n; i++)
+		if (hodge_obj_write(&c, stdout, &out.obj[i]) < 0)
+			return hodge_report(&c);
 	if (fflush(stdout) == EOF || ferror(stdout) || fclose(stdout) == EOF) {
 		hodge_fail(&c, HODGE_EIO, "write error on stdout: %s",
 		    strerror(errno));
@@ -325,5 +327,6 @@ main(int argc, char **argv)
 	free(region);
 	hodge_ops_free(&op);
 	hodge_set_free(&set);
+	hodge_set_free(&out);
 	return 0;
 }

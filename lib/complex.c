@@ -51,6 +51,7 @@ hodge_complex_free(hodge_complex *k)
 	free(k->fe);
 	free(k->tf);
 	free(k->te);
+	free(k->orient);
 	free(k->ftag);
 	for (d = 0; d < 4; d++)
 		free(k->bnd[d]);
@@ -454,8 +455,18 @@ hodge_complex_build(hodge_ctx *c, const hodge_mesh *m, hodge_complex *k)
 	if (!k->tet || !k->tf || !tedge)
 		goto fail;
 	memcpy(k->tet, m->tet, 4 * (size_t)m->nt * sizeof *k->tet);
-	for (i = 0; i < (size_t)m->nt; i++)
+	if (!(k->orient = hodge_malloc(c, m->nt, 1)))
+		goto fail;
+	for (i = 0; i < (size_t)m->nt; i++) {
+		const int *t = k->tet + 4 * i;
 		sort4(k->tet + 4 * i);
+		/* the sorted order fixes D2; this sign ties it to space, for
+		 * the consistently oriented 3-forms (constants, the dual
+		 * graph's boundary) */
+		k->orient[i] = hodge_tet_volume(m->xyz + 3 * (size_t)t[0],
+		    m->xyz + 3 * (size_t)t[1], m->xyz + 3 * (size_t)t[2],
+		    m->xyz + 3 * (size_t)t[3]) > 0 ? 1 : -1;
+	}
 	if (build_edges(c, k, tedge, &ekeys) < 0 ||
 	    build_faces(c, m, k, tedge, &fkeys) < 0 ||
 	    tag_faces(c, m, k, ekeys, fkeys) < 0 ||

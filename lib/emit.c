@@ -187,6 +187,14 @@ hodge_emit_complex(hodge_ctx *c, FILE *f, const hodge_complex *k,
 	if (put(c, f, &o) < 0)
 		return -1;
 
+	head(&o, k, "orientation", "tets", "sign");
+	if (array(c, &o, HODGE_MM_INTEGER, k->n[3], 1) < 0)
+		return -1;
+	for (i = 0; i < k->n[3]; i++)
+		o.v[i] = k->orient[i];
+	if (put(c, f, &o) < 0)
+		return -1;
+
 	head(&o, k, "component", "vertices", "component");
 	if (array(c, &o, HODGE_MM_INTEGER, k->n[0], 1) < 0)
 		return -1;

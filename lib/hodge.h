@@ -140,6 +140,8 @@ typedef struct hodge_complex {
 	int *fe;         /* 3*nf: edges of face (j,k),(i,k),(i,j) */
 	int *tf;         /* 4*nt: faces of tet opposite vertex 0..3 */
 	int *te;         /* 6*nt: edges of tet, local 01 02 03 12 13 23 */
+	signed char *orient; /* nt: +1 if the sorted tet is positively
+	                      * oriented in space, -1 if not */
 	int *ftag;       /* nf: tag of the face from the mesh file, 0 if none */
 	double *xyz;     /* 3*nv (shared with the mesh, not owned) */
 	unsigned char *bnd[4]; /* boundary flags per dimension (bnd[3] all 0) */
@@ -300,6 +302,7 @@ typedef struct hodge_ops {
 	int *vcomp;               /* nv: connected component, 0-based */
 	int ncomp;
 	int *fbcomp;              /* nf: boundary component, -1 inside */
+	int *orient;              /* nt: +1/-1, sorted tet vs. space */
 	int nbcomp;
 	int betti[4];
 	char mesh[17];
@@ -383,5 +386,33 @@ int hodge_spanning_forest(hodge_ctx *c, int nnodes, int nedges,
  */
 int hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
     const unsigned char *fixed, int expect, double *Z);
+
+/* ---- harmonic bases (harm.c) -------------------------------------- */
+
+typedef enum { HODGE_HARM_EIGEN = 0, HODGE_HARM_FREE } hodge_harm_route;
+
+/* Eigenvalues computed beyond the kernel, to show the gap. */
+#define HODGE_HARM_EXTRA 4
+
+typedef struct hodge_harm_info {
+	int n, dim;         /* rows (kept k-simplices), basis size */
+	int nev, nzero;     /* eigen route: eigenvalues computed, near zero */
+	double *vals;       /* eigen route: the nev eigenvalues, ascending */
+	double sigma, gap;  /* shift; lambda_{dim+1} / |lambda_dim| */
+} hodge_harm_info;
+
+/* Expected dimension of ker L_{k,bc} from the Betti numbers. */
+int hodge_harm_dim(const hodge_ops *op, int k, hodge_bc bc);
+/*
+ * An S_k-orthonormal basis H (info->n x info->dim, column-major, rows =
+ * the k-simplices kept by bc) of ker L_{k,bc}.  k = 0, 3: constants per
+ * component where the kernel is not trivial.
+ */
+int hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
+    hodge_harm_route route, hodge_harm_info *info, double **H);
+void hodge_harm_info_free(hodge_harm_info *info);
+/* Modified Gram-Schmidt of the m columns of H (n rows) in diag(w). */
+int hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m,
+    const double *w);
 
 #endif

@@ -472,14 +472,15 @@ hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o)
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt) \
     if (nt > 1 && c1 - c0 > 1)
 		for (ch = c0; ch < c1; ch++) {
-			long k0 = ch * CHUNK, k1 = k0 + CHUNK < n ? k0 + CHUNK : n;
+			long k0 = ch * CHUNK;
+			long k1 = k0 + CHUNK < n ? k0 + CHUNK : n;
 
-			len[ch - c0] = fmt_chunk(chunk_buf(buf, ch - c0), o, k0,
-			    k1);
+			len[ch - c0] = fmt_chunk(chunk_buf(buf, ch - c0), o,
+			    k0, k1);
 		}
 		for (ch = c0; ch < c1 && rc == 0; ch++)
-			if (fwrite(chunk_buf(buf, ch - c0), 1, len[ch - c0], f) !=
-			    len[ch - c0])
+			if (fwrite(chunk_buf(buf, ch - c0), 1, len[ch - c0],
+			    f) != len[ch - c0])
 				rc = write_error(c, errno ? errno : EIO);
 	}
 	free(buf);

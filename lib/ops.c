@@ -22,6 +22,7 @@ hodge_ops_free(hodge_ops *op)
 	free(op->ftag);
 	free(op->vcomp);
 	free(op->fbcomp);
+	free(op->orient);
 	memset(op, 0, sizeof *op);
 }
 
@@ -129,8 +130,16 @@ hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 	    &op->vcomp, NULL) < 0 ||
 	    column(c, s, "boundary_component", from, op->n[2], 0, op->n[2],
 	    &op->fbcomp, NULL) < 0 ||
+	    column(c, s, "orientation", from, op->n[3], -1, 1, &op->orient,
+	    NULL) < 0 ||
 	    column(c, s, "betti", from, 4, 0, 1 << 30, &bt, NULL) < 0)
 		goto fail;
+	for (i = 0; i < op->n[3]; i++)
+		if (op->orient[i] == 0) {
+			hodge_fail(c, HODGE_EDATA, "%s: object 'orientation': "
+			    "tet %d has sign 0, expected +1 or -1", from, i + 1);
+			goto fail;
+		}
 	for (d = 0; d < 4; d++)
 		op->betti[d] = bt[d];
 	free(bt);

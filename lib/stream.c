@@ -438,8 +438,8 @@ parse_meta(hodge_reader *r, hodge_obj *o, const char *s, const char *e)
 		memcpy(v, eq + 1, n);
 		v[n] = '\0';
 		if (vals[k][0] && strcmp(vals[k], v) != 0)
-			return bad(r, r->line, o, "%%hodge key '%s' given twice: "
-			    "'%s' and '%s'", keys[k], vals[k], v);
+			return bad(r, r->line, o, "%%hodge key '%s' given "
+			    "twice: '%s' and '%s'", keys[k], vals[k], v);
 		memcpy(vals[k], v, n + 1);
 	}
 	return 0;
@@ -504,8 +504,8 @@ read_header(hodge_reader *r, hodge_obj *o, long *lines)
 		if ((rc = next_line(r, &s, &e)) < 0)
 			return -1;
 		if (rc == 0)
-			return bad(r, r->line + 1, NULL, "%s: unexpected end of "
-			    "input before the size line",
+			return bad(r, r->line + 1, NULL, "%s: unexpected end "
+			    "of input before the size line",
 			    objref(o, ref, sizeof ref));
 		if (s == e)
 			return bad(r, r->line, o, "blank line in the header "

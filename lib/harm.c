@@ -1,0 +1,642 @@
+/*
+ * harm.c - S-orthonormal bases of the harmonic spaces H_{k,t} = ker L_{k,t}
+ * and H_{k,n} = ker L_{k,n} (paper Sec. 3.4-3.6 and 3.8).
+ *
+ * Two routes.  eigen: the dim lowest eigenpairs of L h = lambda S h by
+ * ARPACK (shift-invert), with the count of near-zero eigenvalues checked
+ * against the Betti number.  free: no eigensolve, only scalar Poisson
+ * problems, in the form convention of the paper:
+ *   H_{1,n} (beta2): D0 phi, phi harmonic, 1 on one boundary component
+ *                    and 0 on the others (Dirichlet problem on vertices);
+ *   H_{2,t} (beta2): the mirror on the dual graph (tets, ghost values on
+ *                    the boundary faces of one component);
+ *   H_{1,t} (beta1): closed cochains vanishing on a spanning tree of
+ *                    edges, minus their exact part (Neumann, vertices);
+ *   H_{2,n} (beta1): the mirror: closed dual cochains vanishing on a
+ *                    dual spanning tree, minus their dual exact part.
+ * Both routes end with an S-orthonormalization.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hodge.h"
+
+/* Modified Gram-Schmidt in the w-inner product, twice for stability. */
+int
+hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m, const double *w)
+{
+	int pass, a, b;
+	long i;
+
+	for (pass = 0; pass < 2; pass++)
+		for (a = 0; a < m; a++) {
+			double *x = H + (size_t)a * n, nrm = 0;
+			for (b = 0; b < a; b++) {
+				const double *y = H + (size_t)b * n;
+				double d = 0;
+				for (i = 0; i < n; i++)
+					d += x[i] * w[i] * y[i];
+				for (i = 0; i < n; i++)
+					x[i] -= d * y[i];
+			}
+			for (i = 0; i < n; i++)
+				nrm += x[i] * w[i] * x[i];
+			if (!(nrm > 0) || !isfinite(nrm))
+				return hodge_fail(c, HODGE_ENUM, "harmonic basis: "
+				    "vector %d is linearly dependent on the "
+				    "others", a + 1);
+			nrm = sqrt(nrm);
+			for (i = 0; i < n; i++)
+				x[i] /= nrm;
+		}
+	return 0;
+}
+
+/* The entries of S_k kept by r. */
+static double *
+kept(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k)
+{
+	double *w = hodge_malloc(c, r->n[k], sizeof *w);
+	int i;
+
+	if (w)
+		for (i = 0; i < r->n[k]; i++)
+			w[i] = op->S[k][r->idx[k][i]];
+	return w;
+}
+
+/* Component of each tet: that of its first vertex (via D2, D1, D0). */
+static int
+tet_component(const hodge_ops *op, int t)
+{
+	int f = op->D[2].j[op->D[2].p[t]];
+	int e = op->D[1].j[op->D[1].p[f]];
+	return op->vcomp[op->D[0].j[op->D[0].p[e]]];
+}
+
+/* Boundary components that get a field: all but the last one of each
+ * connected component (their fields add up to the constant).  */
+static int
+pick_components(hodge_ctx *c, const hodge_ops *op, int **list)
+{
+	int *last = hodge_malloc(c, op->ncomp, sizeof *last);
+	int *bc2c = hodge_malloc(c, op->nbcomp, sizeof *bc2c);
+	int f, b, n = 0;
+
+	*list = hodge_malloc(c, op->nbcomp, sizeof **list);
+	if (!last || !bc2c || !*list) {
+		free(last);
+		free(bc2c);
+		free(*list);
+		return -1;
+	}
+	for (b = 0; b < op->ncomp; b++)
+		last[b] = -1;
+	for (b = 0; b < op->nbcomp; b++)
+		bc2c[b] = -1;
+	for (f = 0; f < op->n[2]; f++)
+		if (op->fbcomp[f] >= 0) {
+			int e = op->D[1].j[op->D[1].p[f]];
+			bc2c[op->fbcomp[f]] =
+			    op->vcomp[op->D[0].j[op->D[0].p[e]]];
+		}
+	for (b = 0; b < op->nbcomp; b++)
+		last[bc2c[b]] = b;
+	for (b = 0; b < op->nbcomp; b++)
+		if (last[bc2c[b]] != b)
+			(*list)[n++] = b;
+	free(last);
+	free(bc2c);
+	return n;
+}
+
+/* H_{1,n}: gradients of Dirichlet-harmonic potentials on vertices. */
+static int
+free_1n(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rn,
+    int dim, double *H)
+{
+	const hodge_csr *D0 = &op->D[0];
+	int *pick = NULL, *vb = NULL, np, j, v, e, rc = -1;
+	double *phi = NULL, *rhs = NULL;
+	hodge_factor *F = NULL;
+	hodge_csr L;
+
+	memset(&L, 0, sizeof L);
+	if ((np = pick_components(c, op, &pick)) < 0)
+		return -1;
+	if (np != dim) {
+		hodge_fail(c, HODGE_ENUM, "H1n: %d boundary components to "
+		    "use, but beta2 = %d", np, dim);
+		goto out;
+	}
+	/* boundary component of each boundary vertex */
+	if (!(vb = hodge_malloc(c, op->n[0], sizeof *vb)))
+		goto out;
+	for (v = 0; v < op->n[0]; v++)
+		vb[v] = -1;
+	for (j = 0; j < op->n[2]; j++)
+		if (op->fbcomp[j] >= 0) {
+			long q, z;
+			for (q = op->D[1].p[j]; q < op->D[1].p[j + 1]; q++)
+				for (e = op->D[1].j[q], z = D0->p[e];
+				    z < D0->p[e + 1]; z++)
+					vb[D0->j[z]] = op->fbcomp[j];
+		}
+	phi = hodge_calloc(c, (size_t)op->n[0] * dim, sizeof *phi);
+	rhs = hodge_calloc(c, (size_t)rn->n[0] * dim + 1, sizeof *rhs);
+	if (!phi || !rhs)
+		goto out;
+	for (j = 0; j < dim; j++)
+		for (v = 0; v < op->n[0]; v++)
+			phi[(size_t)j * op->n[0] + v] = vb[v] == pick[j];
+	/* rhs = -(D0^T S1 D0 phi_b) at the interior vertices */
+	for (e = 0; e < op->n[1]; e++) {
+		long q = D0->p[e];
+		int a = D0->j[q], b = D0->j[q + 1];
+		double sa = D0->x[q], sb = D0->x[q + 1];
+		for (j = 0; j < dim; j++) {
+			const double *p = phi + (size_t)j * op->n[0];
+			double g = op->S[1][e] * (sa * p[a] + sb * p[b]);
+			if (rn->map[0][a] >= 0)
+				rhs[(size_t)j * rn->n[0] + rn->map[0][a]] -= sa * g;
+			if (rn->map[0][b] >= 0)
+				rhs[(size_t)j * rn->n[0] + rn->map[0][b]] -= sb * g;
+		}
+	}
+	if (rn->n[0] > 0) {
+		if (hodge_laplacian(c, op, rn, 0, &L) < 0 ||
+		    !(F = hodge_factor_chol(c, &L, 0, NULL)) ||
+		    hodge_factor_solve(c, F, rhs, dim) < 0)
+			goto out;
+		for (j = 0; j < dim; j++)
+			for (v = 0; v < rn->n[0]; v++)
+				phi[(size_t)j * op->n[0] + rn->idx[0][v]] =
+				    rhs[(size_t)j * rn->n[0] + v];
+	}
+	/* h = P1 D0 phi */
+	for (j = 0; j < dim; j++)
+		for (e = 0; e < rn->n[1]; e++) {
+			int ge = rn->idx[1][e];
+			long q = D0->p[ge];
+			const double *p = phi + (size_t)j * op->n[0];
+			H[(size_t)j * rn->n[1] + e] = D0->x[q] * p[D0->j[q]] +
+			    D0->x[q + 1] * p[D0->j[q + 1]];
+		}
+	rc = 0;
+out:
+	hodge_factor_free(F);
+	hodge_csr_free(&L);
+	free(pick);
+	free(vb);
+	free(phi);
+	free(rhs);
+	return rc;
+}
+
+/* K = D2_X S2_X^{-1} D2_X^T on tets (X: all faces, or interior ones). */
+static int
+dual_scalar_laplacian(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, const int *tmap, int nt, hodge_csr *K,
+    hodge_csr *B)
+{
+	hodge_csr d2;
+	double *w = NULL;
+	const hodge_csr *bb[1];
+	const double *ww[1];
+	int f, rc = -1;
+
+	memset(&d2, 0, sizeof d2);
+	if (hodge_csr_select(c, &op->D[2], tmap, nt, r->map[2], r->n[2],
+	    &d2) < 0 || hodge_csr_transpose(c, &d2, B) < 0 ||
+	    !(w = hodge_malloc(c, r->n[2] ? r->n[2] : 1, sizeof *w)))
+		goto out;
+	for (f = 0; f < r->n[2]; f++)
+		w[f] = 1 / op->S[2][r->idx[2][f]];
+	bb[0] = B;
+	ww[0] = w;
+	rc = hodge_csr_btwb(c, 1, bb, ww, 1, K);
+out:
+	hodge_csr_free(&d2);
+	free(w);
+	return rc;
+}
+
+/* H_{2,t}: the mirror of H_{1,n} on the dual graph. */
+static int
+free_2t(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rt,
+    int dim, double *H)
+{
+	const hodge_csr *D2 = &op->D[2];
+	int *pick = NULL, np, j, t, f, rc = -1, nt = op->n[3], nf = op->n[2];
+	double *g = NULL, *b = NULL;
+	hodge_factor *F = NULL;
+	hodge_csr K, B;
+
+	memset(&K, 0, sizeof K);
+	memset(&B, 0, sizeof B);
+	if ((np = pick_components(c, op, &pick)) < 0)
+		return -1;
+	if (np != dim) {
+		hodge_fail(c, HODGE_ENUM, "H2t: %d boundary components to "
+		    "use, but beta2 = %d", np, dim);
+		goto out;
+	}
+	g = hodge_calloc(c, (size_t)nt * dim, sizeof *g);
+	b = hodge_calloc(c, (size_t)nf * dim, sizeof *b);
+	if (!g || !b)
+		goto out;
+	/* b_f = eps_T D2[T_f, f] on the boundary faces of the chosen
+	 * component: eps (the orientation object) makes the boundary a
+	 * closed oriented surface, so D1^T b = 0 and h is curl-free */
+	for (t = 0; t < nt; t++) {
+		long q;
+		for (q = D2->p[t]; q < D2->p[t + 1]; q++) {
+			f = D2->j[q];
+			for (j = 0; j < dim; j++)
+				if (op->fbcomp[f] == pick[j])
+					b[(size_t)j * nf + f] = op->orient[t] *
+					    D2->x[q];
+		}
+	}
+	/* g = K^{-1} D2 S2^{-1} b */
+	for (t = 0; t < nt; t++) {
+		long q;
+		for (q = D2->p[t]; q < D2->p[t + 1]; q++)
+			for (j = 0; j < dim; j++)
+				g[(size_t)j * nt + t] += D2->x[q] *
+				    b[(size_t)j * nf + D2->j[q]] /
+				    op->S[2][D2->j[q]];
+	}
+	if (dual_scalar_laplacian(c, op, rt, NULL, nt, &K, &B) < 0 ||
+	    !(F = hodge_factor_chol(c, &K, 0, NULL)) ||
+	    hodge_factor_solve(c, F, g, dim) < 0)
+		goto out;
+	/* h = S2^{-1} (D2^T g - b) */
+	for (j = 0; j < dim; j++)
+		for (f = 0; f < nf; f++) {
+			long q;
+			double s = -b[(size_t)j * nf + f];
+			for (q = B.p[f]; q < B.p[f + 1]; q++)
+				s += B.x[q] * g[(size_t)j * nt + B.j[q]];
+			H[(size_t)j * nf + f] = s / op->S[2][f];
+		}
+	rc = 0;
+out:
+	hodge_factor_free(F);
+	hodge_csr_free(&K);
+	hodge_csr_free(&B);
+	free(pick);
+	free(g);
+	free(b);
+	return rc;
+}
+
+/* Pin one node per component: map with -1 at the pinned ones. */
+static int *
+pin_map(hodge_ctx *c, int n, int ncomp, int (*comp)(const hodge_ops *, int),
+    const hodge_ops *op, int *nkept)
+{
+	int *map = hodge_malloc(c, n, sizeof *map);
+	unsigned char *seen = hodge_calloc(c, ncomp ? ncomp : 1, 1);
+	int i, m = 0;
+
+	if (!map || !seen) {
+		free(map);
+		free(seen);
+		return NULL;
+	}
+	for (i = 0; i < n; i++) {
+		int k = comp(op, i);
+		if (!seen[k]) {
+			seen[k] = 1;
+			map[i] = -1;
+		} else
+			map[i] = m++;
+	}
+	free(seen);
+	*nkept = m;
+	return map;
+}
+
+static int
+vertex_component(const hodge_ops *op, int v)
+{
+	return op->vcomp[v];
+}
+
+/* H_{1,t}: closed cochains off a spanning tree, minus the exact part. */
+static int
+free_1t(hodge_ctx *c, const hodge_ops *op, int dim, double *H)
+{
+	const hodge_csr *D0 = &op->D[0];
+	int ne = op->n[1], nv = op->n[0], *ends = NULL, *pmap = NULL;
+	int nk, e, j, v, rc = -1;
+	unsigned char *tree = NULL;
+	double *rhs = NULL;
+	hodge_restrict rp;
+	hodge_factor *F = NULL;
+	hodge_csr L;
+
+	memset(&L, 0, sizeof L);
+	memset(&rp, 0, sizeof rp);
+	ends = hodge_malloc(c, 2 * (size_t)ne, sizeof *ends);
+	tree = hodge_malloc(c, ne, 1);
+	if (!ends || !tree)
+		goto out;
+	for (e = 0; e < ne; e++) {
+		ends[2 * e] = D0->j[D0->p[e]];
+		ends[2 * e + 1] = D0->j[D0->p[e] + 1];
+	}
+	if (hodge_spanning_forest(c, nv, ne, ends, tree) < 0 ||
+	    hodge_null_basis(c, &op->D[1], tree, dim, H) < 0)
+		goto out;
+	/* L0t phi = D0^T S1 z, one vertex pinned per component */
+	if (!(pmap = pin_map(c, nv, op->ncomp, vertex_component, op, &nk)))
+		goto out;
+	if (!(rhs = hodge_calloc(c, (size_t)nk * dim + 1, sizeof *rhs)))
+		goto out;
+	for (e = 0; e < ne; e++) {
+		long q = D0->p[e];
+		for (j = 0; j < dim; j++) {
+			double s = op->S[1][e] * H[(size_t)j * ne + e];
+			int a = pmap[D0->j[q]], b = pmap[D0->j[q + 1]];
+			if (a >= 0)
+				rhs[(size_t)j * nk + a] += D0->x[q] * s;
+			if (b >= 0)
+				rhs[(size_t)j * nk + b] += D0->x[q + 1] * s;
+		}
+	}
+	/* L0t on the unpinned vertices: all edges kept, vertices mapped */
+	rp.bc = HODGE_BC_TANGENTIAL;
+	rp.n[0] = nk;
+	rp.map[0] = pmap;
+	rp.n[1] = ne;
+	if (!(rp.map[1] = hodge_malloc(c, ne, sizeof *rp.map[1])) ||
+	    !(rp.idx[1] = hodge_malloc(c, ne, sizeof *rp.idx[1])))
+		goto out;
+	for (e = 0; e < ne; e++)
+		rp.map[1][e] = rp.idx[1][e] = e;
+	if (nk > 0) {
+		if (hodge_laplacian(c, op, &rp, 0, &L) < 0 ||
+		    !(F = hodge_factor_chol(c, &L, 0, NULL)) ||
+		    hodge_factor_solve(c, F, rhs, dim) < 0)
+			goto out;
+	}
+	/* h = z - D0 phi */
+	for (j = 0; j < dim; j++)
+		for (e = 0; e < ne; e++) {
+			long q = D0->p[e];
+			double s = 0;
+			for (v = 0; v < 2; v++) {
+				int a = pmap[D0->j[q + v]];
+				if (a >= 0)
+					s += D0->x[q + v] * rhs[(size_t)j * nk + a];
+			}
+			H[(size_t)j * ne + e] -= s;
+		}
+	rc = 0;
+out:
+	rp.map[0] = NULL;	/* pmap, freed below */
+	hodge_restrict_free(&rp);
+	hodge_factor_free(F);
+	hodge_csr_free(&L);
+	free(ends);
+	free(tree);
+	free(pmap);
+	free(rhs);
+	return rc;
+}
+
+/* H_{2,n}: closed dual cochains off a dual tree, minus the exact part. */
+static int
+free_2n(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rn,
+    int dim, double *H)
+{
+	const hodge_csr *D2 = &op->D[2];
+	int nt = op->n[3], nfi = rn->n[2], *ends = NULL, *pmap = NULL;
+	int nk, f, j, t, rc = -1;
+	unsigned char *tree = NULL;
+	double *rhs = NULL;
+	hodge_factor *F = NULL;
+	hodge_csr A, At, K, B;
+
+	memset(&A, 0, sizeof A);
+	memset(&At, 0, sizeof At);
+	memset(&K, 0, sizeof K);
+	memset(&B, 0, sizeof B);
+	ends = hodge_malloc(c, 2 * (size_t)nfi + 2, sizeof *ends);
+	tree = hodge_malloc(c, nfi + 1, 1);
+	if (!ends || !tree)
+		goto out;
+	/* the dual graph: tets joined by interior faces */
+	for (f = 0; f < nfi; f++)
+		ends[2 * f] = ends[2 * f + 1] = -1;
+	for (t = 0; t < nt; t++) {
+		long q;
+		for (q = D2->p[t]; q < D2->p[t + 1]; q++) {
+			int fi = rn->map[2][D2->j[q]];
+			if (fi < 0)
+				continue;
+			ends[2 * fi + (ends[2 * fi] >= 0)] = t;
+		}
+	}
+	/* closedness: D1_int^T z = 0 (rows interior edges) */
+	if (hodge_spanning_forest(c, nt, nfi, ends, tree) < 0 ||
+	    hodge_csr_select(c, &op->D[1], rn->map[2], nfi, rn->map[1],
+	    rn->n[1], &A) < 0 || hodge_csr_transpose(c, &A, &At) < 0 ||
+	    hodge_null_basis(c, &At, tree, dim, H) < 0)
+		goto out;
+	/* K g = D2_int S2_int^{-1} z, one tet pinned per component */
+	if (!(pmap = pin_map(c, nt, op->ncomp, tet_component, op, &nk)))
+		goto out;
+	if (dual_scalar_laplacian(c, op, rn, pmap, nk, &K, &B) < 0)
+		goto out;
+	if (!(rhs = hodge_calloc(c, (size_t)nk * dim + 1, sizeof *rhs)))
+		goto out;
+	for (f = 0; f < nfi; f++) {
+		long q;
+		for (q = B.p[f]; q < B.p[f + 1]; q++)
+			for (j = 0; j < dim; j++)
+				rhs[(size_t)j * nk + B.j[q]] += B.x[q] *
+				    H[(size_t)j * nfi + f] /
+				    op->S[2][rn->idx[2][f]];
+	}
+	if (nk > 0 && (!(F = hodge_factor_chol(c, &K, 0, NULL)) ||
+	    hodge_factor_solve(c, F, rhs, dim) < 0))
+		goto out;
+	/* h = S2_int^{-1} (z - D2_int^T g) */
+	for (j = 0; j < dim; j++)
+		for (f = 0; f < nfi; f++) {
+			long q;
+			double s = H[(size_t)j * nfi + f];
+			for (q = B.p[f]; q < B.p[f + 1]; q++)
+				s -= B.x[q] * rhs[(size_t)j * nk + B.j[q]];
+			H[(size_t)j * nfi + f] = s / op->S[2][rn->idx[2][f]];
+		}
+	rc = 0;
+out:
+	hodge_factor_free(F);
+	hodge_csr_free(&A);
+	hodge_csr_free(&At);
+	hodge_csr_free(&K);
+	hodge_csr_free(&B);
+	free(ends);
+	free(tree);
+	free(pmap);
+	free(rhs);
+	return rc;
+}
+
+/*
+ * Trivial kernels, one field per component: ker L0t holds the constant
+ * 0-forms; ker L3n the constant densities, whose 3-form is eps_T |T| =
+ * eps_T / S3 (tets are oriented by sorted vertices, not by space).
+ * L0n and L3t are non-singular.
+ */
+static void
+constants(const hodge_ops *op, int k, int dim, double *H)
+{
+	int n = op->n[k], i;
+
+	if (k != 0 && k != 3)
+		return;
+	for (i = 0; i < n; i++) {
+		int comp = k == 0 ? op->vcomp[i] : tet_component(op, i);
+		if (comp < dim)
+			H[(size_t)comp * n + i] = k == 0 ? 1 :
+			    op->orient[i] / op->S[3][i];
+	}
+}
+
+int
+hodge_harm_dim(const hodge_ops *op, int k, hodge_bc bc)
+{
+	if (bc == HODGE_BC_REGION)
+		return -1;
+	switch (k) {
+	case 0:
+		return bc == HODGE_BC_TANGENTIAL ? op->betti[0] : 0;
+	case 1:
+		return op->betti[bc == HODGE_BC_TANGENTIAL ? 1 : 2];
+	case 2:
+		return op->betti[bc == HODGE_BC_TANGENTIAL ? 2 : 1];
+	default:
+		return bc == HODGE_BC_NORMAL ? op->betti[0] : 0;
+	}
+}
+
+/* Near-zero test of the eigen route, relative to the largest found. */
+#define HODGE_ZERO_TOL 1e-8
+
+int
+hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
+    hodge_harm_route route, hodge_harm_info *info, double **Hout)
+{
+	hodge_restrict r;
+	hodge_csr L;
+	double *H = NULL, *w = NULL;
+	int dim = hodge_harm_dim(op, k, bc), n, rc = -1, i;
+
+	memset(info, 0, sizeof *info);
+	memset(&L, 0, sizeof L);
+	*Hout = NULL;
+	if (dim < 0)
+		return hodge_fail(c, HODGE_EUSAGE, "no harmonic basis for "
+		    "mixed boundary conditions yet");
+	if (hodge_restrict_make(c, op, bc, NULL, &r) < 0)
+		return -1;
+	n = r.n[k];
+	info->n = n;
+	info->dim = dim;
+	if (!(w = kept(c, op, &r, k)) ||
+	    !(H = hodge_calloc(c, (size_t)n * dim + 1, sizeof *H)))
+		goto out;
+	if (k == 0 || k == 3 || (dim == 0 && route == HODGE_HARM_FREE)) {
+		/* nothing to solve: constants, or an empty basis */
+		constants(op, k, dim, H);
+	} else if (route == HODGE_HARM_FREE) {
+		if (k == 1 && bc == HODGE_BC_NORMAL)
+			rc = free_1n(c, op, &r, dim, H);
+		else if (k == 2 && bc == HODGE_BC_TANGENTIAL)
+			rc = free_2t(c, op, &r, dim, H);
+		else if (k == 1)
+			rc = free_1t(c, op, dim, H);
+		else
+			rc = free_2n(c, op, &r, dim, H);
+		if (rc < 0)
+			goto out;
+		rc = -1;
+	} else {
+		int nev = dim + HODGE_HARM_EXTRA, nz = 0;
+		double trl = 0, trs = 0, sigma;
+		long q;
+
+		if (nev > n)
+			nev = n;
+		if (hodge_laplacian(c, op, &r, k, &L) < 0)
+			goto out;
+		/* scale of the spectrum: mean diagonal of S^{-1} L */
+		for (i = 0; i < n; i++) {
+			for (q = L.p[i]; q < L.p[i + 1]; q++)
+				if (L.j[q] == i)
+					trl += L.x[q];
+			trs += w[i];
+		}
+		sigma = -1e-6 * (trs > 0 ? trl / trs : 1);
+		info->nev = nev;
+		info->sigma = sigma;
+		if (!(info->vals = hodge_malloc(c, nev ? nev : 1,
+		    sizeof *info->vals)))
+			goto out;
+		{
+			double *vecs = hodge_malloc(c, (size_t)n * nev + 1,
+			    sizeof *vecs);
+			if (!vecs || hodge_eig_near(c, &L, w, nev, sigma,
+			    info->vals, vecs) < 0) {
+				free(vecs);
+				goto out;
+			}
+			for (i = 0; i < nev; i++)
+				if (fabs(info->vals[i]) <= HODGE_ZERO_TOL *
+				    fabs(info->vals[nev - 1]))
+					nz++;
+			info->nzero = nz;
+			info->gap = nz > 0 && nz < nev ? info->vals[nz] /
+			    fmax(fabs(info->vals[nz - 1]), 1e-300) : 0;
+			if (nz != dim || nz == nev) {
+				free(vecs);
+				hodge_fail(c, HODGE_ENUM, "L%d%c: %d near-zero "
+				    "eigenvalues (|lambda| <= %g * %g) among "
+				    "the %d lowest, but the Betti number says "
+				    "%d: no clean harmonic space (smallest "
+				    "eigenvalues %g, %g)", k,
+				    bc == HODGE_BC_TANGENTIAL ? 't' : 'n', nz,
+				    HODGE_ZERO_TOL, fabs(info->vals[nev - 1]),
+				    nev, dim, info->vals[0],
+				    nev > 1 ? info->vals[1] : 0);
+				goto out;
+			}
+			memcpy(H, vecs, (size_t)n * dim * sizeof *H);
+			free(vecs);
+		}
+	}
+	if (hodge_orthonormalize(c, H, n, dim, w) < 0)
+		goto out;
+	*Hout = H;
+	H = NULL;
+	rc = 0;
+out:
+	hodge_restrict_free(&r);
+	hodge_csr_free(&L);
+	free(H);
+	free(w);
+	return rc;
+}
+
+void
+hodge_harm_info_free(hodge_harm_info *info)
+{
+	free(info->vals);
+	memset(info, 0, sizeof *info);
+}
