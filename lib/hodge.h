@@ -415,4 +415,80 @@ void hodge_harm_info_free(hodge_harm_info *info);
 int hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m,
     const double *w);
 
+/* ---- potentials (solve.c) ----------------------------------------- */
+
+/* Pick q of n unknowns whose rows of K (n x q) form a well-conditioned
+ * block (the paper's Sec. 3.7 heuristic, greedy pivoting as fallback). */
+int hodge_pick_pins(hodge_ctx *c, const double *K, int n, int q, int *idx,
+    double *cond);
+/* Solve L X = B (m columns, in place) for L with kernel span(K), K
+ * orthonormal in diag(w); X comes out w-orthogonal to K. */
+int hodge_solve_kernel(hodge_ctx *c, const hodge_csr *L, const double *K,
+    int q, const double *w, double *B, int m, double *cond);
+/* y = A x and y = A^T x, m columns, column-major. */
+void hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y);
+void hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y);
+
+/* alpha^{k-1} (interior (k-1)-simplices) and beta^{k+1} (all) of a
+ * k-form with m columns. */
+typedef struct hodge_potentials {
+	int k, m;
+	int na, nb;        /* rows of alpha and beta */
+	double *alpha;     /* na x m */
+	double *beta;      /* nb x m */
+	double cond;       /* condition of the pinned kernel block */
+} hodge_potentials;
+
+/* Hker: H2t (faces x q) for k = 1, H1n (interior edges x q) for k = 2. */
+int hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, const double *Hker, int q, hodge_potentials *p);
+void hodge_potentials_free(hodge_potentials *p);
+
+/* ---- the five parts (split.c) ------------------------------------- */
+
+#define HODGE_NPARTS 5
+/* d_alpha delta_beta h_t h_n eta: the part names of the stream */
+extern const char *const hodge_part_name[HODGE_NPARTS];
+
+typedef struct hodge_split {
+	int k, n, m;                  /* degree, rows, columns (fields) */
+	double *part[HODGE_NPARTS];   /* n x m each, the order above */
+	double *energy;               /* m x 5: |part|^2 / |V|^2 in S_k */
+	double *inner;                /* m x 5 x 5: normalized S_k products */
+	double *eta_curl, *eta_div;   /* m: |D_k eta| / |D_k V|, and the
+	                               * interior codifferential likewise */
+} hodge_split;
+
+/* Ht: H_{k,t} (n_k x qt); Hn: H_{k,n} (interior x qn). */
+int hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, const hodge_potentials *p, const double *Ht,
+    int qt, const double *Hn, int qn, hodge_split *s);
+void hodge_split_free(hodge_split *s);
+
+/* ---- what a stage takes from its input (input.c) ------------------ */
+
+/*
+ * The field: object name of the set, or the only object of file (a
+ * plain .mtx as scipy writes it) when file is not NULL.  Its degree
+ * comes from its rows (edges: 1, faces: 2) unless k > 0 is given.
+ * V is a copy (n_k x m, column-major).
+ */
+int hodge_field_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
+    const char *name, const char *file, int *k, double **V, int *m);
+/*
+ * The basis of ker L_{k,bc}: object H<k><t|n> of the set if present
+ * (checked: size, mesh), else computed by the eigen-free route.  *from
+ * says which ("stream" or "computed").
+ */
+int hodge_harm_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
+    hodge_bc bc, double **H, int *dim, const char **from);
+/* "name:hash of the values", the kind= that ties potentials to a field */
+void hodge_field_tag(const char *name, const double *V, size_t n, char *out,
+    size_t len);
+/* alpha and beta of V: the stream's (objects alpha, beta with the kind
+ * tag) when they match, else solved. */
+int hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
+    int k, const double *V, int m, const char *tag, hodge_potentials *p,
+    const char **from);
+
 #endif

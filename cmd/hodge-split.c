@@ -1,0 +1,315 @@
+/*
+ * hodge-split - the five L2-orthogonal parts of a 1- or 2-form, or their
+ * Helmholtz and Friedrichs groupings, with a report.
+ */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "hodge.h"
+
+static const char *prog = "hodge-split";
+
+enum mode { FIVE, GRAD, CURL, FRIED_T, FRIED_N };
+static const char *const modename[] = {
+	"five", "helmholtz-grad", "helmholtz-curl", "friedrichs-t",
+	"friedrichs-n"
+};
+
+struct opts {
+	const char *input;   /* -i */
+	const char *field;   /* -f: object name */
+	const char *file;    /* -F: field from a .mtx file */
+	const char *report;  /* -r: report file */
+	int k;               /* -k */
+	enum mode mode;      /* -m */
+	int only_new;        /* -N */
+	int quiet;           /* -q */
+};
+
+static void
+usage(FILE *f)
+{
+	fprintf(f, "usage: %s [-Nq] [-f name | -F file] [-k 1|2] [-m mode] "
+	    "[-r report] [-i file]\n"
+	    "  -f name  the field object of the stream (default V)\n"
+	    "  -F file  the field from a Matrix Market file (e.g. scipy's)\n"
+	    "  -k 1|2   its degree, when its rows do not tell\n"
+	    "  -m mode  five (default), helmholtz-grad, helmholtz-curl,\n"
+	    "           friedrichs-t, friedrichs-n\n"
+	    "  -r file  write the report to file instead of stderr\n"
+	    "  -i file  read the stream from file (default: stdin)\n"
+	    "  -N       write only the new objects, not the input\n"
+	    "  -q       no report\n"
+	    "  -h       this help\n", prog);
+}
+
+static int
+parse(int argc, char **argv, struct opts *o)
+{
+	int ch;
+	long v;
+	size_t i;
+
+	memset(o, 0, sizeof *o);
+	o->field = "V";
+	while ((ch = getopt(argc, argv, "F:f:hi:k:m:Nqr:")) != -1) {
+		switch (ch) {
+		case 'F':
+			o->file = optarg;
+			break;
+		case 'f':
+			o->field = optarg;
+			break;
+		case 'h':
+			usage(stdout);
+			exit(0);
+		case 'i':
+			o->input = strcmp(optarg, "-") ? optarg : NULL;
+			break;
+		case 'k':
+			if (hodge_parse_long(optarg, 1, 2, &v) < 0) {
+				fprintf(stderr, "%s: -k wants 1 or 2\n", prog);
+				return -1;
+			}
+			o->k = (int)v;
+			break;
+		case 'm':
+			for (i = 0; i < sizeof modename / sizeof *modename; i++)
+				if (strcmp(optarg, modename[i]) == 0)
+					break;
+			if (i == sizeof modename / sizeof *modename) {
+				fprintf(stderr, "%s: unknown mode '%s'\n", prog,
+				    optarg);
+				return -1;
+			}
+			o->mode = (enum mode)i;
+			break;
+		case 'N':
+			o->only_new = 1;
+			break;
+		case 'q':
+			o->quiet = 1;
+			break;
+		case 'r':
+			o->report = optarg;
+			break;
+		default:
+			return -1;
+		}
+	}
+	if (optind < argc) {
+		fprintf(stderr, "%s: unexpected argument '%s'\n", prog,
+		    argv[optind]);
+		return -1;
+	}
+	if (o->file && !o->input && strcmp(o->file, "-") == 0) {
+		fprintf(stderr, "%s: the stream and the field cannot both be "
+		    "stdin\n", prog);
+		return -1;
+	}
+	return 0;
+}
+
+/* The output objects of a mode: sums of the five parts. */
+static int
+group(const struct opts *o, const char **names, unsigned *masks)
+{
+	switch (o->mode) {
+	case GRAD:	/* eta with the gradients: the curl part is tangential */
+		names[0] = "grad", masks[0] = 1 | 8 | 16;
+		names[1] = "curl", masks[1] = 2 | 4;
+		return 2;
+	case CURL:	/* eta with the curls: the gradient part is normal */
+		names[0] = "grad", masks[0] = 1 | 8;
+		names[1] = "curl", masks[1] = 2 | 4 | 16;
+		return 2;
+	case FRIED_T:	/* harmonic and coexact: h_t + eta */
+		names[0] = "d_alpha", masks[0] = 1;
+		names[1] = "delta_beta", masks[1] = 2;
+		names[2] = "h_t_eta", masks[2] = 4 | 16;
+		names[3] = "h_n", masks[3] = 8;
+		return 4;
+	case FRIED_N:	/* harmonic and exact: h_n + eta */
+		names[0] = "d_alpha", masks[0] = 1;
+		names[1] = "delta_beta", masks[1] = 2;
+		names[2] = "h_t", masks[2] = 4;
+		names[3] = "h_n_eta", masks[3] = 8 | 16;
+		return 4;
+	default:
+		for (int i = 0; i < HODGE_NPARTS; i++) {
+			names[i] = hodge_part_name[i];
+			masks[i] = 1u << i;
+		}
+		return HODGE_NPARTS;
+	}
+}
+
+static void
+report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
+    const hodge_split *s, int qt, int qn, const char *hfrom,
+    const char *pfrom, double cond)
+{
+	static const char *const set[3] = {"", "edges", "faces"};
+	int j, a, b, k = s->k;
+
+	fprintf(f, "%sfield %s: %d-form on %d %s, %d column%s; mode %s\n",
+	    pre, o->file ? o->file : o->field, k, s->n, set[k], s->m,
+	    s->m == 1 ? "" : "s", modename[o->mode]);
+	/* Table 1 of the paper: the dimension of each part's space */
+	if (k == 1)
+		fprintf(f, "%sdims d_alpha %d delta_beta %d h_t %d h_n %d "
+		    "eta %d\n", pre, op->n[0] - op->nb[0],
+		    op->n[2] - op->n[3] - op->betti[2], qt, qn,
+		    op->nb[0] - op->betti[2] - op->betti[0]);
+	else
+		fprintf(f, "%sdims d_alpha %d delta_beta %d h_t %d h_n %d "
+		    "eta %d\n", pre, op->n[1] - op->nb[1] - op->n[0] +
+		    op->nb[0] - op->betti[2], op->n[3], qt, qn,
+		    op->nb[2] - op->betti[2] - op->betti[0]);
+	fprintf(f, "%sbases H%dt %d H%dn %d (%s); potentials %s; kernel "
+	    "block condition %.3g\n", pre, k, qt, k, qn, hfrom, pfrom, cond);
+	for (j = 0; j < s->m; j++) {
+		double worst = 0;
+		fprintf(f, "%scolumn %d energy", pre, j + 1);
+		for (a = 0; a < HODGE_NPARTS; a++)
+			fprintf(f, " %s %.6g", hodge_part_name[a],
+			    s->energy[j * HODGE_NPARTS + a]);
+		fprintf(f, "\n%scolumn %d inner", pre, j + 1);
+		for (a = 0; a < HODGE_NPARTS; a++)
+			for (b = a + 1; b < HODGE_NPARTS; b++) {
+				double x = s->inner[(j * HODGE_NPARTS + a) *
+				    HODGE_NPARTS + b];
+				fprintf(f, " %s,%s %.3g", hodge_part_name[a],
+				    hodge_part_name[b], x);
+				if (x < 0)
+					x = -x;
+				if (x > worst)
+					worst = x;
+			}
+		fprintf(f, "\n%scolumn %d max_inner %.3g eta_curl %.3g "
+		    "eta_div %.3g\n", pre, j + 1, worst, s->eta_curl[j],
+		    s->eta_div[j]);
+	}
+}
+
+int
+main(int argc, char **argv)
+{
+	static const char *const set[3] = {"", "edges", "faces"};
+	struct opts o;
+	hodge_ctx c;
+	hodge_set in, out;
+	hodge_ops op;
+	hodge_potentials pot;
+	hodge_split sp;
+	double *V = NULL, *Ht = NULL, *Hn = NULL;
+	int k, m, qt, qn, i, j, ng;
+	const char *hf1, *hf2, *pfrom, *names[HODGE_NPARTS];
+	unsigned masks[HODGE_NPARTS];
+	char tag[HODGE_NAMELEN], hfrom[64];
+	FILE *f = stdin;
+
+	if (parse(argc, argv, &o) < 0) {
+		usage(stderr);
+		return HODGE_EUSAGE;
+	}
+	hodge_ctx_init(&c, prog);
+	if (o.input && !(f = fopen(o.input, "r"))) {
+		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.input,
+		    strerror(errno));
+		return hodge_report(&c);
+	}
+	hodge_set_init(&in);
+	hodge_set_init(&out);
+	k = o.k;
+	if (hodge_set_read(&c, &in, f, o.input ? o.input : "<stdin>") < 0 ||
+	    hodge_ops_load(&c, &in, o.input ? o.input : "<stdin>", &op) < 0 ||
+	    hodge_field_get(&c, &in, &op, o.field, o.file, &k, &V, &m) < 0)
+		return hodge_report(&c);
+	for (i = k - 1; i <= k + 1; i++)
+		if (hodge_ops_nonpos(&op, i, NULL) >= 0) {
+			hodge_fail(&c, HODGE_ENUM, "S%d has non-positive "
+			    "entries: the decomposition needs positive stars "
+			    "(make the stream with hodge-ops -s auto)", i);
+			return hodge_report(&c);
+		}
+	hodge_field_tag(o.file ? o.file : o.field, V, (size_t)op.n[k] * m,
+	    tag, sizeof tag);
+	if (hodge_harm_get(&c, &in, &op, k, HODGE_BC_TANGENTIAL, &Ht, &qt,
+	    &hf1) < 0 ||
+	    hodge_harm_get(&c, &in, &op, k, HODGE_BC_NORMAL, &Hn, &qn,
+	    &hf2) < 0 ||
+	    hodge_potentials_get(&c, &in, &op, k, V, m, tag, &pot, &pfrom) < 0 ||
+	    hodge_split_parts(&c, &op, k, V, m, &pot, Ht, qt, Hn, qn, &sp) < 0)
+		return hodge_report(&c);
+	snprintf(hfrom, sizeof hfrom, "%s%s%s", hf1,
+	    strcmp(hf1, hf2) ? "/" : "", strcmp(hf1, hf2) ? hf2 : "");
+
+	ng = group(&o, names, masks);
+	for (i = 0; i < ng; i++) {
+		hodge_obj ob;
+		int p;
+
+		hodge_obj_init(&ob);
+		snprintf(ob.name, sizeof ob.name, "%s", names[i]);
+		snprintf(ob.mesh, sizeof ob.mesh, "%s", op.mesh);
+		snprintf(ob.rows, sizeof ob.rows, "%s", set[k]);
+		snprintf(ob.cols, sizeof ob.cols, "fields");
+		snprintf(ob.kind, sizeof ob.kind, "%s", tag);
+		ob.layout = HODGE_MM_ARRAY;
+		ob.field = HODGE_MM_REAL;
+		ob.nrows = op.n[k];
+		ob.ncols = m;
+		ob.nnz = (long)op.n[k] * m;
+		if (hodge_obj_alloc(&c, &ob) < 0)
+			return hodge_report(&c);
+		memset(ob.v, 0, (size_t)ob.nnz * sizeof *ob.v);
+		for (p = 0; p < HODGE_NPARTS; p++)
+			if (masks[i] & 1u << p)
+				for (j = 0; j < ob.nnz; j++)
+					ob.v[j] += sp.part[p][j];
+		if (hodge_set_add(&c, &out, &ob) < 0)
+			return hodge_report(&c);
+	}
+	for (i = 0; !o.only_new && i < in.n; i++)
+		if (hodge_obj_write(&c, stdout, &in.obj[i]) < 0)
+			return hodge_report(&c);
+	for (i = 0; i < out.n; i++)
+		if (hodge_obj_write(&c, stdout, &out.obj[i]) < 0)
+			return hodge_report(&c);
+	if (fflush(stdout) == EOF || ferror(stdout) || fclose(stdout) == EOF) {
+		hodge_fail(&c, HODGE_EIO, "write error on stdout: %s",
+		    strerror(errno));
+		return hodge_report(&c);
+	}
+	if (o.report) {
+		FILE *r = fopen(o.report, "w");
+		if (!r) {
+			hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.report,
+			    strerror(errno));
+			return hodge_report(&c);
+		}
+		report(r, "", &o, &op, &sp, qt, qn, hfrom, pfrom, pot.cond);
+		if (ferror(r) || fclose(r) == EOF) {
+			hodge_fail(&c, HODGE_EIO, "write error on %s",
+			    o.report);
+			return hodge_report(&c);
+		}
+	} else if (!o.quiet) {
+		char pre[32];
+		snprintf(pre, sizeof pre, "%s: ", prog);
+		report(stderr, pre, &o, &op, &sp, qt, qn, hfrom, pfrom,
+		    pot.cond);
+	}
+	free(V);
+	free(Ht);
+	free(Hn);
+	hodge_split_free(&sp);
+	hodge_potentials_free(&pot);
+	hodge_ops_free(&op);
+	hodge_set_free(&in);
+	hodge_set_free(&out);
+	return 0;
+}

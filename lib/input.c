@@ -1,0 +1,193 @@
+/*
+ * input.c - what the solve and split stages take from their input: the
+ * field, and the harmonic bases (from hodge-harm, or computed here).
+ */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hodge.h"
+
+int
+hodge_field_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
+    const char *name, const char *file, int *k, double **V, int *m)
+{
+	hodge_obj own, *o;
+	const char *where = file ? file : "the stream";
+	int rc = -1;
+
+	hodge_obj_init(&own);
+	*V = NULL;
+	if (file) {
+		FILE *f = strcmp(file, "-") ? fopen(file, "r") : stdin;
+		hodge_reader *r;
+		int got;
+
+		if (!f)
+			return hodge_fail(c, HODGE_EIO, "cannot open %s: %s",
+			    file, strerror(errno));
+		if (!(r = hodge_reader_open(c, f, file))) {
+			if (f != stdin)
+				fclose(f);
+			return -1;
+		}
+		got = hodge_reader_next(r, &own);
+		hodge_reader_close(r);
+		if (f != stdin)
+			fclose(f);
+		if (got < 0)
+			return -1;
+		if (got == 0)
+			return hodge_fail(c, HODGE_EDATA, "%s: no object",
+			    file);
+		if (own.mesh[0] && strcmp(own.mesh, op->mesh) != 0) {
+			hodge_fail(c, HODGE_EDATA, "%s: the field belongs to "
+			    "mesh %s, the stream to mesh %s", file, own.mesh,
+			    op->mesh);
+			goto out;
+		}
+		o = &own;
+	} else if (!(o = hodge_set_need(c, s, name, "the stream")))
+		return -1;
+	if (o->layout != HODGE_MM_ARRAY) {
+		hodge_fail(c, HODGE_EDATA, "%s: the field '%s' (line %ld) must "
+		    "be a dense array, one column per field", where, o->name,
+		    o->line);
+		goto out;
+	}
+	if (*k == 0) {
+		if (o->nrows == op->n[1] && o->nrows == op->n[2]) {
+			hodge_fail(c, HODGE_EDATA, "%s: the field has %ld rows, "
+			    "as many as there are edges and faces: say -k 1 "
+			    "or -k 2", where, o->nrows);
+			goto out;
+		}
+		*k = o->nrows == op->n[1] ? 1 : o->nrows == op->n[2] ? 2 : 0;
+	}
+	if (*k != 1 && *k != 2) {
+		hodge_fail(c, HODGE_EDATA, "%s: the field has %ld rows, but the "
+		    "mesh has %d edges (1-form) and %d faces (2-form)", where,
+		    o->nrows, op->n[1], op->n[2]);
+		goto out;
+	}
+	if (o->nrows != op->n[*k] || o->ncols < 1) {
+		hodge_fail(c, HODGE_EDATA, "%s: the field is %ld x %ld, a "
+		    "%d-form wants %d rows and at least one column", where,
+		    o->nrows, o->ncols, *k, op->n[*k]);
+		goto out;
+	}
+	*m = (int)o->ncols;
+	if (!(*V = hodge_malloc(c, (size_t)o->nnz, sizeof **V)))
+		goto out;
+	memcpy(*V, o->v, (size_t)o->nnz * sizeof **V);
+	rc = 0;
+out:
+	hodge_obj_free(&own);
+	return rc;
+}
+
+int
+hodge_harm_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
+    hodge_bc bc, double **H, int *dim, const char **from)
+{
+	char name[8];
+	hodge_obj *o;
+	hodge_harm_info info;
+	int want = hodge_harm_dim(op, k, bc), rows;
+
+	snprintf(name, sizeof name, "H%d%c", k,
+	    bc == HODGE_BC_TANGENTIAL ? 't' : 'n');
+	rows = bc == HODGE_BC_TANGENTIAL ? op->n[k] : op->n[k] - op->nb[k];
+	if ((o = hodge_set_find(s, name))) {
+		if (o->layout != HODGE_MM_ARRAY || o->nrows != rows ||
+		    o->ncols != want)
+			return hodge_fail(c, HODGE_EDATA, "object '%s' (line "
+			    "%ld) is %ld x %ld, expected %d x %d (the Betti "
+			    "number)", name, o->line, o->nrows, o->ncols, rows,
+			    want);
+		if (!(*H = hodge_malloc(c, (size_t)rows * want + 1,
+		    sizeof **H)))
+			return -1;
+		memcpy(*H, o->v, (size_t)rows * want * sizeof **H);
+		*dim = want;
+		*from = "stream";
+		return 0;
+	}
+	if (hodge_harm_basis(c, op, k, bc, HODGE_HARM_FREE, &info, H) < 0)
+		return -1;
+	*dim = info.dim;
+	*from = "computed";
+	hodge_harm_info_free(&info);
+	return 0;
+}
+
+/* A short content hash of a field, recorded in the kind= of its
+ * potentials so that a later stage never pairs them with another field. */
+void
+hodge_field_tag(const char *name, const double *V, size_t n, char *out,
+    size_t len)
+{
+	uint64_t h = 0xcbf29ce484222325ULL, w;
+	size_t i;
+
+	for (i = 0; i < n; i++) {
+		memcpy(&w, V + i, sizeof w);
+		h ^= w;
+		h *= 0x100000001b3ULL;
+		h ^= h >> 29;
+	}
+	snprintf(out, len, "%.40s:%016llx", name, (unsigned long long)h);
+}
+
+/* An array object of the set with the given shape and kind, or NULL. */
+static hodge_obj *
+matching(hodge_set *s, const char *name, long rows, long cols,
+    const char *kind)
+{
+	hodge_obj *o = hodge_set_find(s, name);
+
+	if (!o || o->layout != HODGE_MM_ARRAY || o->nrows != rows ||
+	    o->ncols != cols || strcmp(o->kind, kind) != 0)
+		return NULL;
+	return o;
+}
+
+int
+hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
+    const double *V, int m, const char *tag, hodge_potentials *p,
+    const char **from)
+{
+	hodge_obj *a, *b;
+	double *H = NULL;
+	int q, na = op->n[k - 1] - op->nb[k - 1], rc;
+	const char *hf;
+
+	memset(p, 0, sizeof *p);
+	a = matching(s, "alpha", na, m, tag);
+	b = matching(s, "beta", op->n[k + 1], m, tag);
+	if (a && b) {
+		p->k = k;
+		p->m = m;
+		p->na = na;
+		p->nb = op->n[k + 1];
+		p->alpha = hodge_malloc(c, (size_t)na * m + 1, sizeof *p->alpha);
+		p->beta = hodge_malloc(c, (size_t)p->nb * m + 1,
+		    sizeof *p->beta);
+		if (!p->alpha || !p->beta) {
+			hodge_potentials_free(p);
+			return -1;
+		}
+		memcpy(p->alpha, a->v, (size_t)na * m * sizeof *p->alpha);
+		memcpy(p->beta, b->v, (size_t)p->nb * m * sizeof *p->beta);
+		*from = "stream";
+		return 0;
+	}
+	/* the singular one of the two systems: L2t (k = 1), L1n (k = 2) */
+	if (hodge_harm_get(c, s, op, k == 1 ? 2 : 1, k == 1 ?
+	    HODGE_BC_TANGENTIAL : HODGE_BC_NORMAL, &H, &q, &hf) < 0)
+		return -1;
+	rc = hodge_potentials_solve(c, op, k, V, m, H, q, p);
+	free(H);
+	*from = "computed";
+	return rc;
+}

@@ -1,0 +1,217 @@
+/*
+ * split.c - the five parts of a k-form V (k = 1, 2; paper Sec. 3.7):
+ *   d alpha    = D_{k-1} P_{k-1}^T alpha        (exact, alpha = 0 on the boundary)
+ *   delta beta = S_k^{-1} D_k^T S_{k+1} beta    (coexact, beta tangential)
+ *   h_t        = H_{k,t} H_{k,t}^T S_k V
+ *   h_n        = P_k^T H_{k,n} H_{k,n}^T P_k S_k V
+ *   eta        = V - the other four             (exact and coexact)
+ * with the checks of the report: energies, pairwise S_k-inner products,
+ * and how closed and coclosed eta is.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hodge.h"
+
+const char *const hodge_part_name[HODGE_NPARTS] = {
+	"d_alpha", "delta_beta", "h_t", "h_n", "eta"
+};
+
+void
+hodge_split_free(hodge_split *s)
+{
+	int i;
+
+	for (i = 0; i < HODGE_NPARTS; i++)
+		free(s->part[i]);
+	free(s->energy);
+	free(s->inner);
+	free(s->eta_curl);
+	free(s->eta_div);
+	memset(s, 0, sizeof *s);
+}
+
+/* H H^T S x for the m columns of x (n rows), into y (n x m). */
+static void
+project(const double *H, int n, int q, const double *w, const double *x,
+    int m, double *y)
+{
+	int j, a, i;
+
+	memset(y, 0, (size_t)n * m * sizeof *y);
+	for (j = 0; j < m; j++)
+		for (a = 0; a < q; a++) {
+			const double *h = H + (size_t)a * n;
+			double s = 0;
+			for (i = 0; i < n; i++)
+				s += h[i] * w[i] * x[(size_t)j * n + i];
+			for (i = 0; i < n; i++)
+				y[(size_t)j * n + i] += s * h[i];
+		}
+}
+
+static double
+wdot(const double *a, const double *b, const double *w, int n)
+{
+	double s = 0;
+	int i;
+
+	for (i = 0; i < n; i++)
+		s += a[i] * w[i] * b[i];
+	return s;
+}
+
+int
+hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
+    int m, const hodge_potentials *p, const double *Ht, int qt,
+    const double *Hn, int qn, hodge_split *s)
+{
+	int n = op->n[k], nkm = op->n[k - 1], j, i, a, b, rc = -1;
+	double *full = NULL, *tmp = NULL, *xi = NULL, *yi = NULL;
+	const double *w = op->S[k];
+	hodge_restrict rn;
+
+	memset(s, 0, sizeof *s);
+	if (hodge_restrict_make(c, op, HODGE_BC_NORMAL, NULL, &rn) < 0)
+		return -1;
+	s->k = k;
+	s->n = n;
+	s->m = m;
+	for (i = 0; i < HODGE_NPARTS; i++)
+		if (!(s->part[i] = hodge_calloc(c, (size_t)n * m + 1,
+		    sizeof *s->part[i])))
+			goto out;
+	full = hodge_calloc(c, (size_t)(nkm > op->n[k + 1] ? nkm :
+	    op->n[k + 1]) * m + 1, sizeof *full);
+	tmp = hodge_malloc(c, (size_t)n * m + 1, sizeof *tmp);
+	xi = hodge_calloc(c, (size_t)rn.n[k] * m + 1, sizeof *xi);
+	yi = hodge_calloc(c, (size_t)rn.n[k] * m + 1, sizeof *yi);
+	s->energy = hodge_calloc(c, (size_t)m * HODGE_NPARTS, sizeof *s->energy);
+	s->inner = hodge_calloc(c, (size_t)m * HODGE_NPARTS * HODGE_NPARTS,
+	    sizeof *s->inner);
+	s->eta_curl = hodge_calloc(c, m, sizeof *s->eta_curl);
+	s->eta_div = hodge_calloc(c, m, sizeof *s->eta_div);
+	if (!full || !tmp || !xi || !yi || !s->energy || !s->inner ||
+	    !s->eta_curl || !s->eta_div)
+		goto out;
+
+	/* d alpha: alpha scattered to all (k-1)-simplices, then D_{k-1} */
+	for (j = 0; j < m; j++)
+		for (i = 0; i < p->na; i++)
+			full[(size_t)j * nkm + rn.idx[k - 1][i]] =
+			    p->alpha[(size_t)j * p->na + i];
+	hodge_csr_mul(&op->D[k - 1], full, m, s->part[0]);
+	/* delta beta: S_k^{-1} D_k^T S_{k+1} beta */
+	for (j = 0; j < m; j++)
+		for (i = 0; i < p->nb; i++)
+			full[(size_t)j * p->nb + i] = op->S[k + 1][i] *
+			    p->beta[(size_t)j * p->nb + i];
+	hodge_csr_tmul(&op->D[k], full, m, s->part[1]);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < n; i++)
+			s->part[1][(size_t)j * n + i] /= w[i];
+	/* h_t on all simplices, h_n on the interior ones */
+	project(Ht, n, qt, w, V, m, s->part[2]);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < rn.n[k]; i++)
+			xi[(size_t)j * rn.n[k] + i] =
+			    V[(size_t)j * n + rn.idx[k][i]];
+	{
+		double *wi = hodge_malloc(c, rn.n[k] + 1, sizeof *wi);
+		if (!wi)
+			goto out;
+		for (i = 0; i < rn.n[k]; i++)
+			wi[i] = w[rn.idx[k][i]];
+		project(Hn, rn.n[k], qn, wi, xi, m, yi);
+		free(wi);
+	}
+	for (j = 0; j < m; j++)
+		for (i = 0; i < rn.n[k]; i++)
+			s->part[3][(size_t)j * n + rn.idx[k][i]] =
+			    yi[(size_t)j * rn.n[k] + i];
+	for (j = 0; j < m; j++)
+		for (i = 0; i < n; i++) {
+			size_t x = (size_t)j * n + i;
+			s->part[4][x] = V[x] - s->part[0][x] - s->part[1][x] -
+			    s->part[2][x] - s->part[3][x];
+		}
+
+	/* report: energies and normalized inner products per column */
+	for (j = 0; j < m; j++) {
+		const double *v = V + (size_t)j * n;
+		double e = wdot(v, v, w, n);
+		for (a = 0; a < HODGE_NPARTS; a++) {
+			const double *pa = s->part[a] + (size_t)j * n;
+			double na = sqrt(wdot(pa, pa, w, n));
+			s->energy[j * HODGE_NPARTS + a] = e > 0 ?
+			    na * na / e : 0;
+			for (b = 0; b < HODGE_NPARTS; b++) {
+				const double *pb = s->part[b] + (size_t)j * n;
+				double nb = sqrt(wdot(pb, pb, w, n));
+				s->inner[(j * HODGE_NPARTS + a) * HODGE_NPARTS +
+				    b] = na > 0 && nb > 0 ?
+				    wdot(pa, pb, w, n) / (na * nb) : 0;
+			}
+		}
+	}
+	/* eta is closed (D_k eta = 0) and coclosed at the interior:
+	 * sizes relative to the same operators applied to V */
+	{
+		int nk1 = op->n[k + 1];
+		double *dv = hodge_malloc(c, (size_t)nk1 * m + 1, sizeof *dv);
+		double *de = hodge_malloc(c, (size_t)nk1 * m + 1, sizeof *de);
+		double *gv = hodge_malloc(c, (size_t)nkm * m + 1, sizeof *gv);
+		double *ge = hodge_malloc(c, (size_t)nkm * m + 1, sizeof *ge);
+		if (!dv || !de || !gv || !ge) {
+			free(dv);
+			free(de);
+			free(gv);
+			free(ge);
+			goto out;
+		}
+		hodge_csr_mul(&op->D[k], V, m, dv);
+		hodge_csr_mul(&op->D[k], s->part[4], m, de);
+		for (j = 0; j < m; j++)
+			for (i = 0; i < n; i++) {
+				size_t x = (size_t)j * n + i;
+				tmp[x] = w[i] * V[x];
+			}
+		hodge_csr_tmul(&op->D[k - 1], tmp, m, gv);
+		for (j = 0; j < m; j++)
+			for (i = 0; i < n; i++) {
+				size_t x = (size_t)j * n + i;
+				tmp[x] = w[i] * s->part[4][x];
+			}
+		hodge_csr_tmul(&op->D[k - 1], tmp, m, ge);
+		for (j = 0; j < m; j++) {
+			double a1 = 0, a2 = 0, b1 = 0, b2 = 0;
+			for (i = 0; i < nk1; i++) {
+				a1 += dv[(size_t)j * nk1 + i] * dv[(size_t)j * nk1 + i];
+				a2 += de[(size_t)j * nk1 + i] * de[(size_t)j * nk1 + i];
+			}
+			for (i = 0; i < nkm; i++) {
+				if (op->bnd[k - 1][i])
+					continue;
+				b1 += gv[(size_t)j * nkm + i] * gv[(size_t)j * nkm + i];
+				b2 += ge[(size_t)j * nkm + i] * ge[(size_t)j * nkm + i];
+			}
+			s->eta_curl[j] = a1 > 0 ? sqrt(a2 / a1) : sqrt(a2);
+			s->eta_div[j] = b1 > 0 ? sqrt(b2 / b1) : sqrt(b2);
+		}
+		free(dv);
+		free(de);
+		free(gv);
+		free(ge);
+	}
+	rc = 0;
+out:
+	hodge_restrict_free(&rn);
+	free(full);
+	free(tmp);
+	free(xi);
+	free(yi);
+	if (rc < 0)
+		hodge_split_free(s);
+	return rc;
+}
