@@ -109,11 +109,17 @@ enum { OPEN, FIXED, DET, FREE };	/* states of a column */
 enum { BLOCK = 16 };	/* parameters carried through one propagation */
 enum { MAXEXTRA = 200 };	/* free parameters allowed beyond expect */
 
-/* The outcome of the symbolic pass. */
+/*
+ * The outcome of the symbolic pass.  Values live in work arrays indexed
+ * by elimination position, not by column: a pivot row's other columns
+ * closed just before, so their values are still in cache.
+ */
 struct peel {
 	unsigned char *st;	/* state of each column */
 	int *piv;		/* DET: its pivot row; FREE: its parameter */
 	int *ord;		/* DET and FREE columns, elimination order */
+	int *pos;		/* position of a column in ord, -1 if fixed */
+	int *rord;		/* rows, in the order their last column closed */
 	int nord, nf;
 	unsigned char *used;	/* the row is the pivot of some column */
 	double anorm;		/* max_r sum |a_rk|, to scale round-off */
@@ -126,6 +132,7 @@ struct front {
 	int *cnt;		/* open columns left in each row */
 	int *q, qh, qt;		/* rows with one open column (FIFO) */
 	int *s2, ns;		/* rows that had two open columns (LIFO) */
+	int nrord;
 };
 
 static void
@@ -135,12 +142,15 @@ close_col(struct peel *pl, struct front *f, int j, int state, int v)
 
 	pl->st[j] = state;
 	pl->piv[j] = v;
+	pl->pos[j] = pl->nord;
 	pl->ord[pl->nord++] = j;
 	/* counts only go down, so a row enters each list at most once */
 	for (k = f->cp[j]; k < f->cp[j + 1]; k++) {
 		int r = f->ci[k];
 
-		if (--f->cnt[r] == 1)
+		if (--f->cnt[r] == 0)
+			pl->rord[f->nrord++] = r;
+		else if (f->cnt[r] == 1)
 			f->q[f->qt++] = r;
 		else if (f->cnt[r] == 2)
 			f->s2[f->ns++] = r;
@@ -179,8 +189,10 @@ peel_order(hodge_ctx *c, const hodge_csr *A, const unsigned char *fixed,
 	f.s2 = hodge_malloc(c, nr, sizeof *f.s2);
 	if (!f.cp || !f.cnt || !f.q || !f.s2)
 		goto out;
-	for (j = 0; j < nc; j++)
+	for (j = 0; j < nc; j++) {
 		pl->st[j] = fixed && fixed[j] ? FIXED : OPEN;
+		pl->pos[j] = -1;
+	}
 	for (r = 0; r < nr; r++)
 		for (k = A->p[r]; k < A->p[r + 1]; k++)
 			if (A->x[k] != 0) {
@@ -199,7 +211,9 @@ peel_order(hodge_ctx *c, const hodge_csr *A, const unsigned char *fixed,
 	f.cp[0] = 0;
 
 	for (r = 0; r < nr; r++)
-		if (f.cnt[r] == 1)
+		if (f.cnt[r] == 0)
+			pl->rord[f.nrord++] = r;
+		else if (f.cnt[r] == 1)
 			f.q[f.qt++] = r;
 		else if (f.cnt[r] == 2)
 			f.s2[f.ns++] = r;
@@ -279,11 +293,11 @@ modinv(uint64_t a)
 }
 
 /*
- * The values of every non-fixed column (V, ncols x w, row-major) when
- * the free parameters take the values P (nf x w, row-major): pivot rows
- * in elimination order.  Rows of fixed columns are left alone.  Returns
- * the largest |value|, infinite if a pivot is not +-1: below 2^52 /
- * anorm, integer parameters then give exact integers all the way.
+ * The values of the closed columns (V, nord x w, row-major by
+ * position) when the free parameters take the values P (nf x w,
+ * row-major): pivot rows in elimination order.  Returns the largest
+ * |value|, infinite if a pivot is not +-1: below 2^52 / anorm, integer
+ * parameters then give exact integers all the way.
  */
 static double
 propagate(const hodge_csr *A, const struct peel *pl, const double *P,
@@ -294,7 +308,7 @@ propagate(const hodge_csr *A, const struct peel *pl, const double *P,
 
 	for (t = 0; t < pl->nord; t++) {
 		int j = pl->ord[t], r = pl->piv[j];
-		double *v = V + (size_t)j * w, d = 0;
+		double *v = V + (size_t)t * w, d = 0;
 		long k;
 
 		if (pl->st[j] == FREE) {
@@ -302,7 +316,7 @@ propagate(const hodge_csr *A, const struct peel *pl, const double *P,
 		} else {
 			memset(v, 0, (size_t)w * sizeof *v);
 			for (k = A->p[r]; k < A->p[r + 1]; k++) {
-				const double *u = V + (size_t)A->j[k] * w;
+				const double *u;
 				double x = A->x[k];
 
 				if (x == 0 || pl->st[A->j[k]] == FIXED)
@@ -311,6 +325,7 @@ propagate(const hodge_csr *A, const struct peel *pl, const double *P,
 					d = x;
 					continue;
 				}
+				u = V + (size_t)pl->pos[A->j[k]] * w;
 				for (i = 0; i < w; i++)
 					v[i] -= x * u[i];
 			}
@@ -335,7 +350,7 @@ propagate_mod(const hodge_csr *A, const struct peel *pl, const uint32_t *P,
 
 	for (t = 0; t < pl->nord; t++) {
 		int j = pl->ord[t], r = pl->piv[j];
-		uint32_t *v = V + (size_t)j * w;
+		uint32_t *v = V + (size_t)t * w;
 		uint64_t acc[BLOCK], d = 0;
 		long k;
 
@@ -346,7 +361,7 @@ propagate_mod(const hodge_csr *A, const struct peel *pl, const uint32_t *P,
 		for (i = 0; i < w; i++)
 			acc[i] = 0;
 		for (k = A->p[r]; k < A->p[r + 1]; k++) {
-			const uint32_t *u = V + (size_t)A->j[k] * w;
+			const uint32_t *u;
 			uint64_t x;
 
 			if (A->x[k] == 0 || pl->st[A->j[k]] == FIXED)
@@ -355,6 +370,7 @@ propagate_mod(const hodge_csr *A, const struct peel *pl, const uint32_t *P,
 				d = modd(A->x[k]);
 				continue;
 			}
+			u = V + (size_t)pl->pos[A->j[k]] * w;
 			x = modd(-A->x[k]);
 			for (i = 0; i < w; i++)
 				acc[i] = modred(acc[i] + x * u[i]);
@@ -379,17 +395,17 @@ residual_rows(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
     double **Sp, uint32_t **Smp, int *nslotp)
 {
 	int nr = A->nrows, nf = pl->nf, w = nf < BLOCK ? nf : BLOCK;
-	int *slot = NULL, nslot = 0, cap = 0, p0, r, i, exact, rc = -1;
+	int *slot = NULL, nslot = 0, cap = 0, p0, t, i, exact, rc = -1;
 	double *V = NULL, *P = NULL, *S = NULL;
 	uint32_t *Vm = NULL, *Pm = NULL, *Sm = NULL;
 
 	slot = hodge_malloc(c, nr, sizeof *slot);
-	V = hodge_calloc(c, (size_t)A->ncols * w, sizeof *V);
+	V = hodge_malloc(c, (size_t)pl->nord * w, sizeof *V);
 	P = hodge_malloc(c, (size_t)nf * w, sizeof *P);
 	if (!slot || !V || !P)
 		goto out;
-	for (r = 0; r < nr; r++)
-		slot[r] = -1;
+	for (t = 0; t < nr; t++)
+		slot[t] = -1;
 	for (p0 = 0; p0 < nf; p0 += w) {
 		int wb = nf - p0 < w ? nf - p0 : w;
 
@@ -400,8 +416,8 @@ residual_rows(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
 			P[(size_t)(p0 + i) * w + i] = 1;
 		exact = propagate(A, pl, P, w, V) * pl->anorm <= 0x1p52;
 		if (!exact) {
-			if (!Vm && (!(Vm = hodge_calloc(c,
-			    (size_t)A->ncols * w, sizeof *Vm)) ||
+			if (!Vm && (!(Vm = hodge_malloc(c,
+			    (size_t)pl->nord * w, sizeof *Vm)) ||
 			    !(Pm = hodge_malloc(c, (size_t)nf * w,
 			    sizeof *Pm))))
 				goto out;
@@ -409,11 +425,11 @@ residual_rows(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
 				Pm[i] = (uint32_t)P[i];
 			propagate_mod(A, pl, Pm, w, Vm);
 		}
-		for (r = 0; r < nr; r++) {
+		for (t = 0; t < nr; t++) {
+			int r = pl->rord[t], nz = 0;
 			double acc[BLOCK];
 			uint64_t accm[BLOCK];
 			long k;
-			int nz = 0;
 
 			if (pl->used[r])
 				continue;
@@ -422,12 +438,13 @@ residual_rows(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
 				accm[i] = 0;
 			}
 			for (k = A->p[r]; k < A->p[r + 1]; k++) {
-				size_t o = (size_t)A->j[k] * w;
+				size_t o;
 				double x = A->x[k];
 				uint64_t xm;
 
 				if (x == 0 || pl->st[A->j[k]] == FIXED)
 					continue;
+				o = (size_t)pl->pos[A->j[k]] * w;
 				for (i = 0; i < wb; i++)
 					acc[i] += x * V[o + i];
 				if (exact)
@@ -446,15 +463,15 @@ residual_rows(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
 				continue;
 			if (slot[r] < 0) {
 				if (nslot == cap) {
-					double *t;
+					double *ts;
 					uint32_t *tm;
 
 					cap = cap ? 2 * cap : 64;
-					t = hodge_realloc(c, S, (size_t)cap * nf,
+					ts = hodge_realloc(c, S, (size_t)cap * nf,
 					    sizeof *S);
-					if (t)
-						S = t;
-					tm = t ? hodge_realloc(c, Sm,
+					if (ts)
+						S = ts;
+					tm = ts ? hodge_realloc(c, Sm,
 					    (size_t)cap * nf, sizeof *Sm) : NULL;
 					if (!tm)
 						goto out;
@@ -608,59 +625,74 @@ out:
 }
 
 /*
- * Pass 4: Z = the unknowns for the parameter values N, BLOCK columns at
- * a time, with the check that A Z = 0, which the construction promises
- * up to round-off (more if the elimination grew large numbers); the
- * check reads the block in V, where a row's columns are close.
+ * Pass 4: Z = the unknowns for the parameter values N (NULL: the
+ * identity), BLOCK columns at a time, with the check that A Z = 0.
+ * Normally the construction promises that up to round-off (more if the
+ * elimination grew large numbers), and a violation is an error.  With
+ * quick set, the identity is a guess: 1 is returned, with no error,
+ * unless every row vanishes exactly, which settles the dimension.
  */
 static int
 fill_basis(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
-    const double *N, int expect, double *Z)
+    const double *N, int expect, double *Z, int quick)
 {
 	int nc = A->ncols, nf = pl->nf, w = expect < BLOCK ? expect : BLOCK;
-	int c0, i, j, r, rc = -1;
+	int c0, i, j, t, rc = -1;
 	double *V = NULL, *P = NULL;
 
-	V = hodge_calloc(c, (size_t)nc * w, sizeof *V);
+	V = hodge_malloc(c, (size_t)pl->nord * w, sizeof *V);
 	P = hodge_malloc(c, (size_t)nf * w, sizeof *P);
 	if (!V || !P)
 		goto out;
 	for (c0 = 0; c0 < expect; c0 += w) {
 		int wb = expect - c0 < w ? expect - c0 : w, p;
-		double zmax[BLOCK], res[BLOCK];
+		double zmax[BLOCK], res[BLOCK], big;
 
 		memset(P, 0, (size_t)nf * w * sizeof *P);
 		for (p = 0; p < nf; p++)
 			for (i = 0; i < wb; i++)
-				P[(size_t)p * w + i] =
+				P[(size_t)p * w + i] = !N ? p == c0 + i :
 				    N[(size_t)p * expect + c0 + i];
-		propagate(A, pl, P, w, V);
+		big = propagate(A, pl, P, w, V);
+		if (quick && !(big * pl->anorm <= 0x1p52)) {
+			rc = 1;
+			goto out;
+		}
 
-		/* V is 0 on the fixed columns: never written */
 		for (i = 0; i < wb; i++)
 			zmax[i] = res[i] = 0;
-		for (j = 0; j < nc; j++)
+		for (t = 0; t < pl->nord; t++)
 			for (i = 0; i < wb; i++)
-				if (fabs(V[(size_t)j * w + i]) > zmax[i])
-					zmax[i] = fabs(V[(size_t)j * w + i]);
-		for (r = 0; r < A->nrows; r++) {
+				if (fabs(V[(size_t)t * w + i]) > zmax[i])
+					zmax[i] = fabs(V[(size_t)t * w + i]);
+		for (t = 0; t < A->nrows; t++) {
+			int r = pl->rord[t];
 			double acc[BLOCK];
 			long k;
 
 			for (i = 0; i < wb; i++)
 				acc[i] = 0;
-			for (k = A->p[r]; k < A->p[r + 1]; k++)
+			for (k = A->p[r]; k < A->p[r + 1]; k++) {
+				size_t o;
+
+				if (A->x[k] == 0 || pl->st[A->j[k]] == FIXED)
+					continue;
+				o = (size_t)pl->pos[A->j[k]] * w;
 				for (i = 0; i < wb; i++)
-					acc[i] += A->x[k] *
-					    V[(size_t)A->j[k] * w + i];
+					acc[i] += A->x[k] * V[o + i];
+			}
 			for (i = 0; i < wb; i++)
 				if (fabs(acc[i]) > res[i])
 					res[i] = fabs(acc[i]);
 		}
 		for (i = 0; i < wb; i++) {
 #ifdef COHOM_TRACE
-			fprintf(stderr, "TRACE col %d res=%.3g zmax=%.3g\n", c0 + i, res[i], zmax[i]);
+			fprintf(stderr, "TRACE col %d res=%.3g zmax=%.3g quick=%d\n", c0 + i, res[i], zmax[i], quick);
 #endif
+			if (quick && res[i] != 0) {
+				rc = 1;
+				goto out;
+			}
 			if (!(res[i] <= 1e-10 * pl->anorm * zmax[i])) {
 				hodge_fail(c, HODGE_ENUM, "null basis: cochain "
 				    "%d of %d has |A z| = %.3g for |z| = %.3g "
@@ -671,8 +703,8 @@ fill_basis(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
 		}
 		for (i = 0; i < wb; i++)
 			for (j = 0; j < nc; j++)
-				Z[j + (size_t)(c0 + i) * nc] =
-				    V[(size_t)j * w + i];
+				Z[j + (size_t)(c0 + i) * nc] = pl->pos[j] < 0 ?
+				    0 : V[(size_t)pl->pos[j] * w + i];
 	}
 	rc = 0;
 out:
@@ -689,14 +721,14 @@ hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
 	double *S = NULL, *N = NULL;
 	uint32_t *Sm = NULL;
 	unsigned char *lead = NULL;
-	int nc = A->ncols, nslot = 0, rank, r, rc = -1;
+	int nc = A->ncols, nr = A->nrows, nslot = 0, rank, r, rc = -1;
 	long k;
 
 	if (expect < 0 || expect > nc)
 		return hodge_fail(c, HODGE_EDATA, "null basis: %d cochains "
 		    "asked of %d unknowns", expect, nc);
 	memset(&pl, 0, sizeof pl);
-	for (r = 0; r < A->nrows; r++) {
+	for (r = 0; r < nr; r++) {
 		double s = 0;
 
 		for (k = A->p[r]; k < A->p[r + 1]; k++) {
@@ -715,29 +747,36 @@ hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
 	pl.st = hodge_malloc(c, nc, 1);
 	pl.piv = hodge_malloc(c, nc, sizeof *pl.piv);
 	pl.ord = hodge_malloc(c, nc, sizeof *pl.ord);
-	pl.used = hodge_calloc(c, A->nrows, 1);
-	if (!pl.st || !pl.piv || !pl.ord || !pl.used)
+	pl.pos = hodge_malloc(c, nc, sizeof *pl.pos);
+	pl.rord = hodge_malloc(c, nr, sizeof *pl.rord);
+	pl.used = hodge_calloc(c, nr, 1);
+	if (!pl.st || !pl.piv || !pl.ord || !pl.pos || !pl.rord || !pl.used)
 		goto out;
 	if (peel_order(c, A, fixed, &pl) < 0)
 		goto out;
+#ifdef COHOM_TRACE
+	fprintf(stderr, "TRACE nc=%d nr=%d nord=%d nf=%d\n", nc, nr, pl.nord, pl.nf);
+#endif
 	if (pl.nf < expect) {
 		hodge_fail(c, HODGE_ENUM, "null basis: found at most %d "
 		    "independent closed cochains, expected %d", pl.nf, expect);
 		goto out;
 	}
-	/* each parameter costs two propagations through all of A */
+	if (pl.nf == 0)
+		goto done;
+	/* the usual case on meshes: each parameter is a class */
+	if (pl.nf == expect &&
+	    (rc = fill_basis(c, A, &pl, NULL, expect, Z, 1)) <= 0)
+		goto out;
+	rc = -1;
+
+	/* each parameter costs a propagation or two through all of A */
 	if (pl.nf > expect + MAXEXTRA) {
 		hodge_fail(c, HODGE_ENUM, "null basis: the elimination left "
 		    "%d free parameters for %d cochains expected", pl.nf,
 		    expect);
 		goto out;
 	}
-#ifdef COHOM_TRACE
-	if (pl.nf == 0)
-		fprintf(stderr, "TRACE nc=%d nr=%d nord=%d nf=0\n", nc, A->nrows, pl.nord);
-#endif
-	if (pl.nf == 0)
-		goto done;
 	N = hodge_malloc(c, (size_t)pl.nf * expect, sizeof *N);
 	lead = hodge_malloc(c, pl.nf, 1);
 	if (!N || !lead)
@@ -746,7 +785,7 @@ hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
 	    (rank = exact_rank(c, Sm, nslot, pl.nf, lead)) < 0)
 		goto out;
 #ifdef COHOM_TRACE
-	fprintf(stderr, "TRACE nc=%d nr=%d nord=%d nf=%d nslot=%d rank=%d\n", nc, A->nrows, pl.nord, pl.nf, nslot, rank);
+	fprintf(stderr, "TRACE general nslot=%d rank=%d\n", nslot, rank);
 #endif
 	if (pl.nf - rank != expect) {
 		hodge_fail(c, HODGE_ENUM, "null basis: found %d independent "
@@ -756,7 +795,7 @@ hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
 		goto out;
 	}
 	if (null_vectors(c, S, nslot, pl.nf, lead, rank, expect, N) < 0 ||
-	    fill_basis(c, A, &pl, N, expect, Z) < 0)
+	    fill_basis(c, A, &pl, N, expect, Z, 0) < 0)
 		goto out;
 done:
 	rc = 0;
@@ -764,6 +803,8 @@ out:
 	free(pl.st);
 	free(pl.piv);
 	free(pl.ord);
+	free(pl.pos);
+	free(pl.rord);
 	free(pl.used);
 	free(S);
 	free(Sm);

@@ -491,4 +491,42 @@ int hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
     int k, const double *V, int m, const char *tag, hodge_potentials *p,
     const char **from);
 
+/* ---- fields (field.c) --------------------------------------------- */
+
+/*
+ * An expression in x, y, z: numbers (decimal, with exponents), the
+ * constant pi, + - * / ^ (right-associative power), unary minus and
+ * plus, parentheses, and sin cos tan exp log sqrt abs.  Parsed once into
+ * a small bytecode; evaluated a block of points at a time.
+ */
+typedef struct hodge_expr hodge_expr;
+
+/* Parse src.  A syntax error is HODGE_EUSAGE with the message
+ * "label 'src': column N: what" (N 1-based; the end is length + 1). */
+int hodge_expr_parse(hodge_ctx *c, const char *src, const char *label,
+    hodge_expr **e);
+void hodge_expr_free(hodge_expr *e);
+const char *hodge_expr_source(const hodge_expr *e);
+/* Doubles of scratch hodge_expr_eval needs (one buffer per thread). */
+size_t hodge_expr_work(const hodge_expr *e);
+/* out[i] = e(x[i], y[i], z[i]) for i < n; values may be nan or inf. */
+void hodge_expr_eval(const hodge_expr *e, size_t n, const double *x,
+    const double *y, const double *z, double *out, double *work);
+
+/*
+ * Sample the vector field (v[0], v[1], v[2]) as a k-form on ns
+ * simplices of the points xyz (3 per point), each simplex k+1 0-based
+ * point indices in simp, oriented in the order given:
+ *  k = 1: out[s] = line integral of v from simp[2s] to simp[2s+1]
+ *         (3-point Gauss-Legendre, exact to degree 5 along the edge);
+ *  k = 2: out[s] = flux of v through the triangle (a,b,c) with normal
+ *         (b-a)x(c-a) (edge-midpoint rule, exact to degree 2).
+ * Parallel over the simplices.  A value that is not finite at a point
+ * is HODGE_EDATA, naming what (e.g. "field 2"), the component, the
+ * simplex (1-based) and the point; the first such simplex is reported.
+ */
+int hodge_field_sample(hodge_ctx *c, int k, const double *xyz, int ns,
+    const int *simp, hodge_expr *const v[3], const char *what,
+    double *out);
+
 #endif

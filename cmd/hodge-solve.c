@@ -1,0 +1,188 @@
+/*
+ * hodge-solve - the potentials alpha and beta of a 1- or 2-form field.
+ */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "hodge.h"
+
+static const char *prog = "hodge-solve";
+
+struct opts {
+	const char *input;   /* -i */
+	const char *field;   /* -f */
+	const char *file;    /* -F */
+	int k;               /* -k */
+	int only_new;        /* -N */
+	int quiet;           /* -q */
+};
+
+static void
+usage(FILE *f)
+{
+	fprintf(f, "usage: %s [-Nq] [-f name | -F file] [-k 1|2] [-i file]\n"
+	    "  -f name  the field object of the stream (default V)\n"
+	    "  -F file  the field from a Matrix Market file (e.g. scipy's)\n"
+	    "  -k 1|2   its degree, when its rows do not tell\n"
+	    "  -i file  read the stream from file (default: stdin)\n"
+	    "  -N       write only the new objects, not the input\n"
+	    "  -q       no report on stderr\n"
+	    "  -h       this help\n", prog);
+}
+
+static int
+parse(int argc, char **argv, struct opts *o)
+{
+	int ch;
+	long v;
+
+	memset(o, 0, sizeof *o);
+	o->field = "V";
+	while ((ch = getopt(argc, argv, "F:f:hi:k:Nq")) != -1) {
+		switch (ch) {
+		case 'F':
+			o->file = optarg;
+			break;
+		case 'f':
+			o->field = optarg;
+			break;
+		case 'h':
+			usage(stdout);
+			exit(0);
+		case 'i':
+			o->input = strcmp(optarg, "-") ? optarg : NULL;
+			break;
+		case 'k':
+			if (hodge_parse_long(optarg, 1, 2, &v) < 0) {
+				fprintf(stderr, "%s: -k wants 1 or 2\n", prog);
+				return -1;
+			}
+			o->k = (int)v;
+			break;
+		case 'N':
+			o->only_new = 1;
+			break;
+		case 'q':
+			o->quiet = 1;
+			break;
+		default:
+			return -1;
+		}
+	}
+	if (optind < argc) {
+		fprintf(stderr, "%s: unexpected argument '%s'\n", prog,
+		    argv[optind]);
+		return -1;
+	}
+	return 0;
+}
+
+static int
+put(hodge_ctx *c, hodge_set *out, const char *name, const char *mesh,
+    const char *rows, const char *tag, const double *x, long n, int m,
+    hodge_mm_field field)
+{
+	hodge_obj o;
+
+	hodge_obj_init(&o);
+	snprintf(o.name, sizeof o.name, "%s", name);
+	snprintf(o.mesh, sizeof o.mesh, "%s", mesh);
+	snprintf(o.rows, sizeof o.rows, "%s", rows);
+	snprintf(o.cols, sizeof o.cols, m == 1 && field == HODGE_MM_INTEGER ?
+	    "index" : "fields");
+	snprintf(o.kind, sizeof o.kind, "%s", tag);
+	o.layout = HODGE_MM_ARRAY;
+	o.field = field;
+	o.nrows = n;
+	o.ncols = m;
+	o.nnz = n * m;
+	if (hodge_obj_alloc(c, &o) < 0)
+		return -1;
+	memcpy(o.v, x, (size_t)n * m * sizeof *x);
+	return hodge_set_add(c, out, &o);
+}
+
+int
+main(int argc, char **argv)
+{
+	static const char *const set[4] = {"vertices", "edges", "faces",
+	    "tets"};
+	struct opts o;
+	hodge_ctx c;
+	hodge_set in, out;
+	hodge_ops op;
+	hodge_potentials pot;
+	double *V = NULL, *rows = NULL;
+	int k, m, i, n;
+	const char *from;
+	char tag[HODGE_NAMELEN], rname[HODGE_NAMELEN];
+	FILE *f = stdin;
+
+	if (parse(argc, argv, &o) < 0) {
+		usage(stderr);
+		return HODGE_EUSAGE;
+	}
+	hodge_ctx_init(&c, prog);
+	if (o.input && !(f = fopen(o.input, "r"))) {
+		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.input,
+		    strerror(errno));
+		return hodge_report(&c);
+	}
+	hodge_set_init(&in);
+	hodge_set_init(&out);
+	k = o.k;
+	if (hodge_set_read(&c, &in, f, o.input ? o.input : "<stdin>") < 0 ||
+	    hodge_ops_load(&c, &in, o.input ? o.input : "<stdin>", &op) < 0 ||
+	    hodge_field_get(&c, &in, &op, o.field, o.file, &k, &V, &m) < 0)
+		return hodge_report(&c);
+	for (i = k - 1; i <= k + 1; i++)
+		if (hodge_ops_nonpos(&op, i, NULL) >= 0) {
+			hodge_fail(&c, HODGE_ENUM, "S%d has non-positive "
+			    "entries: the potentials need positive stars "
+			    "(make the stream with hodge-ops -s auto)", i);
+			return hodge_report(&c);
+		}
+	hodge_field_tag(o.file ? o.file : o.field, V, (size_t)op.n[k] * m,
+	    tag, sizeof tag);
+	if (hodge_potentials_get(&c, &in, &op, k, V, m, tag, &pot, &from) < 0)
+		return hodge_report(&c);
+	if (!o.quiet)
+		hodge_warn(&c, "%d-form %s, %d column%s: alpha on %d interior "
+		    "%s, beta on %d %s (%s); kernel block condition %.3g", k,
+		    o.file ? o.file : o.field, m, m == 1 ? "" : "s", pot.na,
+		    set[k - 1], pot.nb, set[k + 1], from, pot.cond);
+	snprintf(rname, sizeof rname, "%s:interior", set[k - 1]);
+	n = pot.na;
+	if (!(rows = hodge_malloc(&c, n + 1, sizeof *rows)))
+		return hodge_report(&c);
+	for (i = 0, n = 0; i < op.n[k - 1]; i++)
+		if (!op.bnd[k - 1][i])
+			rows[n++] = i + 1;
+	if (put(&c, &out, "alpha", op.mesh, rname, tag, pot.alpha, pot.na, m,
+	    HODGE_MM_REAL) < 0 ||
+	    put(&c, &out, "alpha_rows", op.mesh, rname, "", rows, pot.na, 1,
+	    HODGE_MM_INTEGER) < 0 ||
+	    put(&c, &out, "beta", op.mesh, set[k + 1], tag, pot.beta, pot.nb,
+	    m, HODGE_MM_REAL) < 0)
+		return hodge_report(&c);
+	for (i = 0; !o.only_new && i < in.n; i++)
+		if (hodge_obj_write(&c, stdout, &in.obj[i]) < 0)
+			return hodge_report(&c);
+	for (i = 0; i < out.n; i++)
+		if (hodge_obj_write(&c, stdout, &out.obj[i]) < 0)
+			return hodge_report(&c);
+	if (fflush(stdout) == EOF || ferror(stdout) || fclose(stdout) == EOF) {
+		hodge_fail(&c, HODGE_EIO, "write error on stdout: %s",
+		    strerror(errno));
+		return hodge_report(&c);
+	}
+	free(V);
+	free(rows);
+	hodge_potentials_free(&pot);
+	hodge_ops_free(&op);
+	hodge_set_free(&in);
+	hodge_set_free(&out);
+	return 0;
+}

@@ -1,0 +1,113 @@
+"""check_split - checks of hodge-split output, independent of the C code.
+
+  check_split.py parts STREAM FIELD.mtx [MODE]
+      the parts (or groups) are pairwise S_k-orthogonal (normalized, 1e-10)
+      and add up to the field (relative 1e-12); prints max |<a,b>|
+  check_split.py ranks STREAM FIELD.mtx
+      with the identity as input (one field per simplex), the rank of each
+      part's matrix equals the paper's Table 1; prints the ranks
+  check_split.py table1 STREAM K
+      the dimensions of Table 1 from the stream's counts and Betti numbers
+  check_split.py slot STREAM NAME
+      the field lies in part NAME: every other part is below 1e-9 of it
+  check_split.py same STREAM1 STREAM2
+      the parts of both streams agree to 1e-10 (relative)
+"""
+import sys
+
+import numpy as np
+import scipy.io
+
+import hodgeio
+
+PARTS = ["d_alpha", "delta_beta", "h_t", "h_n", "eta"]
+GROUPS = {"five": PARTS, "helmholtz-grad": ["grad", "curl"],
+          "helmholtz-curl": ["grad", "curl"],
+          "friedrichs-t": ["d_alpha", "delta_beta", "h_t_eta", "h_n"],
+          "friedrichs-n": ["d_alpha", "delta_beta", "h_t", "h_n_eta"]}
+
+
+def die(msg):
+    sys.exit("check_split: " + msg)
+
+
+def star(o, n):
+    for k in range(4):
+        s = o["S%d" % k][1].diagonal()
+        if len(s) == n:
+            return s
+    die("no star of size %d" % n)
+
+
+def parts(path, field, mode="five"):
+    o = hodgeio.load(path)
+    V = np.asarray(scipy.io.mmread(field), float)
+    P = [np.asarray(o[n][1], float) for n in GROUPS[mode]]
+    S = star(o, V.shape[0])
+    total = sum(P)
+    err = abs(total - V).max() / abs(V).max()
+    if err > 1e-12:
+        die("the parts add up to the field only to %g" % err)
+    worst = 0
+    for j in range(V.shape[1]):
+        for a in range(len(P)):
+            for b in range(a + 1, len(P)):
+                x, y = P[a][:, j], P[b][:, j]
+                nx, ny = np.sqrt(x @ (S * x)), np.sqrt(y @ (S * y))
+                if nx > 0 and ny > 0:
+                    worst = max(worst, abs(x @ (S * y)) / (nx * ny))
+    if worst > 1e-10:
+        die("parts not orthogonal: %g" % worst)
+    print("%.3g" % worst)
+
+
+def ranks(path, field):
+    o = hodgeio.load(path)
+    V = np.asarray(scipy.io.mmread(field), float)
+    r = []
+    for n in PARTS:
+        P = np.asarray(o[n][1], float)
+        s = np.linalg.svd(P, compute_uv=False)
+        r.append(int(np.sum(s > 1e-9 * max(s.max(), 1e-300))) if s.size else 0)
+    print(" ".join(map(str, r)))
+
+
+def table1(path, k):
+    """The paper's Table 1 from the counts of the stream."""
+    o = hodgeio.load(path)
+    n = [o[x][1].shape[0] for x in ("vertices", "edges", "faces", "tets")]
+    nb = [int(o["boundary%d" % d][1].sum()) for d in range(3)]
+    b0, b1, b2, _ = o["betti"][1].ravel().astype(int)
+    if k == "1":
+        t = [n[0] - nb[0], n[2] - n[3] - b2, b1, b2, nb[0] - b2 - b0]
+    else:
+        t = [n[1] - nb[1] - n[0] + nb[0] - b2, n[3], b2, b1, nb[2] - b2 - b0]
+    print(" ".join(map(str, t)))
+
+
+def slot(path, name):
+    o = hodgeio.load(path)
+    P = {n: np.asarray(o[n][1], float) for n in PARTS}
+    big = abs(P[name]).max()
+    if big == 0:
+        die(name + " is empty")
+    for n in PARTS:
+        if n != name and abs(P[n]).max() > 1e-9 * big:
+            die("%s holds %g of the field (relative)" % (n, abs(P[n]).max() / big))
+
+
+def same(p1, p2):
+    a, b = hodgeio.load(p1), hodgeio.load(p2)
+    for n in PARTS:
+        x, y = np.asarray(a[n][1], float), np.asarray(b[n][1], float)
+        if x.shape != y.shape:
+            die(n + ": shapes differ")
+        scale = max(abs(x).max(), 1e-300)
+        if abs(x - y).max() > 1e-10 * scale:
+            die("%s differs by %g" % (n, abs(x - y).max() / scale))
+
+
+cmd = sys.argv[1]
+{"parts": lambda: parts(*sys.argv[2:]), "ranks": lambda: ranks(*sys.argv[2:]),
+ "table1": lambda: table1(*sys.argv[2:]),
+ "slot": lambda: slot(*sys.argv[2:]), "same": lambda: same(*sys.argv[2:])}[cmd]()

@@ -1,0 +1,169 @@
+#!/usr/bin/env bats
+# hodge-solve and hodge-split: the five parts and their checks.
+
+load common
+
+FIXTURES="ball.msh torus.msh shell.mesh torus-cavity.msh two-tunnels.msh
+two-balls.msh torus_tet.node"
+
+field() { "$PYTHON" "$TESTS/lib/make_field.py" "$@"; }
+splitcheck() { "$PYTHON" "$TESTS/lib/check_split.py" "$@"; }
+
+# split FIELD.mtx [options]: ops in $T/ops, all objects out in $T/out
+split() {
+	local f=$1
+	shift
+	hodge-split -q -F "$f" "$@" -i "$T/ops" > "$T/out"
+}
+
+@test "hodge-split: orthogonal parts that add up to the input, every fixture, 1- and 2-forms" {
+	for m in $FIXTURES; do
+		hodge-ops -q "$MESHES/$m" > "$T/ops"
+		for k in 1 2; do
+			field random "$T/ops" "$T/V.mtx" 3 "$k"
+			split "$T/V.mtx"
+			run splitcheck parts "$T/out" "$T/V.mtx"
+			[ "$status" -eq 0 ] || fail "$m, $k-form: $output"
+		done
+	done
+}
+
+@test "hodge-split: the report's inner products agree with an independent check" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	field random "$T/ops" "$T/V.mtx" 2 1
+	hodge-split -N -F "$T/V.mtx" -r "$T/rep" -i "$T/ops" > /dev/null
+	grep -c '^column [12] max_inner' "$T/rep" | grep -qx 2
+	awk '$3 == "max_inner" && $4 > 1e-10 { bad = 1 } END { exit bad }' "$T/rep"
+	# every part is present in a generic field
+	awk '$3 == "energy" { for (i = 5; i <= NF; i += 2) if ($i <= 0) bad = 1 } END { exit bad }' "$T/rep"
+	grep -q '^dims d_alpha 176 delta_beta 3249 h_t 1 h_n 1 eta 570$' "$T/rep"
+}
+
+@test "hodge-split: each part's space has the dimension of the paper's Table 1" {
+	for shape in ring hollow; do
+		"$PYTHON" "$TESTS/lib/grid_mesh.py" "$shape" "$T/$shape"
+		hodge-ops -q "$T/$shape.node" > "$T/ops"
+		for k in 1 2; do
+			field identity "$T/ops" "$T/I.mtx" "$k"
+			split "$T/I.mtx"
+			want=$(splitcheck table1 "$T/ops" "$k")
+			got=$(splitcheck ranks "$T/out" "$T/I.mtx")
+			[ "$got" = "$want" ] || fail "$shape $k-form: ranks $got, Table 1 $want"
+		done
+	done
+}
+
+@test "hodge-split: fields built to lie in one part land there" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" | hodge-harm -q > "$T/ops"
+	field grad0 "$T/ops" "$T/V.mtx"
+	split "$T/V.mtx"
+	splitcheck slot "$T/out" d_alpha
+	for h in H1t:h_t H1n:h_n; do
+		field harmonic "$T/ops" "$T/V.mtx" "${h%%:*}"
+		split "$T/V.mtx"
+		splitcheck slot "$T/out" "${h#*:}" || fail "$h"
+	done
+	field eta "$T/ops" "$T/V.mtx"
+	split "$T/V.mtx"
+	splitcheck slot "$T/out" eta
+	# 2-forms: the harmonic bases of faces
+	for h in H2t:h_t H2n:h_n; do
+		field harmonic "$T/ops" "$T/V.mtx" "${h%%:*}"
+		split "$T/V.mtx"
+		splitcheck slot "$T/out" "${h#*:}" || fail "$h"
+	done
+}
+
+@test "hodge-split: splitting a part returns it whole in its own slot" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	for k in 1 2; do
+		field random "$T/ops" "$T/V.mtx" 1 "$k"
+		split "$T/V.mtx"
+		for p in d_alpha delta_beta h_t h_n eta; do
+			hodge-get -i "$T/out" "$p" > "$T/P.mtx"
+			hodge-split -q -N -F "$T/P.mtx" -i "$T/ops" > "$T/again"
+			splitcheck slot "$T/again" "$p" || fail "$k-form: $p"
+		done
+	done
+}
+
+@test "hodge-split: several columns give what one column at a time gives" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	field random "$T/ops" "$T/V.mtx" 3 1
+	split "$T/V.mtx"
+	"$PYTHON" -c "
+import scipy.io, numpy as np
+V = np.asarray(scipy.io.mmread('$T/V.mtx'))
+for j in range(3):
+    scipy.io.mmwrite('$T/V%d.mtx' % j, V[:, j:j+1])
+"
+	for j in 0 1 2; do
+		hodge-split -q -N -F "$T/V$j.mtx" -i "$T/ops" > "$T/one$j"
+	done
+	"$PYTHON" -c "
+import sys; sys.path.insert(0, '$TESTS/lib')
+import hodgeio, numpy as np
+a = hodgeio.load('$T/out')
+for p in ['d_alpha', 'delta_beta', 'h_t', 'h_n', 'eta']:
+    for j in range(3):
+        b = hodgeio.load('$T/one%d' % j)
+        x, y = np.asarray(a[p][1])[:, j], np.asarray(b[p][1])[:, 0]
+        assert abs(x - y).max() <= 1e-10 * max(abs(x).max(), 1e-300), (p, j)
+"
+}
+
+@test "hodge-split: Helmholtz and Friedrichs groupings are orthogonal and complete" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	field random "$T/ops" "$T/V.mtx" 1 1
+	for mode in helmholtz-grad helmholtz-curl friedrichs-t friedrichs-n; do
+		split "$T/V.mtx" -m "$mode"
+		run splitcheck parts "$T/out" "$T/V.mtx" "$mode"
+		[ "$status" -eq 0 ] || fail "$mode: $output"
+	done
+}
+
+@test "hodge-solve | hodge-split: potentials passed down the pipe are used, and agree" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	field random "$T/ops" "$T/V.mtx" 2 2
+	hodge-solve -q -F "$T/V.mtx" -i "$T/ops" > "$T/pot"
+	run --separate-stderr hodge-split -N -F "$T/V.mtx" -i "$T/pot"
+	[[ "$stderr" == *"potentials stream"* ]] || fail "$stderr"
+	echo "$output" > "$T/a"
+	hodge-split -q -N -F "$T/V.mtx" -i "$T/ops" > "$T/b"
+	splitcheck same "$T/a" "$T/b"
+	# alpha vanishes nowhere it should not exist: one row per interior edge
+	run bash -c "hodge-get -l -i '$T/pot' | awk '\$1 == \"alpha\" { print \$5 }'"
+	assert_output "2287x2"
+}
+
+@test "hodge-split: the whole pipeline works in one pipe" {
+	field random <(hodge-ops -q "$MESHES/torus.msh") "$T/V.mtx" 1 1
+	run bash -c "hodge-ops -q '$MESHES/torus.msh' | hodge-lap all | hodge-harm -q |
+		hodge-solve -q -F '$T/V.mtx' | hodge-split -q -N -F '$T/V.mtx' | hodge-get -l | cut -f 1"
+	assert_success
+	assert_output "d_alpha
+delta_beta
+h_t
+h_n
+eta"
+}
+
+@test "hodge-split: bad fields and options fail cleanly" {
+	hodge-ops -q "$MESHES/ball.msh" > "$T/ops"
+	"$PYTHON" -c "import scipy.io, numpy as np; scipy.io.mmwrite('$T/bad.mtx', np.ones((7, 1)))"
+	fails_cleanly 1 hodge-split -F "$T/bad.mtx" -i "$T/ops"
+	[[ "$stderr" == *"7 rows"* ]] || fail "$stderr"
+	fails_cleanly 1 hodge-split -i "$T/ops"
+	[[ "$stderr" == *"no object named 'V'"* ]] || fail "$stderr"
+	fails_cleanly 4 hodge-split -F "$T/none.mtx" -i "$T/ops"
+	fails_cleanly 2 hodge-split -m nosuch -i "$T/ops"
+	fails_cleanly 2 hodge-split -k 3 -i "$T/ops"
+	fails_cleanly 2 hodge-solve -k 0 -i "$T/ops"
+	# an indefinite star
+	hodge-ops -q -I -s circumcentric "$MESHES/torus_tet.node" > "$T/bad"
+	field random "$T/bad" "$T/V.mtx" 1 1
+	fails_cleanly 3 hodge-split -F "$T/V.mtx" -i "$T/bad"
+	run hodge-split -h
+	assert_success
+	assert_output --partial "usage: hodge-split"
+}
