@@ -168,8 +168,11 @@ report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
 		    "eta %d\n", pre, op->n[1] - op->nb[1] - op->n[0] +
 		    op->nb[0] - op->betti[2], op->n[3], qt, qn,
 		    op->nb[2] - op->betti[2] - op->betti[0]);
-	fprintf(f, "%sbases H%dt %d H%dn %d (%s); potentials %s; kernel "
-	    "block condition %.3g\n", pre, k, qt, k, qn, hfrom, pfrom, cond);
+	fprintf(f, "%sbases H%dt %d H%dn %d (%s); potentials %s", pre, k, qt,
+	    k, qn, hfrom, pfrom);
+	if (strcmp(pfrom, "computed") == 0)
+		fprintf(f, "; kernel block condition %.3g", cond);
+	fputc('\n', f);
 	for (j = 0; j < s->m; j++) {
 		double worst = 0;
 		fprintf(f, "%scolumn %d energy", pre, j + 1);
@@ -188,9 +191,9 @@ report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
 				if (x > worst)
 					worst = x;
 			}
-		fprintf(f, "\n%scolumn %d max_inner %.3g eta_curl %.3g "
-		    "eta_div %.3g\n", pre, j + 1, worst, s->eta_curl[j],
-		    s->eta_div[j]);
+		fprintf(f, "\n%scolumn %d max_inner %.3g residual %.3g "
+		    "eta_curl %.3g eta_div %.3g\n", pre, j + 1, worst,
+		    s->resid[j], s->eta_curl[j], s->eta_div[j]);
 	}
 }
 
@@ -209,13 +212,20 @@ main(int argc, char **argv)
 	const char *hf1, *hf2, *pfrom, *names[HODGE_NPARTS];
 	unsigned masks[HODGE_NPARTS];
 	char tag[HODGE_NAMELEN], hfrom[64];
-	FILE *f = stdin;
+	FILE *f = stdin, *rep = NULL;
 
 	if (parse(argc, argv, &o) < 0) {
 		usage(stderr);
 		return HODGE_EUSAGE;
 	}
 	hodge_ctx_init(&c, prog);
+	/* opened first: a report that cannot be written stops the run
+	 * before anything reaches stdout */
+	if (o.report && !(rep = fopen(o.report, "w"))) {
+		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.report,
+		    strerror(errno));
+		return hodge_report(&c);
+	}
 	if (o.input && !(f = fopen(o.input, "r"))) {
 		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.input,
 		    strerror(errno));
@@ -284,15 +294,9 @@ main(int argc, char **argv)
 		    strerror(errno));
 		return hodge_report(&c);
 	}
-	if (o.report) {
-		FILE *r = fopen(o.report, "w");
-		if (!r) {
-			hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.report,
-			    strerror(errno));
-			return hodge_report(&c);
-		}
-		report(r, "", &o, &op, &sp, qt, qn, hfrom, pfrom, pot.cond);
-		if (ferror(r) || fclose(r) == EOF) {
+	if (rep) {
+		report(rep, "", &o, &op, &sp, qt, qn, hfrom, pfrom, pot.cond);
+		if (ferror(rep) || fclose(rep) == EOF) {
 			hodge_fail(&c, HODGE_EIO, "write error on %s",
 			    o.report);
 			return hodge_report(&c);

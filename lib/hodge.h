@@ -457,6 +457,7 @@ typedef struct hodge_split {
 	double *inner;                /* m x 5 x 5: normalized S_k products */
 	double *eta_curl, *eta_div;   /* m: |D_k eta| / |D_k V|, and the
 	                               * interior codifferential likewise */
+	double *resid;                /* m: |V - sum of parts| / |V| in S_k */
 } hodge_split;
 
 /* Ht: H_{k,t} (n_k x qt); Hn: H_{k,n} (interior x qn). */

@@ -29,6 +29,7 @@ hodge_split_free(hodge_split *s)
 	free(s->inner);
 	free(s->eta_curl);
 	free(s->eta_div);
+	free(s->resid);
 	memset(s, 0, sizeof *s);
 }
 
@@ -92,8 +93,9 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	    sizeof *s->inner);
 	s->eta_curl = hodge_calloc(c, m, sizeof *s->eta_curl);
 	s->eta_div = hodge_calloc(c, m, sizeof *s->eta_div);
+	s->resid = hodge_calloc(c, m, sizeof *s->resid);
 	if (!full || !tmp || !xi || !yi || !s->energy || !s->inner ||
-	    !s->eta_curl || !s->eta_div)
+	    !s->eta_curl || !s->eta_div || !s->resid)
 		goto out;
 
 	/* d alpha: alpha scattered to all (k-1)-simplices, then D_{k-1} */
@@ -140,7 +142,14 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	/* report: energies and normalized inner products per column */
 	for (j = 0; j < m; j++) {
 		const double *v = V + (size_t)j * n;
-		double e = wdot(v, v, w, n);
+		double e = wdot(v, v, w, n), r = 0;
+		for (i = 0; i < n; i++) {
+			double d = v[i];
+			for (a = 0; a < HODGE_NPARTS; a++)
+				d -= s->part[a][(size_t)j * n + i];
+			r += d * w[i] * d;
+		}
+		s->resid[j] = e > 0 ? sqrt(r / e) : sqrt(r);
 		for (a = 0; a < HODGE_NPARTS; a++) {
 			const double *pa = s->part[a] + (size_t)j * n;
 			double na = sqrt(wdot(pa, pa, w, n));
