@@ -16,9 +16,13 @@ setup_file() {
 	hodge-ops -q "$BATS_TEST_DIRNAME/meshes/one-tet.node" > "$d/one.hodge"
 	hodge-ops -q "$BATS_TEST_DIRNAME/meshes/ball.msh" |
 		hodge-lap 1t > "$d/ball.hodge"
+	# matrices written by scipy.io.mmwrite (see check_get.py)
+	mkdir "$d/sw"
+	"$PYTHON" "$BATS_TEST_DIRNAME/lib/check_get.py" scipy-write "$d/sw"
 }
 
 S=$BATS_FILE_TMPDIR/torus.hodge
+SW=$BATS_FILE_TMPDIR/sw
 
 names_of() { # stream -> its object names in order, one a line
 	sed -n 's/^%hodge name=\([^ ]*\).*/\1/p' "$1"
@@ -85,17 +89,24 @@ expected_list() { # stream -> the listing of hodge-get.1, made with awk
 # ---- taking objects out -------------------------------------------------
 
 @test "hodge-get NAME: writes exactly that object, for every object" {
-	split_stream "$S" "$T/obj"
+	f=$BATS_FILE_TMPDIR/one.hodge
+	split_stream "$f" "$T/obj"
 	k=0
-	for n in $(names_of "$S"); do
+	for n in $(names_of "$f"); do
 		k=$((k + 1))
-		run --separate-stderr hodge-get -i "$S" "$n"
-		assert_success
-		assert_equal "$stderr" ""
-		hodge-get -i "$S" "$n" | cmp - "$(printf '%s/%03d' "$T/obj" $k)" ||
+		hodge-get -i "$f" "$n" > "$T/out" 2> "$T/err" ||
+			fail "$n: status $?"
+		[ ! -s "$T/err" ] || fail "$n: $(cat "$T/err")"
+		cmp "$T/out" "$(printf '%s/%03d' "$T/obj" $k)" ||
 			fail "object $n differs from its text in the stream"
 	done
 	[ "$k" -eq 21 ]
+	# and a large object of the torus stream
+	split_stream "$S" "$T/tobj"
+	run --separate-stderr hodge-get -i "$S" D1
+	assert_success
+	assert_equal "$stderr" ""
+	hodge-get -i "$S" D1 | cmp - "$T/tobj/016"
 }
 
 @test "hodge-get: several names, in the order given" {
@@ -109,12 +120,12 @@ expected_list() { # stream -> the listing of hodge-get.1, made with awk
 
 @test "hodge-get: every object taken out and concatenated is the stream, byte for byte" {
 	hodge-get -i "$S" $(names_of "$S") | cmp - "$S"
-	for n in $(names_of "$S"); do
-		hodge-get -i "$S" "$n"
-	done | cmp - "$S"
-	# another mesh, another reader path (TetGen input, 0-based ids)
+	# another mesh (TetGen input), object by object
 	f=$BATS_FILE_TMPDIR/tet.hodge
 	hodge-get -i "$f" $(names_of "$f") | cmp - "$f"
+	for n in $(names_of "$f"); do
+		hodge-get -i "$f" "$n"
+	done | cmp - "$f"
 }
 
 @test "hodge-get: a name twice in the stream refers to its last object" {
@@ -178,13 +189,12 @@ S3.mtx"
 }
 
 @test "hodge-get -d: refuses an object without a name, skips it when names are given" {
-	check scipy-write "$T"
 	# a named stream with a scipy matrix (no name, no mesh) in the middle
-	{ hodge-get -i "$S" betti; cat "$T/coo.mtx"; hodge-get -i "$S" S3; } > "$T/s"
+	{ hodge-get -i "$S" betti; cat "$SW/coo.mtx"; hodge-get -i "$S" S3; } > "$T/s"
 	fails_cleanly 1 hodge-get -d "$T/d" -i "$T/s"
 	[[ "$stderr" == "hodge-get: $T/s:8: object without a name: -d needs names"* ]] ||
 		fail "$stderr"
-	fails_cleanly 1 hodge-get -d "$T/e" -i "$T/coo.mtx"
+	fails_cleanly 1 hodge-get -d "$T/e" -i "$SW/coo.mtx"
 	[[ "$stderr" == *"coo.mtx:1: object without a name"* ]] || fail "$stderr"
 	# with names the nameless object is skipped
 	run --separate-stderr hodge-get -d "$T/f" -i "$T/s" betti S3
@@ -204,60 +214,58 @@ betti.mtx"
 # ---- scipy ------------------------------------------------------------
 
 @test "hodge-get + scipy: objects taken out read with mmread, bit-exact" {
+	set --
 	for n in S1 vertices S0 S3 D1 betti edges; do
 		hodge-get -i "$S" "$n" > "$T/$n.mtx"
-		run check same-as-stream "$S" "$n" "$T/$n.mtx"
-		assert_success
+		set -- "$@" "$S" "$n" "$T/$n.mtx"
 	done
 	# a symmetric matrix with off-diagonal entries
 	f=$BATS_FILE_TMPDIR/ball.hodge
 	hodge-get -i "$f" L1t > "$T/L1t.mtx"
-	run check same-as-stream "$f" L1t "$T/L1t.mtx"
-	assert_success
 	# and a file of -d
 	hodge-get -d "$T/d" -i "$S" S2
-	run check same-as-stream "$S" S2 "$T/d/S2.mtx"
+	run check same-as-stream "$@" "$f" L1t "$T/L1t.mtx" "$S" S2 "$T/d/S2.mtx"
 	assert_success
 }
 
 @test "hodge-get + scipy: matrices written by scipy.io.mmwrite are listed" {
-	check scipy-write "$T"
 	for c in "coo:coordinate	real	general	4x3	8" \
 	    "arr:array	real	general	4x2	8" \
 	    "int:array	integer	general	3x2	6" \
 	    "icoo:coordinate	integer	general	3x2	3" \
 	    "sym:coordinate	real	symmetric	3x3	5"; do
 		f=${c%%:*}
-		run --separate-stderr hodge-get -l -i "$T/$f.mtx"
+		run --separate-stderr hodge-get -l -i "$SW/$f.mtx"
 		assert_success
 		# no %hodge line: an empty name and empty fields
 		assert_output "	${c#*:}	rows=	cols=	kind="
 	done
-	run --separate-stderr hodge-get -l -i "$T/symarr.mtx"
+	run --separate-stderr hodge-get -l -i "$SW/symarr.mtx"
 	assert_success
 	assert_output --regexp '^	array	real	symmetric	3x3	[0-9]+	rows=	cols=	kind=$'
 	# an object without a name cannot be asked for: '' is a usage error
-	fails_cleanly 2 hodge-get -i "$T/coo.mtx" ''
+	fails_cleanly 2 hodge-get -i "$SW/coo.mtx" ''
 	[[ "$stderr" == *"empty object name"* ]] || fail "$stderr"
-	fails_cleanly 1 hodge-get -i "$T/coo.mtx" coo
+	fails_cleanly 1 hodge-get -i "$SW/coo.mtx" coo
 	[[ "$stderr" == *"no object named 'coo' (objects: none with a name)"* ]] ||
 		fail "$stderr"
 }
 
 @test "hodge-get + scipy: a scipy matrix given a name comes back as scipy wrote it" {
-	check scipy-write "$T"
+	set --
 	for f in coo arr int icoo sym symarr; do
 		# hodge.5: give it a name with a %hodge line
 		sed '1a\
-%hodge name=m' "$T/$f.mtx" > "$T/$f.hodge"
+%hodge name=m' "$SW/$f.mtx" > "$T/$f.hodge"
 		hodge-get -i "$T/$f.hodge" m > "$T/$f.out" || fail "$f: hodge-get failed"
-		head -n 1 "$T/$f.out" | cmp - <(head -n 1 "$T/$f.mtx") ||
+		head -n 1 "$T/$f.out" | cmp - <(head -n 1 "$SW/$f.mtx") ||
 			fail "$f: banner changed"
-		run check same "$T/$f.mtx" "$T/$f.out"
-		[ "$status" -eq 0 ] || fail "$f: $output"
 		# and hodge-get reads its own output to the same bytes
 		hodge-get -i "$T/$f.out" m | cmp - "$T/$f.out" || fail "$f: not stable"
+		set -- "$@" "$SW/$f.mtx" "$T/$f.out"
 	done
+	run check same "$@"
+	assert_success
 }
 
 @test "hodge-get: banner words in any case, %hodge lines merged" {
@@ -283,22 +291,22 @@ EOF
 # ---- shortest printing ---------------------------------------------------
 
 @test "hodge-get: real values in shortest round-trip form (S0..S3, vertices)" {
+	set --
 	for f in torus tet; do
 		s=$BATS_FILE_TMPDIR/$f.hodge
-		run check shortest "$s" S0 S1 S2 S3 vertices
-		assert_success
-		[ "$output" -gt 3000 ] || fail "$f: only $output values checked"
 		# hodge-get's output is hodge-ops' text, so the same holds for it
-		hodge-get -i "$s" S0 S1 S2 S3 vertices > "$T/o"
-		run check shortest "$T/o"
-		assert_success
+		hodge-get -i "$s" S0 S1 S2 S3 vertices > "$T/$f.o"
+		set -- "$@" "$s" S0 S1 S2 S3 vertices -- "$T/$f.o" --
 	done
-	# -s barycentric and -I circumcentric stars, and the Laplacian
+	# the signed circumcentric and the barycentric stars, a Laplacian
 	hodge-ops -q -I -s circumcentric "$MESHES/torus_tet.node" > "$T/c"
-	run check shortest "$T/c" S1 S2
+	hodge-ops -q -s barycentric "$MESHES/two-tets.node" > "$T/b"
+	run check shortest "$@" "$T/c" S1 S2 -- "$T/b" S0 S1 S2 S3 vertices -- \
+	    "$BATS_FILE_TMPDIR/ball.hodge" L1t
 	assert_success
-	run check shortest "$BATS_FILE_TMPDIR/ball.hodge" L1t
-	assert_success
+	# values checked per stream
+	[ "${#lines[@]}" -eq 7 ] || fail "$output"
+	[ "${lines[0]}" -eq 12960 ] && [ "${lines[2]}" -eq 3768 ] || fail "$output"
 }
 
 @test "hodge-get: doubles hard to print come back in shortest form" {
@@ -505,14 +513,15 @@ EOF
 EOF
 	malformed 6 "" "unsupported field 'pattern'"
 
-	for w in "array complex general:field 'complex'" \
-	    "array real skew-symmetric:symmetry 'skew-symmetric'" \
-	    "array real hermitian:symmetry 'hermitian'" \
-	    "vector real general:object 'vector'" "array real:incomplete banner"; do
-		{ good; printf '%%%%MatrixMarket matrix %s\n%%hodge name=A\n1 1\n1\n' \
+	for w in "matrix array complex general:field 'complex'" \
+	    "matrix array real skew-symmetric:symmetry 'skew-symmetric'" \
+	    "matrix array real hermitian:symmetry 'hermitian'" \
+	    "matrix tensor real general:format 'tensor'" \
+	    "vector array real general:object 'vector'" \
+	    "matrix array real:incomplete banner" \
+	    "matrix array real general extra:extra word 'extra'"; do
+		{ good; printf '%%%%MatrixMarket %s\n%%hodge name=A\n1 1\n1\n' \
 		    "${w%%:*}"; } > "$T/bad.mtx"
-		[[ $w != vector* ]] ||
-			sed -i '6s/matrix vector/vector/' "$T/bad.mtx"
 		malformed 6 "" "${w#*:}"
 	done
 
@@ -556,19 +565,18 @@ EOF
 	idb=$(grep -o -m 1 'mesh=[0-9a-f]*' "$BATS_FILE_TMPDIR/one.hodge" | cut -d= -f2)
 	line=$(($(grep -c '' "$S") + 1))
 	for args in "betti" "-l" "-d $T/d"; do
-		fails_cleanly 1 hodge-get $args -i "$T/ab"
+		fails_cleanly 1 hodge-get -i "$T/ab" $args
 		assert_equal "$stderr" "hodge-get: $T/ab:$line: object 'S1' belongs to mesh $idb, but the stream so far is mesh $ida"
 	done
 	# objects without a mesh go with any mesh
-	check scipy-write "$T"
-	{ cat "$T/arr.mtx" "$S"; } > "$T/ok"
+	cat "$SW/arr.mtx" "$S" "$SW/sym.mtx" > "$T/ok"
 	hodge-get -i "$T/ok" S1 | cmp - <(hodge-get -i "$S" S1)
 }
 
 @test "hodge-get: an empty stream, a missing name" {
 	: > "$T/empty"
 	for args in "S1" "-l" "-d $T/d"; do
-		fails_cleanly 1 hodge-get $args -i "$T/empty"
+		fails_cleanly 1 hodge-get -i "$T/empty" $args
 		assert_equal "$stderr" "hodge-get: $T/empty: empty stream"
 	done
 	run --separate-stderr hodge-get S1 < /dev/null

@@ -1,18 +1,18 @@
 """check_get - checks of hodge-get's output with scipy, for tests/get.bats.
 
 usage: check_get.py CHECK args
-  same-as-stream STREAM NAME FILE
+  same-as-stream STREAM NAME FILE [STREAM NAME FILE ...]
         scipy.io.mmread of FILE equals, bit for bit, what it reads from
         the text of object NAME in STREAM (same kind, shape, dtype,
         entries); and every value scipy reads from FILE is float() of the
         token in FILE, bit for bit
-  same A B
+  same A B [A B ...]
         scipy.io.mmread reads A and B to the same matrix, bit for bit
-  shortest STREAM [NAME ...]
+  shortest STREAM [NAME ...] [-- STREAM [NAME ...] ...]
         every real value token of the named objects (all real objects
         without names) has as many significant digits as Python's repr()
         of the same double, and float(token) is the double scipy reads;
-        prints the number of tokens checked
+        prints the number of tokens checked in each stream
   scipy-write DIR
         write with scipy.io.mmwrite: coo.mtx (coordinate real general),
         arr.mtx (array real general), int.mtx (array integer), icoo.mtx
@@ -227,12 +227,23 @@ def main():
     if not a:
         die("no check given")
     check, a = a[0], a[1:]
-    if check == "same-as-stream" and len(a) == 3:
-        same_as_stream(*a)
-    elif check == "same" and len(a) == 2:
-        same(*a)
+    if check == "same-as-stream" and a and len(a) % 3 == 0:
+        for k in range(0, len(a), 3):
+            same_as_stream(*a[k:k + 3])
+    elif check == "same" and a and len(a) % 2 == 0:
+        for k in range(0, len(a), 2):
+            same(*a[k:k + 2])
     elif check == "shortest" and a:
-        shortest(a[0], a[1:])
+        groups = [[]]
+        for w in a:
+            if w == "--":
+                groups.append([])
+            else:
+                groups[-1].append(w)
+        for g in groups:
+            if not g:
+                die("empty group")
+            shortest(g[0], g[1:])
     elif check == "scipy-write" and len(a) == 1:
         scipy_write(a[0])
     elif check == "doubles" and len(a) == 1:
