@@ -26,18 +26,25 @@ struct opts {
 	enum mode mode;      /* -m */
 	int only_new;        /* -N */
 	int quiet;           /* -q */
+	const char *bc[3];   /* -t, -n, -u: tags of the T, N, U regions */
 };
+
+enum { REG_T, REG_N, REG_U };
 
 static void
 usage(FILE *f)
 {
 	fprintf(f, "usage: %s [-Nq] [-f name | -F file] [-k 1|2] [-m mode] "
-	    "[-r report] [-i file]\n"
+	    "[-r report]\n"
+	    "       [-t tags] [-n tags] [-u tags] [-i file]\n"
 	    "  -f name  the field object of the stream (default V)\n"
 	    "  -F file  the field from a Matrix Market file (e.g. scipy's)\n"
 	    "  -k 1|2   its degree, when its rows do not tell\n"
 	    "  -m mode  five (default), helmholtz-grad, helmholtz-curl,\n"
 	    "           friedrichs-t, friedrichs-n\n"
+	    "  -t tags  mixed conditions: boundary faces where every part is\n"
+	    "  -n tags  tangential (-t), normal (-n), unconstrained (-u);\n"
+	    "  -u tags  tags comma-separated, or 'rest' for all others\n"
 	    "  -r file  write the report to file instead of stderr\n"
 	    "  -i file  read the stream from file (default: stdin)\n"
 	    "  -N       write only the new objects, not the input\n"
@@ -54,8 +61,17 @@ parse(int argc, char **argv, struct opts *o)
 
 	memset(o, 0, sizeof *o);
 	o->field = "V";
-	while ((ch = getopt(argc, argv, "F:f:hi:k:m:Nqr:")) != -1) {
+	while ((ch = getopt(argc, argv, "F:f:hi:k:m:Nn:qr:t:u:")) != -1) {
 		switch (ch) {
+		case 't':
+			o->bc[REG_T] = optarg;
+			break;
+		case 'n':
+			o->bc[REG_N] = optarg;
+			break;
+		case 'u':
+			o->bc[REG_U] = optarg;
+			break;
 		case 'F':
 			o->file = optarg;
 			break;
@@ -146,6 +162,67 @@ group(const struct opts *o, const char **names, unsigned *masks)
 	}
 }
 
+/*
+ * The region of each boundary face from -t/-n/-u: every boundary face
+ * in exactly one region; 'rest' takes the faces no list names.
+ */
+static int
+regions(hodge_ctx *c, const struct opts *o, const hodge_ops *op,
+    unsigned char *reg)
+{
+	static const char opt[3] = {'t', 'n', 'u'};
+	int r, f, rest = -1;
+
+	for (f = 0; f < op->n[2]; f++)
+		reg[f] = 255;
+	for (r = 0; r < 3; r++) {
+		char buf[1024], *tok, *save;
+		if (!o->bc[r])
+			continue;
+		if (strlen(o->bc[r]) >= sizeof buf)
+			return hodge_fail(c, HODGE_EUSAGE, "-%c: too long",
+			    opt[r]);
+		strcpy(buf, o->bc[r]);
+		for (tok = strtok_r(buf, ",", &save); tok;
+		    tok = strtok_r(NULL, ",", &save)) {
+			long t;
+			int hit = 0;
+			if (strcmp(tok, "rest") == 0) {
+				if (rest >= 0)
+					return hodge_fail(c, HODGE_EUSAGE, "'rest' "
+					    "given twice");
+				rest = r;
+				continue;
+			}
+			if (hodge_parse_long(tok, 0, 1L << 30, &t) < 0)
+				return hodge_fail(c, HODGE_EUSAGE, "-%c: bad tag "
+				    "'%s'", opt[r], tok);
+			for (f = 0; f < op->n[2]; f++) {
+				if (!op->bnd[2][f] || op->ftag[f] != t)
+					continue;
+				if (reg[f] != 255 && reg[f] != r)
+					return hodge_fail(c, HODGE_EUSAGE, "tag "
+					    "%ld is given to two regions", t);
+				reg[f] = (unsigned char)r;
+				hit = 1;
+			}
+			if (!hit)
+				return hodge_fail(c, HODGE_EDATA, "-%c: no "
+				    "boundary face has tag %ld (see face_tag)",
+				    opt[r], t);
+		}
+	}
+	for (f = 0; f < op->n[2]; f++)
+		if (op->bnd[2][f] && reg[f] == 255) {
+			if (rest < 0)
+				return hodge_fail(c, HODGE_EDATA, "boundary face "
+				    "%d (tag %d) is in no region: list its tag "
+				    "or use 'rest'", f + 1, op->ftag[f]);
+			reg[f] = (unsigned char)rest;
+		}
+	return 0;
+}
+
 static void
 report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
     const hodge_split *s, int qt, int qn, const char *hfrom,
@@ -158,7 +235,11 @@ report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
 	    pre, o->file ? o->file : o->field, k, s->n, set[k], s->m,
 	    s->m == 1 ? "" : "s", modename[o->mode]);
 	/* Table 1 of the paper: the dimension of each part's space */
-	if (k == 1)
+	if (o->bc[0] || o->bc[1] || o->bc[2])
+		fprintf(f, "%sdims h_t %d h_n %d (mixed conditions: T %s, N %s, "
+		    "U %s)\n", pre, qt, qn, o->bc[0] ? o->bc[0] : "-",
+		    o->bc[1] ? o->bc[1] : "-", o->bc[2] ? o->bc[2] : "-");
+	else if (k == 1)
 		fprintf(f, "%sdims d_alpha %d delta_beta %d h_t %d h_n %d "
 		    "eta %d\n", pre, op->n[0] - op->nb[0],
 		    op->n[2] - op->n[3] - op->betti[2], qt, qn,
@@ -211,7 +292,8 @@ main(int argc, char **argv)
 	int k, m, qt, qn, i, j, ng;
 	const char *hf1, *hf2, *pfrom, *names[HODGE_NPARTS];
 	unsigned masks[HODGE_NPARTS];
-	char tag[HODGE_NAMELEN], hfrom[64];
+	char tag[HODGE_NAMELEN], hfrom[160];
+	hodge_mixed_info mix;
 	FILE *f = stdin, *rep = NULL;
 
 	if (parse(argc, argv, &o) < 0) {
@@ -247,15 +329,42 @@ main(int argc, char **argv)
 		}
 	hodge_field_tag(o.file ? o.file : o.field, V, (size_t)op.n[k] * m,
 	    tag, sizeof tag);
-	if (hodge_harm_get(&c, &in, &op, k, HODGE_BC_TANGENTIAL, &Ht, &qt,
-	    &hf1) < 0 ||
-	    hodge_harm_get(&c, &in, &op, k, HODGE_BC_NORMAL, &Hn, &qn,
-	    &hf2) < 0 ||
-	    hodge_potentials_get(&c, &in, &op, k, V, m, tag, &pot, &pfrom) < 0 ||
-	    hodge_split_parts(&c, &op, k, V, m, &pot, Ht, qt, Hn, qn, &sp) < 0)
-		return hodge_report(&c);
-	snprintf(hfrom, sizeof hfrom, "%s%s%s", hf1,
-	    strcmp(hf1, hf2) ? "/" : "", strcmp(hf1, hf2) ? hf2 : "");
+	memset(&pot, 0, sizeof pot);
+	if (o.bc[0] || o.bc[1] || o.bc[2]) {
+		unsigned char *reg = hodge_malloc(&c, op.n[2], 1);
+		unsigned char *nf = hodge_calloc(&c, op.n[2], 1);
+		unsigned char *uf = hodge_calloc(&c, op.n[2], 1);
+		if (!reg || !nf || !uf || regions(&c, &o, &op, reg) < 0)
+			return hodge_report(&c);
+		for (i = 0; i < op.n[2]; i++) {
+			nf[i] = op.bnd[2][i] && reg[i] == REG_N;
+			uf[i] = op.bnd[2][i] && reg[i] == REG_U;
+		}
+		if (hodge_split_mixed(&c, &op, k, V, m, nf, uf, &sp, &mix) < 0)
+			return hodge_report(&c);
+		free(reg);
+		free(nf);
+		free(uf);
+		qt = mix.qt;
+		qn = mix.qn_kept;
+		pot.cond = mix.cond;
+		pfrom = "computed";
+		snprintf(hfrom, sizeof hfrom, "mixed: dim ker L%dN %d, "
+		    "ker L%dNU %d, max |<h_t,h_n>| before orthogonalizing %.3g",
+		    k, mix.qt, k, mix.qn, mix.tn_inner);
+	} else {
+		if (hodge_harm_get(&c, &in, &op, k, HODGE_BC_TANGENTIAL, &Ht,
+		    &qt, &hf1) < 0 ||
+		    hodge_harm_get(&c, &in, &op, k, HODGE_BC_NORMAL, &Hn, &qn,
+		    &hf2) < 0 ||
+		    hodge_potentials_get(&c, &in, &op, k, V, m, tag, &pot,
+		    &pfrom) < 0 ||
+		    hodge_split_parts(&c, &op, k, V, m, &pot, Ht, qt, Hn, qn,
+		    &sp) < 0)
+			return hodge_report(&c);
+		snprintf(hfrom, sizeof hfrom, "%s%s%s", hf1,
+		    strcmp(hf1, hf2) ? "/" : "", strcmp(hf1, hf2) ? hf2 : "");
+	}
 
 	ng = group(&o, names, masks);
 	for (i = 0; i < ng; i++) {

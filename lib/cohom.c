@@ -670,6 +670,9 @@ fill_basis(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
 			double acc[BLOCK];
 			long k;
 
+			/* exact integers satisfy the pivot rows exactly */
+			if (quick && pl->used[r])
+				continue;
 			for (i = 0; i < wb; i++)
 				acc[i] = 0;
 			for (k = A->p[r]; k < A->p[r + 1]; k++) {
@@ -701,10 +704,15 @@ fill_basis(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
 				goto out;
 			}
 		}
-		for (i = 0; i < wb; i++)
-			for (j = 0; j < nc; j++)
-				Z[j + (size_t)(c0 + i) * nc] = pl->pos[j] < 0 ?
-				    0 : V[(size_t)pl->pos[j] * w + i];
+		/* one read of each V row, wb sequential streams into Z */
+		for (j = 0; j < nc; j++) {
+			double *z = Z + j + (size_t)c0 * nc;
+			int t0 = pl->pos[j];
+
+			for (i = 0; i < wb; i++)
+				z[(size_t)i * nc] = t0 < 0 ? 0 :
+				    V[(size_t)t0 * w + i];
+		}
 	}
 	rc = 0;
 out:

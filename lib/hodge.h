@@ -465,6 +465,9 @@ int hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, const hodge_potentials *p, const double *Ht,
     int qt, const double *Hn, int qn, hodge_split *s);
 void hodge_split_free(hodge_split *s);
+/* Fill the report fields of s from its parts. */
+int hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, hodge_split *s);
 
 /* ---- what a stage takes from its input (input.c) ------------------ */
 
@@ -529,5 +532,24 @@ void hodge_expr_eval(const hodge_expr *e, size_t n, const double *x,
 int hodge_field_sample(hodge_ctx *c, int k, const double *xyz, int ns,
     const int *simp, hodge_expr *const v[3], const char *what,
     double *out);
+
+/* ---- mixed boundary conditions (mixed.c) -------------------------- */
+
+typedef struct hodge_mixed_info {
+	int qalpha, qbeta;   /* kernels of the alpha and beta systems */
+	int qt, qn;          /* dim ker L_{k,N}, dim ker L_{k,N+U} */
+	int qn_kept;         /* h_n fields left outside span(H_t) */
+	double tn_inner;     /* largest |<h_t, h_n>| of the two bases */
+	double cond;         /* worst kernel block condition */
+} hodge_mixed_info;
+
+/* ker L_{k,r} by the eigen route, its dimension found by the gap. */
+int hodge_kernel_basis(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int k, double **K, int *dim);
+/* The five parts with regions N (nfaces) and U (ufaces) flagged among
+ * the faces; the other boundary faces are T.  Paper Sec. 5.3. */
+int hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, const unsigned char *nfaces,
+    const unsigned char *ufaces, hodge_split *s, hodge_mixed_info *info);
 
 #endif

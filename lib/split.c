@@ -68,8 +68,8 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
     int m, const hodge_potentials *p, const double *Ht, int qt,
     const double *Hn, int qn, hodge_split *s)
 {
-	int n = op->n[k], nkm = op->n[k - 1], j, i, a, b, rc = -1;
-	double *full = NULL, *tmp = NULL, *xi = NULL, *yi = NULL;
+	int n = op->n[k], nkm = op->n[k - 1], j, i, rc = -1;
+	double *full = NULL, *xi = NULL, *yi = NULL;
 	const double *w = op->S[k];
 	hodge_restrict rn;
 
@@ -85,17 +85,9 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			goto out;
 	full = hodge_calloc(c, (size_t)(nkm > op->n[k + 1] ? nkm :
 	    op->n[k + 1]) * m + 1, sizeof *full);
-	tmp = hodge_malloc(c, (size_t)n * m + 1, sizeof *tmp);
 	xi = hodge_calloc(c, (size_t)rn.n[k] * m + 1, sizeof *xi);
 	yi = hodge_calloc(c, (size_t)rn.n[k] * m + 1, sizeof *yi);
-	s->energy = hodge_calloc(c, (size_t)m * HODGE_NPARTS, sizeof *s->energy);
-	s->inner = hodge_calloc(c, (size_t)m * HODGE_NPARTS * HODGE_NPARTS,
-	    sizeof *s->inner);
-	s->eta_curl = hodge_calloc(c, m, sizeof *s->eta_curl);
-	s->eta_div = hodge_calloc(c, m, sizeof *s->eta_div);
-	s->resid = hodge_calloc(c, m, sizeof *s->resid);
-	if (!full || !tmp || !xi || !yi || !s->energy || !s->inner ||
-	    !s->eta_curl || !s->eta_div || !s->resid)
+	if (!full || !xi || !yi)
 		goto out;
 
 	/* d alpha: alpha scattered to all (k-1)-simplices, then D_{k-1} */
@@ -139,6 +131,42 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			    s->part[2][x] - s->part[3][x];
 		}
 
+	if (hodge_split_measure(c, op, k, V, m, s) < 0)
+		goto out;
+	rc = 0;
+out:
+	hodge_restrict_free(&rn);
+	free(full);
+	free(xi);
+	free(yi);
+	if (rc < 0)
+		hodge_split_free(s);
+	return rc;
+}
+
+/*
+ * The report of a split: energies, normalized inner products, the
+ * reconstruction residual, and how closed and coclosed (at the interior)
+ * eta is.  Separate from the parts, so every variant reports alike.
+ */
+int
+hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, hodge_split *s)
+{
+	int n = op->n[k], nkm = op->n[k - 1], j, i, a, b, rc = -1;
+	const double *w = op->S[k];
+	double *tmp;
+
+	s->energy = hodge_calloc(c, (size_t)m * HODGE_NPARTS, sizeof *s->energy);
+	s->inner = hodge_calloc(c, (size_t)m * HODGE_NPARTS * HODGE_NPARTS,
+	    sizeof *s->inner);
+	s->eta_curl = hodge_calloc(c, m, sizeof *s->eta_curl);
+	s->eta_div = hodge_calloc(c, m, sizeof *s->eta_div);
+	s->resid = hodge_calloc(c, m, sizeof *s->resid);
+	tmp = hodge_malloc(c, (size_t)n * m + 1, sizeof *tmp);
+	if (!tmp || !s->energy || !s->inner || !s->eta_curl || !s->eta_div ||
+	    !s->resid)
+		goto out;
 	/* report: energies and normalized inner products per column */
 	for (j = 0; j < m; j++) {
 		const double *v = V + (size_t)j * n;
@@ -215,12 +243,6 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	}
 	rc = 0;
 out:
-	hodge_restrict_free(&rn);
-	free(full);
 	free(tmp);
-	free(xi);
-	free(yi);
-	if (rc < 0)
-		hodge_split_free(s);
 	return rc;
 }

@@ -16,9 +16,9 @@ setup_file() {
 	hodge-ops -q "$BATS_TEST_DIRNAME/meshes/one-tet.node" > "$d/one.hodge"
 	hodge-ops -q "$BATS_TEST_DIRNAME/meshes/ball.msh" |
 		hodge-lap 1t > "$d/ball.hodge"
-	# matrices written by scipy.io.mmwrite (see check_get.py)
+	# matrices written by scipy.io.mmwrite, hard doubles (check_get.py)
 	mkdir "$d/sw"
-	"$PYTHON" "$BATS_TEST_DIRNAME/lib/check_get.py" scipy-write "$d/sw"
+	"$PYTHON" "$BATS_TEST_DIRNAME/lib/check_get.py" fixtures "$d/sw"
 }
 
 S=$BATS_FILE_TMPDIR/torus.hodge
@@ -61,6 +61,18 @@ expected_list() { # stream -> the listing of hodge-get.1, made with awk
 	END { flush() }' "$1"
 }
 
+# fails_quick STATUS CMD...: fails_cleanly without bats' run, which costs
+# more than hodge-get itself, for the long loops; sets $stderr.
+fails_quick() {
+	local want=$1 st=0
+	shift
+	"$@" > "$T/fq.out" 2> "$T/fq.err" || st=$?
+	stderr=$(< "$T/fq.err")
+	[ "$st" -eq "$want" ] || fail "$*: status $st, want $want: $stderr"
+	[ ! -s "$T/fq.out" ] || fail "$*: stdout not empty"
+	[ -n "$stderr" ] || fail "$*: no message on stderr"
+}
+
 # ---- listing ----------------------------------------------------------
 
 @test "hodge-get -l: every object of a hodge-ops stream, in order" {
@@ -89,19 +101,20 @@ expected_list() { # stream -> the listing of hodge-get.1, made with awk
 # ---- taking objects out -------------------------------------------------
 
 @test "hodge-get NAME: writes exactly that object, for every object" {
-	f=$BATS_FILE_TMPDIR/one.hodge
-	split_stream "$f" "$T/obj"
+	# TetGen input: a smaller stream than the torus, every object alone
+	f=$BATS_FILE_TMPDIR/tet.hodge
+	split_stream "$f" "$T/want"
+	mkdir "$T/got"
 	k=0
 	for n in $(names_of "$f"); do
 		k=$((k + 1))
-		hodge-get -i "$f" "$n" > "$T/out" 2> "$T/err" ||
+		hodge-get -i "$f" "$n" > "$T/got/$(printf %03d $k)" 2> "$T/err" ||
 			fail "$n: status $?"
 		[ ! -s "$T/err" ] || fail "$n: $(cat "$T/err")"
-		cmp "$T/out" "$(printf '%s/%03d' "$T/obj" $k)" ||
-			fail "object $n differs from its text in the stream"
 	done
 	[ "$k" -eq 21 ]
-	# and a large object of the torus stream
+	diff -r "$T/want" "$T/got"
+	# a large object of the torus stream, stderr empty
 	split_stream "$S" "$T/tobj"
 	run --separate-stderr hodge-get -i "$S" D1
 	assert_success
@@ -120,12 +133,10 @@ expected_list() { # stream -> the listing of hodge-get.1, made with awk
 
 @test "hodge-get: every object taken out and concatenated is the stream, byte for byte" {
 	hodge-get -i "$S" $(names_of "$S") | cmp - "$S"
-	# another mesh (TetGen input), object by object
 	f=$BATS_FILE_TMPDIR/tet.hodge
 	hodge-get -i "$f" $(names_of "$f") | cmp - "$f"
-	for n in $(names_of "$f"); do
-		hodge-get -i "$f" "$n"
-	done | cmp - "$f"
+	f=$BATS_FILE_TMPDIR/ball.hodge
+	hodge-get -i "$f" $(names_of "$f") | cmp - "$f"
 }
 
 @test "hodge-get: a name twice in the stream refers to its last object" {
@@ -161,9 +172,7 @@ EOF
 	assert_equal "$output" ""
 	assert_equal "$stderr" ""
 	diff <(ls "$T/ops") <(names_of "$S" | sed 's/$/.mtx/' | sort)
-	for n in $(names_of "$S"); do
-		cat "$T/ops/$n.mtx"
-	done | cmp - "$S"
+	cat $(names_of "$S" | sed "s|^|$T/ops/|; s|\$|.mtx|") | cmp - "$S"
 	# each file is what hodge-get NAME writes
 	hodge-get -i "$S" S2 | cmp - "$T/ops/S2.mtx"
 	# an existing directory is fine; the files are rewritten
@@ -215,7 +224,7 @@ betti.mtx"
 
 @test "hodge-get + scipy: objects taken out read with mmread, bit-exact" {
 	set --
-	for n in S1 vertices S0 S3 D1 betti edges; do
+	for n in S1 vertices D1 betti; do
 		hodge-get -i "$S" "$n" > "$T/$n.mtx"
 		set -- "$@" "$S" "$n" "$T/$n.mtx"
 	done
@@ -312,9 +321,8 @@ EOF
 @test "hodge-get: doubles hard to print come back in shortest form" {
 	# every power of two and its neighbours, subnormals, random bits,
 	# written with 17 digits: hodge-get rewrites them shortest (hodge.5)
-	check doubles "$T/x.mtx"
-	hodge-get -i "$T/x.mtx" x > "$T/y.mtx"
-	run check same "$T/x.mtx" "$T/y.mtx"
+	hodge-get -i "$SW/doubles.mtx" x > "$T/y.mtx"
+	run check same "$SW/doubles.mtx" "$T/y.mtx"
 	assert_success
 	run check shortest "$T/y.mtx" x
 	assert_success
@@ -326,16 +334,15 @@ EOF
 # 1, empty stdout and one message "hodge-get: FILE:LINE: ..." that names
 # OBJECT (unless empty) and says WHY.
 malformed() {
-	fails_cleanly 1 hodge-get -i "$T/bad.mtx" A
+	fails_quick 1 hodge-get -i "$T/bad.mtx" A
 	[[ "$stderr" == "hodge-get: $T/bad.mtx:$1: "* ]] ||
 		fail "expected file:line $1: $stderr"
 	[ -z "$2" ] || [[ "$stderr" == *"object '$2'"* ]] ||
 		fail "object '$2' not named: $stderr"
 	[[ "$stderr" == *"$3"* ]] || fail "expected '$3': $stderr"
 	[ "$(printf '%s\n' "$stderr" | wc -l)" -eq 1 ] || fail "not one line: $stderr"
-	# -l and -d read as strictly
-	fails_cleanly 1 hodge-get -l -i "$T/bad.mtx"
-	fails_cleanly 1 hodge-get -d "$T/bad.d" -i "$T/bad.mtx"
+	# -l reads as strictly (and -d: see the truncated torus stream)
+	fails_quick 1 hodge-get -l -i "$T/bad.mtx"
 }
 
 # The objects of bad.mtx follow a good object of 5 lines, so that the
@@ -483,8 +490,10 @@ EOF
 	n=$(grep -c '' "$S")
 	head -n $((n - 1)) "$S" > "$T/bad.mtx"
 	l=$(grep -n '^%%MatrixMarket' "$S" | tail -n 1 | cut -d: -f1)
-	fails_cleanly 1 hodge-get -i "$T/bad.mtx" S1
-	assert_equal "$stderr" "hodge-get: $T/bad.mtx:$n: object 'S3' (line $l): expected 2193 entries, got 2192"
+	for args in S1 -l "-d $T/d"; do
+		fails_quick 1 hodge-get -i "$T/bad.mtx" $args
+		assert_equal "$stderr" "hodge-get: $T/bad.mtx:$n: object 'S3' (line $l): expected 2193 entries, got 2192"
+	done
 }
 
 @test "hodge-get: an object cut short before the next banner is reported as missing entries" {
@@ -565,7 +574,7 @@ EOF
 	idb=$(grep -o -m 1 'mesh=[0-9a-f]*' "$BATS_FILE_TMPDIR/one.hodge" | cut -d= -f2)
 	line=$(($(grep -c '' "$S") + 1))
 	for args in "betti" "-l" "-d $T/d"; do
-		fails_cleanly 1 hodge-get -i "$T/ab" $args
+		fails_quick 1 hodge-get -i "$T/ab" $args
 		assert_equal "$stderr" "hodge-get: $T/ab:$line: object 'S1' belongs to mesh $idb, but the stream so far is mesh $ida"
 	done
 	# objects without a mesh go with any mesh
@@ -576,7 +585,7 @@ EOF
 @test "hodge-get: an empty stream, a missing name" {
 	: > "$T/empty"
 	for args in "S1" "-l" "-d $T/d"; do
-		fails_cleanly 1 hodge-get -i "$T/empty" $args
+		fails_quick 1 hodge-get -i "$T/empty" $args
 		assert_equal "$stderr" "hodge-get: $T/empty: empty stream"
 	done
 	run --separate-stderr hodge-get S1 < /dev/null

@@ -167,3 +167,37 @@ eta"
 	assert_success
 	assert_output --partial "usage: hodge-split"
 }
+
+@test "hodge-split: mixed conditions, openings unconstrained and walls tangential: dim = openings - 1" {
+	for c in tube.msh:2,3:1 tee.msh:2,3,4:2; do
+		IFS=: read -r m open want <<< "$c"
+		hodge-ops -q "$MESHES/$m" > "$T/ops"
+		field random "$T/ops" "$T/V.mtx" 2 1
+		hodge-split -N -F "$T/V.mtx" -t 1 -u "$open" -r "$T/rep" -i "$T/ops" > "$T/out"
+		grep -q "^dims h_t 0 h_n $want " "$T/rep" || fail "$m: $(cat "$T/rep")"
+		cat "$T/ops" "$T/out" > "$T/all"
+		run splitcheck parts "$T/all" "$T/V.mtx"
+		[ "$status" -eq 0 ] || fail "$m: $output"
+		# the harmonic part is really there and really harmonic-sized
+		awk '$3 == "energy" && $11 <= 0 { bad = 1 } END { exit bad }' "$T/rep"
+	done
+}
+
+@test "hodge-split: mixed conditions with everything unconstrained are the standard split" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	field random "$T/ops" "$T/V.mtx" 1 2
+	hodge-split -q -N -F "$T/V.mtx" -u rest -i "$T/ops" > "$T/a"
+	hodge-split -q -N -F "$T/V.mtx" -i "$T/ops" > "$T/b"
+	splitcheck same "$T/a" "$T/b"
+}
+
+@test "hodge-split: mixed regions must cover the boundary once" {
+	hodge-ops -q "$MESHES/tube.msh" > "$T/ops"
+	field random "$T/ops" "$T/V.mtx" 1 1
+	fails_cleanly 1 hodge-split -F "$T/V.mtx" -u 2,3 -i "$T/ops"
+	[[ "$stderr" == *"is in no region"* ]] || fail "$stderr"
+	fails_cleanly 1 hodge-split -F "$T/V.mtx" -u 2,9 -t rest -i "$T/ops"
+	[[ "$stderr" == *"no boundary face has tag 9"* ]] || fail "$stderr"
+	fails_cleanly 2 hodge-split -F "$T/V.mtx" -u 2 -t 2,rest -i "$T/ops"
+	fails_cleanly 2 hodge-split -F "$T/V.mtx" -u rest -t rest -i "$T/ops"
+}

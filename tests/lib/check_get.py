@@ -13,15 +13,14 @@ usage: check_get.py CHECK args
         without names) has as many significant digits as Python's repr()
         of the same double, and float(token) is the double scipy reads;
         prints the number of tokens checked in each stream
-  scipy-write DIR
+  fixtures DIR
         write with scipy.io.mmwrite: coo.mtx (coordinate real general),
         arr.mtx (array real general), int.mtx (array integer), icoo.mtx
         (coordinate integer), sym.mtx (coordinate real symmetric),
-        symarr.mtx (array real symmetric)
-  doubles FILE
-        write a one-object stream (name x, array real) of doubles hard to
-        print shortest: every power of two and its neighbours, subnormals,
-        random bit patterns, each as %.17e
+        symarr.mtx (array real symmetric); and doubles.mtx, a one-object
+        stream (name x, array real) of doubles hard to print shortest:
+        every power of two and its neighbours, subnormals, random bit
+        patterns, each as %.17e
 Exit 0 when the check holds, 1 with a message otherwise.
 """
 import io
@@ -244,10 +243,9 @@ def main():
             if not g:
                 die("empty group")
             shortest(g[0], g[1:])
-    elif check == "scipy-write" and len(a) == 1:
+    elif check == "fixtures" and len(a) == 1:
         scipy_write(a[0])
-    elif check == "doubles" and len(a) == 1:
-        doubles(a[0])
+        doubles(a[0] + "/doubles.mtx")
     else:
         die("bad arguments: " + " ".join(sys.argv[1:]))
 

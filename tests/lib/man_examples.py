@@ -4,7 +4,8 @@ usage: man_examples.py PAGE OUTDIR
 
 Writes each command of the literal displays (.Bd -literal ... .Ed) of the
 page's EXAMPLES section to OUTDIR/NNNN.sh, NNNN the page line where the
-command starts, so that sorting the names gives the page's order.
+command starts, so that sorting the names gives the page's order; and
+the output the page shows after a prompt line, if any, to OUTDIR/NNNN.out.
 
 A line ending in a backslash continues on the next line; the command is
 kept as written, newlines included (a backslash-newline inside quotes,
@@ -79,7 +80,9 @@ def commands(page):
         while k < len(b):
             n, t = b[k]
             if prompts and not t.startswith("$ "):
-                k += 1		# output shown after a prompt line
+                if cmds and found:	# output shown after a prompt line
+                    cmds[-1][2].append(t)
+                k += 1
                 continue
             if prompts:
                 t = t[2:]
@@ -93,7 +96,7 @@ def commands(page):
                 die(page, b[k][0], "continuation at the end of a display")
             k += 1
             if "".join(text).strip():
-                cmds.append((first, "\n".join(text)))
+                cmds.append((first, "\n".join(text), []))
         if prompts and not found:
             die(page, b[0][0] if b else 0,
                 "display without a '$ ' prompt in a page that uses them")
@@ -106,9 +109,12 @@ def main():
         sys.exit(2)
     page, outdir = sys.argv[1:]
     os.makedirs(outdir, exist_ok=True)
-    for n, cmd in commands(page):
+    for n, cmd, shown in commands(page):
         with open(os.path.join(outdir, "%04d.sh" % n), "w") as f:
             f.write(cmd + "\n")
+        if shown:
+            with open(os.path.join(outdir, "%04d.out" % n), "w") as f:
+                f.write("\n".join(shown) + "\n")
 
 
 if __name__ == "__main__":

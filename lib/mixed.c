@@ -1,0 +1,351 @@
+/*
+ * mixed.c - the decomposition under mixed boundary conditions (paper
+ * Sec. 5.3).  The boundary is split into regions T (every part
+ * tangential there), N (every part normal there) and U (unconstrained;
+ * U everywhere is the standard five-part split).  With L_{k,A} normal on
+ * A and tangential elsewhere:
+ *   alpha from L_{k-1,N+U},  beta from L_{k+1,N},
+ *   h_n in ker L_{k,N+U},    h_t in ker L_{k,N},   eta the rest.
+ * h_t and h_n need not be orthogonal any more: h_n is taken in the
+ * S-orthogonal complement of h_t within their span, so the five parts
+ * stay orthogonal.  The kernels' dimensions are relative Betti numbers
+ * the stream does not carry: they are found by the eigen route, with a
+ * gap test instead of an expected count.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hodge.h"
+
+/* Near-zero eigenvalues, relative to the largest computed. */
+#define ZERO_TOL 1e-8
+#define MAX_KERNEL 64
+
+static double *
+kept(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k)
+{
+	double *w = hodge_malloc(c, r->n[k] + 1, sizeof *w);
+	int i;
+
+	if (w)
+		for (i = 0; i < r->n[k]; i++)
+			w[i] = op->S[k][r->idx[k][i]];
+	return w;
+}
+
+/*
+ * ker L_{k,r} by the eigen route without an expected dimension: more
+ * eigenvalues are computed until one is clearly not zero.
+ */
+int
+hodge_kernel_basis(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int k, double **K, int *dim)
+{
+	hodge_csr L;
+	double *w = NULL, *vals = NULL, *vecs = NULL, trl = 0, trs = 0;
+	int n = r->n[k], nev = 8, i, nz, rc = -1;
+	long q;
+
+	*K = NULL;
+	*dim = 0;
+	memset(&L, 0, sizeof L);
+	if (n == 0) {
+		*K = hodge_malloc(c, 1, sizeof **K);
+		return *K ? 0 : -1;
+	}
+	if (!(w = kept(c, op, r, k)) || hodge_laplacian(c, op, r, k, &L) < 0)
+		goto out;
+	for (i = 0; i < n; i++) {
+		trs += w[i];
+		for (q = L.p[i]; q < L.p[i + 1]; q++)
+			if (L.j[q] == i)
+				trl += L.x[q];
+	}
+	for (;;) {
+		if (nev > n)
+			nev = n;
+		free(vals);
+		free(vecs);
+		vals = hodge_malloc(c, nev, sizeof *vals);
+		vecs = hodge_malloc(c, (size_t)n * nev, sizeof *vecs);
+		if (!vals || !vecs || hodge_eig_near(c, &L, w, nev,
+		    -1e-6 * (trs > 0 ? trl / trs : 1), vals, vecs) < 0)
+			goto out;
+		for (nz = 0; nz < nev; nz++)
+			if (fabs(vals[nz]) > ZERO_TOL * fabs(vals[nev - 1]))
+				break;
+		if (nz < nev || nev == n)
+			break;
+		if (nev >= MAX_KERNEL) {
+			hodge_fail(c, HODGE_ENUM, "L%dA: more than %d near-zero "
+			    "eigenvalues", k, MAX_KERNEL);
+			goto out;
+		}
+		nev *= 2;
+	}
+	if (nz == nev) {
+		/* the whole space is the kernel (tiny meshes) */
+		*K = vecs;
+		*dim = nev;
+		vecs = NULL;
+	} else {
+		if (!(*K = hodge_malloc(c, (size_t)n * nz + 1, sizeof **K)))
+			goto out;
+		memcpy(*K, vecs, (size_t)n * nz * sizeof **K);
+		*dim = nz;
+	}
+	rc = hodge_orthonormalize(c, *K, n, *dim, w);
+out:
+	hodge_csr_free(&L);
+	free(w);
+	free(vals);
+	free(vecs);
+	return rc;
+}
+
+/* Restriction for region A (faces flagged), or none when A is empty. */
+static int
+region(hodge_ctx *c, const hodge_ops *op, const unsigned char *faces,
+    hodge_restrict *r)
+{
+	int f, any = 0;
+
+	for (f = 0; f < op->n[2]; f++)
+		any |= faces[f];
+	return hodge_restrict_make(c, op, any ? HODGE_BC_REGION :
+	    HODGE_BC_TANGENTIAL, faces, r);
+}
+
+/* Scatter the rows of x (kept by r in dimension d) to all simplices. */
+static void
+scatter(const hodge_restrict *r, int d, int nfull, const double *x, int m,
+    double *y)
+{
+	int j, i;
+
+	memset(y, 0, (size_t)nfull * m * sizeof *y);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < r->n[d]; i++)
+			y[(size_t)j * nfull + r->idx[d][i]] =
+			    x[(size_t)j * r->n[d] + i];
+}
+
+/* Gather the rows kept by r from a full vector. */
+static void
+gather(const hodge_restrict *r, int d, int nfull, const double *y, int m,
+    double *x)
+{
+	int j, i;
+
+	for (j = 0; j < m; j++)
+		for (i = 0; i < r->n[d]; i++)
+			x[(size_t)j * r->n[d] + i] =
+			    y[(size_t)j * nfull + r->idx[d][i]];
+}
+
+/* Solve L_{d,r} x = b (b gathered, m columns), its kernel found first. */
+static int
+solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int d,
+    double *b, int m, int *qout, double *cond)
+{
+	hodge_csr L;
+	double *K = NULL, *w = NULL;
+	int q, rc = -1;
+
+	memset(&L, 0, sizeof L);
+	*cond = 1;
+	if (r->n[d] == 0)
+		return 0;
+	if (hodge_kernel_basis(c, op, r, d, &K, &q) < 0 ||
+	    !(w = kept(c, op, r, d)) || hodge_laplacian(c, op, r, d, &L) < 0 ||
+	    hodge_solve_kernel(c, &L, K, q, w, b, m, cond) < 0)
+		goto out;
+	*qout = q;
+	rc = 0;
+out:
+	hodge_csr_free(&L);
+	free(K);
+	free(w);
+	return rc;
+}
+
+int
+hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
+    int m, const unsigned char *nfaces, const unsigned char *ufaces,
+    hodge_split *s, hodge_mixed_info *info)
+{
+	hodge_restrict ra, rb;
+	unsigned char *nu = NULL;
+	double *full = NULL, *t1 = NULL, *x = NULL, *Ht = NULL, *Hn = NULL;
+	const double *w;
+	double cond;
+	int n = op->n[k], nbig, j, i, a, b, qt = 0, qn = 0, rc = -1;
+
+	memset(s, 0, sizeof *s);
+	memset(info, 0, sizeof *info);
+	memset(&ra, 0, sizeof ra);
+	memset(&rb, 0, sizeof rb);
+	s->k = k;
+	s->n = n;
+	s->m = m;
+	if (!(nu = hodge_malloc(c, op->n[2], 1)))
+		return -1;
+	for (i = 0; i < op->n[2]; i++)
+		nu[i] = nfaces[i] | ufaces[i];
+	/* ra: normal on N+U (alpha, h_n); rb: normal on N (beta, h_t) */
+	if (region(c, op, nu, &ra) < 0 || region(c, op, nfaces, &rb) < 0)
+		goto out;
+	for (i = 0; i < HODGE_NPARTS; i++)
+		if (!(s->part[i] = hodge_calloc(c, (size_t)n * m + 1,
+		    sizeof *s->part[i])))
+			goto out;
+	nbig = op->n[0];
+	for (i = 1; i < 4; i++)
+		if (op->n[i] > nbig)
+			nbig = op->n[i];
+	full = hodge_malloc(c, (size_t)nbig * m + 1, sizeof *full);
+	t1 = hodge_malloc(c, (size_t)nbig * m + 1, sizeof *t1);
+	x = hodge_malloc(c, (size_t)nbig * m + 1, sizeof *x);
+	if (!full || !t1 || !x)
+		goto out;
+
+	/* alpha: L_{k-1,N+U} alpha = D^T P_{k,N+U} S_k V, gathered */
+	for (j = 0; j < m; j++)
+		for (i = 0; i < n; i++)
+			t1[(size_t)j * n + i] = ra.map[k][i] >= 0 ?
+			    op->S[k][i] * V[(size_t)j * n + i] : 0;
+	hodge_csr_tmul(&op->D[k - 1], t1, m, full);
+	gather(&ra, k - 1, op->n[k - 1], full, m, x);
+	if (solve(c, op, &ra, k - 1, x, m, &info->qalpha, &cond) < 0)
+		goto out;
+	info->cond = cond;
+	scatter(&ra, k - 1, op->n[k - 1], x, m, full);
+	hodge_csr_mul(&op->D[k - 1], full, m, s->part[0]);
+
+	/* beta: L_{k+1,N} beta = S_{k+1,N} D_{k,N} P_{k,N} V */
+	for (j = 0; j < m; j++)
+		for (i = 0; i < n; i++)
+			t1[(size_t)j * n + i] = rb.map[k][i] >= 0 ?
+			    V[(size_t)j * n + i] : 0;
+	hodge_csr_mul(&op->D[k], t1, m, full);
+	gather(&rb, k + 1, op->n[k + 1], full, m, x);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < rb.n[k + 1]; i++)
+			x[(size_t)j * rb.n[k + 1] + i] *=
+			    op->S[k + 1][rb.idx[k + 1][i]];
+	if (solve(c, op, &rb, k + 1, x, m, &info->qbeta, &cond) < 0)
+		goto out;
+	if (cond > info->cond)
+		info->cond = cond;
+	/* delta beta = S_k^{-1} P_{k,N}^T D_{k,N}^T S_{k+1,N} beta */
+	for (j = 0; j < m; j++)
+		for (i = 0; i < rb.n[k + 1]; i++)
+			x[(size_t)j * rb.n[k + 1] + i] *=
+			    op->S[k + 1][rb.idx[k + 1][i]];
+	scatter(&rb, k + 1, op->n[k + 1], x, m, full);
+	hodge_csr_tmul(&op->D[k], full, m, t1);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < n; i++)
+			s->part[1][(size_t)j * n + i] = rb.map[k][i] >= 0 ?
+			    t1[(size_t)j * n + i] / op->S[k][i] : 0;
+
+	/* harmonic parts: bases scattered to all k-simplices */
+	{
+		double *Kt, *Kn;
+		if (hodge_kernel_basis(c, op, &rb, k, &Kt, &qt) < 0)
+			goto out;
+		if (hodge_kernel_basis(c, op, &ra, k, &Kn, &qn) < 0) {
+			free(Kt);
+			goto out;
+		}
+		Ht = hodge_calloc(c, (size_t)n * qt + 1, sizeof *Ht);
+		Hn = hodge_calloc(c, (size_t)n * qn + 1, sizeof *Hn);
+		if (Ht && Hn) {
+			scatter(&rb, k, n, Kt, qt, Ht);
+			scatter(&ra, k, n, Kn, qn, Hn);
+		}
+		free(Kt);
+		free(Kn);
+		if (!Ht || !Hn)
+			goto out;
+	}
+	info->qt = qt;
+	info->qn = qn;
+	w = op->S[k];
+	/* the largest |<h_t, h_n>| of the bases, before orthogonalizing */
+	for (a = 0; a < qt; a++)
+		for (b = 0; b < qn; b++) {
+			double d = 0;
+			for (i = 0; i < n; i++)
+				d += Ht[(size_t)a * n + i] * w[i] *
+				    Hn[(size_t)b * n + i];
+			if (fabs(d) > info->tn_inner)
+				info->tn_inner = fabs(d);
+		}
+	/* h_n in the complement of span(H_t): Gram-Schmidt against H_t */
+	for (b = 0; b < qn; b++)
+		for (a = 0; a < qt; a++) {
+			double d = 0;
+			for (i = 0; i < n; i++)
+				d += Ht[(size_t)a * n + i] * w[i] *
+				    Hn[(size_t)b * n + i];
+			for (i = 0; i < n; i++)
+				Hn[(size_t)b * n + i] -= d * Ht[(size_t)a * n + i];
+		}
+	/* drop what became dependent, orthonormalize the rest */
+	{
+		int keep = 0;
+		for (b = 0; b < qn; b++) {
+			double *h = Hn + (size_t)b * n, nn = 0;
+			for (a = 0; a < keep; a++) {
+				double d = 0, *g = Hn + (size_t)a * n;
+				for (i = 0; i < n; i++)
+					d += g[i] * w[i] * h[i];
+				for (i = 0; i < n; i++)
+					h[i] -= d * g[i];
+			}
+			for (i = 0; i < n; i++)
+				nn += h[i] * w[i] * h[i];
+			if (nn < 1e-16)
+				continue;
+			nn = sqrt(nn);
+			for (i = 0; i < n; i++)
+				Hn[(size_t)keep * n + i] = h[i] / nn;
+			keep++;
+		}
+		info->qn_kept = keep;
+		qn = keep;
+	}
+	for (j = 0; j < m; j++) {
+		const double *v = V + (size_t)j * n;
+		for (a = 0; a < qt + qn; a++) {
+			const double *h = a < qt ? Ht + (size_t)a * n :
+			    Hn + (size_t)(a - qt) * n;
+			double d = 0;
+			for (i = 0; i < n; i++)
+				d += h[i] * w[i] * v[i];
+			for (i = 0; i < n; i++)
+				s->part[a < qt ? 2 : 3][(size_t)j * n + i] +=
+				    d * h[i];
+		}
+		for (i = 0; i < n; i++) {
+			size_t z = (size_t)j * n + i;
+			s->part[4][z] = V[z] - s->part[0][z] - s->part[1][z] -
+			    s->part[2][z] - s->part[3][z];
+		}
+	}
+	rc = hodge_split_measure(c, op, k, V, m, s);
+out:
+	hodge_restrict_free(&ra);
+	hodge_restrict_free(&rb);
+	free(nu);
+	free(full);
+	free(t1);
+	free(x);
+	free(Ht);
+	free(Hn);
+	if (rc < 0)
+		hodge_split_free(s);
+	return rc;
+}
