@@ -17,12 +17,20 @@ struct opts {
 	int k;               /* -k */
 	int only_new;        /* -N */
 	int quiet;           /* -q */
+	int eta;             /* -e: potentials of eta */
+	int harm;            /* -p: potentials of h_t and h_n */
+	char newton;         /* -w t|n: Newtonian potential */
 };
 
 static void
 usage(FILE *f)
 {
-	fprintf(f, "usage: %s [-Nq] [-f name | -F file] [-k 1|2] [-i file]\n"
+	fprintf(f, "usage: %s [-epNq] [-w t|n] [-f name | -F file] [-k 1|2] "
+	    "[-i file]\n"
+	    "  -e       also the scalar and vector potentials of eta\n"
+	    "  -p       also the potentials of h_n (scalar) and h_t (vector)\n"
+	    "  -w t|n   also the Newtonian potential of a tangential or\n"
+	    "           normal input (paper Sec. 5.2)\n"
 	    "  -f name  the field object of the stream (default V)\n"
 	    "  -F file  the field from a Matrix Market file (e.g. scipy's)\n"
 	    "  -k 1|2   its degree, when its rows do not tell\n"
@@ -40,8 +48,21 @@ parse(int argc, char **argv, struct opts *o)
 
 	memset(o, 0, sizeof *o);
 	o->field = "V";
-	while ((ch = getopt(argc, argv, "F:f:hi:k:Nq")) != -1) {
+	while ((ch = getopt(argc, argv, "eF:f:hi:k:Npqw:")) != -1) {
 		switch (ch) {
+		case 'e':
+			o->eta = 1;
+			break;
+		case 'p':
+			o->harm = 1;
+			break;
+		case 'w':
+			if (strcmp(optarg, "t") && strcmp(optarg, "n")) {
+				fprintf(stderr, "%s: -w wants t or n\n", prog);
+				return -1;
+			}
+			o->newton = optarg[0];
+			break;
 		case 'F':
 			o->file = optarg;
 			break;
@@ -102,6 +123,83 @@ put(hodge_ctx *c, hodge_set *out, const char *name, const char *mesh,
 		return -1;
 	memcpy(o.v, x, (size_t)n * m * sizeof *x);
 	return hodge_set_add(c, out, &o);
+}
+
+/* One potential of hodge_potential_extra, as an object (+ its rows). */
+static int
+extra(hodge_ctx *c, hodge_set *in, hodge_set *out, const hodge_ops *op,
+    int k, hodge_extra which, const double *x, int m, const char *name,
+    const char *tag)
+{
+	static const char *const set[4] = {"vertices", "edges", "faces",
+	    "tets"};
+	char rows[HODGE_NAMELEN], rname[HODGE_NAMELEN];
+	double *e, *idx;
+	int d, i, n, rc;
+	hodge_bc bc;
+
+	if (hodge_potential_extra(c, in, op, k, which, x, m, &e, &d, &bc) < 0)
+		return -1;
+	n = bc == HODGE_BC_NORMAL ? op->n[d] - op->nb[d] : op->n[d];
+	snprintf(rows, sizeof rows, "%s%s", set[d],
+	    bc == HODGE_BC_NORMAL ? ":interior" : "");
+	rc = put(c, out, name, op->mesh, rows, tag, e, n, m, HODGE_MM_REAL);
+	free(e);
+	if (rc < 0 || bc != HODGE_BC_NORMAL)
+		return rc;
+	if (!(idx = hodge_malloc(c, n + 1, sizeof *idx)))
+		return -1;
+	for (i = 0, n = 0; i < op->n[d]; i++)
+		if (!op->bnd[d][i])
+			idx[n++] = i + 1;
+	snprintf(rname, sizeof rname, "%s_rows", name);
+	rc = put(c, out, rname, op->mesh, rows, "", idx, n, 1,
+	    HODGE_MM_INTEGER);
+	free(idx);
+	return rc;
+}
+
+/* -e, -p, -w: the split first (for eta and the harmonic parts). */
+static int
+extras(hodge_ctx *c, const struct opts *o, hodge_set *in, hodge_set *out,
+    const hodge_ops *op, int k, const double *V, int m,
+    const hodge_potentials *pot, const char *tag)
+{
+	hodge_split sp;
+	double *Ht = NULL, *Hn = NULL;
+	const char *f1, *f2;
+	int qt, qn, rc = -1;
+
+	memset(&sp, 0, sizeof sp);
+	if ((o->eta || o->harm) &&
+	    (hodge_harm_get(c, in, op, k, HODGE_BC_TANGENTIAL, &Ht, &qt,
+	    &f1) < 0 ||
+	    hodge_harm_get(c, in, op, k, HODGE_BC_NORMAL, &Hn, &qn, &f2) < 0 ||
+	    hodge_split_parts(c, op, k, V, m, pot, Ht, qt, Hn, qn, &sp) < 0))
+		goto out;
+	if (o->eta && (extra(c, in, out, op, k, HODGE_EXTRA_SCALAR,
+	    sp.part[4], m, "e_scalar", tag) < 0 ||
+	    extra(c, in, out, op, k, HODGE_EXTRA_VECTOR, sp.part[4], m,
+	    "e_vector", tag) < 0))
+		goto out;
+	/* the gradient-like harmonic part has a scalar potential, the
+	 * curl-like one a vector potential: h_n, h_t for 1-forms, and the
+	 * other way round for 2-forms (Sec. 3.8) */
+	if (o->harm && (extra(c, in, out, op, k, HODGE_EXTRA_SCALAR,
+	    sp.part[k == 1 ? 3 : 2], m, k == 1 ? "phi_h_n" : "phi_h_t",
+	    tag) < 0 ||
+	    extra(c, in, out, op, k, HODGE_EXTRA_VECTOR, sp.part[k == 1 ? 2 :
+	    3], m, k == 1 ? "psi_h_t" : "psi_h_n", tag) < 0))
+		goto out;
+	if (o->newton && extra(c, in, out, op, k, o->newton == 't' ?
+	    HODGE_EXTRA_NEWTON_T : HODGE_EXTRA_NEWTON_N, V, m, "w", tag) < 0)
+		goto out;
+	rc = 0;
+out:
+	free(Ht);
+	free(Hn);
+	hodge_split_free(&sp);
+	return rc;
 }
 
 int
@@ -166,6 +264,9 @@ main(int argc, char **argv)
 	    HODGE_MM_INTEGER) < 0 ||
 	    put(&c, &out, "beta", op.mesh, set[k + 1], tag, pot.beta, pot.nb,
 	    m, HODGE_MM_REAL) < 0)
+		return hodge_report(&c);
+	if ((o.eta || o.harm || o.newton) &&
+	    extras(&c, &o, &in, &out, &op, k, V, m, &pot, tag) < 0)
 		return hodge_report(&c);
 	for (i = 0; !o.only_new && i < in.n; i++)
 		if (hodge_obj_write(&c, stdout, &in.obj[i]) < 0)

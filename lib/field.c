@@ -37,7 +37,7 @@ enum {
 };
 
 #define PI 3.14159265358979323846
-#define MAXLEVEL 200   /* nesting the parser's recursion accepts */
+#define MAXLEVEL 1000  /* nesting the parser's recursion accepts */
 #define MAXPOWI 64     /* x^n by multiplications for |n| up to this */
 #define BLOCK 256      /* points per evaluation block */
 

@@ -489,6 +489,18 @@ int hodge_harm_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 /* "name:hash of the values", the kind= that ties potentials to a field */
 void hodge_field_tag(const char *name, const double *V, size_t n, char *out,
     size_t len);
+
+/* The potentials of eta and of the harmonic parts (Sec. 3.8), and the
+ * Newtonian potential of tangential or normal inputs (Sec. 5.2). */
+typedef enum {
+	HODGE_EXTRA_SCALAR, HODGE_EXTRA_VECTOR, HODGE_EXTRA_NEWTON_T,
+	HODGE_EXTRA_NEWTON_N
+} hodge_extra;
+/* out: the potential on the d-simplices kept by bc (interior if normal),
+ * m columns. */
+int hodge_potential_extra(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
+    int k, hodge_extra which, const double *x, int m, double **out, int *d,
+    hodge_bc *bc);
 /* alpha and beta of V: the stream's (objects alpha, beta with the kind
  * tag) when they match, else solved. */
 int hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,

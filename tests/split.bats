@@ -201,3 +201,21 @@ eta"
 	fails_cleanly 2 hodge-split -F "$T/V.mtx" -u 2 -t 2,rest -i "$T/ops"
 	fails_cleanly 2 hodge-split -F "$T/V.mtx" -u rest -t rest -i "$T/ops"
 }
+
+@test "hodge-solve -e -p -w t: the potentials of eta, of the harmonic parts, and Newtonian" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	for k in 1 2; do
+		field random "$T/ops" "$T/V.mtx" 2 "$k"
+		hodge-solve -q -e -p -w t -F "$T/V.mtx" -i "$T/ops" > "$T/pot"
+		hodge-split -q -N -F "$T/V.mtx" -i "$T/pot" > "$T/parts"
+		run "$PYTHON" "$TESTS/lib/check_extra.py" "$T/pot" "$T/parts" "$T/V.mtx" "$k"
+		[ "$status" -eq 0 ] || fail "$k-form: $output"
+	done
+	# the check can fail: potentials of another field do not reproduce
+	field random "$T/ops" "$T/W.mtx" 2 1
+	hodge-solve -q -e -p -w t -F "$T/W.mtx" -i "$T/ops" > "$T/potw"
+	field random "$T/ops" "$T/V.mtx" 2 1
+	hodge-split -q -N -F "$T/V.mtx" -i "$T/ops" > "$T/parts"
+	run "$PYTHON" "$TESTS/lib/check_extra.py" "$T/potw" "$T/parts" "$T/V.mtx" 1
+	assert_failure
+}

@@ -7,9 +7,10 @@ page's EXAMPLES section to OUTDIR/NNNN.sh, NNNN the page line where the
 command starts, so that sorting the names gives the page's order; and
 the output the page shows after a prompt line, if any, to OUTDIR/NNNN.out.
 
-A line ending in a backslash continues on the next line; the command is
-kept as written, newlines included (a backslash-newline inside quotes,
-as in sed's 'a\\', must stay).  If any display line of the section
+A line ending in a backslash, or in a pipe or && (a pipeline broken
+across lines, as the shell reads it), continues on the next line; the
+command is kept as written, newlines included (a backslash-newline
+inside quotes, as in sed's 'a\\', must stay).  If any display line of the section
 starts with "$ ", the page shows prompts: then only the prompt lines
 (with "$ " stripped) and their continuations are commands, and the
 other lines are the output shown, which is skipped.  A display of such
@@ -71,6 +72,11 @@ def displays(page):
     return out
 
 
+def continued(t):
+    t = t.rstrip()
+    return t.endswith("\\") or t.endswith("|") or t.endswith("&&")
+
+
 def commands(page):
     blocks = displays(page)
     prompts = any(t.startswith("$ ") for b in blocks for _, t in b)
@@ -88,11 +94,11 @@ def commands(page):
                 t = t[2:]
                 found = True
             first, text = n, [t]
-            while t.endswith("\\") and k + 1 < len(b):
+            while continued(t) and k + 1 < len(b):
                 k += 1
                 t = b[k][1]
                 text.append(t)
-            if t.endswith("\\"):
+            if continued(t):
                 die(page, b[k][0], "continuation at the end of a display")
             k += 1
             if "".join(text).strip():
