@@ -100,7 +100,9 @@ $(basename "$p"): .Xr $name $sec"
 		# letters of -x and [-xyz] in the -h text, and -h itself
 		use=$( { "$cmd" -h | grep -oE '(^|[][ |])-[A-Za-z]+' |
 		    sed 's/^[^-]*-//' | fold -w 1; echo h; } | sort -u | tr -d '\n')
-		doc=$(sed -n 's/^\.It Fl \([A-Za-z]\).*/\1/p' "$p" | sort -u | tr -d '\n')
+		# every Fl of the .It lines (".It Fl t Ar tags , Fl n Ar tags")
+		doc=$(grep '^\.It Fl ' "$p" | grep -oE '(^\.It|[ ,]) *Fl [A-Za-z]' |
+		    sed 's/.*Fl //' | sort -u | tr -d '\n')
 		[ "$use" = "$doc" ] || bad="$bad
 $cmd: usage has -[$use], $cmd.1 OPTIONS has -[$doc]"
 	done

@@ -214,7 +214,9 @@ eta"
 	# the check can fail: potentials of another field do not reproduce
 	field random "$T/ops" "$T/W.mtx" 2 1
 	hodge-solve -q -e -p -w t -F "$T/W.mtx" -i "$T/ops" > "$T/potw"
-	field random "$T/ops" "$T/V.mtx" 2 1
+	"$PYTHON" -c "import scipy.io, numpy as np
+W = np.asarray(scipy.io.mmread('$T/W.mtx'))
+scipy.io.mmwrite('$T/V.mtx', W[:, ::-1] + 0.5)"
 	hodge-split -q -N -F "$T/V.mtx" -i "$T/ops" > "$T/parts"
 	run "$PYTHON" "$TESTS/lib/check_extra.py" "$T/potw" "$T/parts" "$T/V.mtx" 1
 	assert_failure
