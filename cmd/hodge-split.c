@@ -11,10 +11,10 @@
 
 static const char *prog = "hodge-split";
 
-enum mode { FIVE, GRAD, CURL, FRIED_T, FRIED_N };
+enum mode { FIVE, GRAD, CURL, FRIED_T, FRIED_N, TANG, NORM };
 static const char *const modename[] = {
 	"five", "helmholtz-grad", "helmholtz-curl", "friedrichs-t",
-	"friedrichs-n"
+	"friedrichs-n", "tangential", "normal"
 };
 
 struct opts {
@@ -41,7 +41,8 @@ usage(FILE *f)
 	    "  -F file  the field from a Matrix Market file (e.g. scipy's)\n"
 	    "  -k 1|2   its degree, when its rows do not tell\n"
 	    "  -m mode  five (default), helmholtz-grad, helmholtz-curl,\n"
-	    "           friedrichs-t, friedrichs-n\n"
+	    "           friedrichs-t, friedrichs-n; tangential, normal for\n"
+	    "           inputs known to be so (three parts)\n"
 	    "  -t tags  mixed conditions: boundary faces where every part is\n"
 	    "  -n tags  tangential (-t), normal (-n), unconstrained (-u);\n"
 	    "  -u tags  tags comma-separated, or 'rest' for all others\n"
@@ -130,9 +131,18 @@ parse(int argc, char **argv, struct opts *o)
 
 /* The output objects of a mode: sums of the five parts. */
 static int
-group(const struct opts *o, const char **names, unsigned *masks)
+group(const struct opts *o, int k, const char **names, unsigned *masks)
 {
 	switch (o->mode) {
+	case TANG:
+	case NORM:
+		/* d delta w is a gradient for 1-forms, a curl for 2-forms */
+		names[0] = k == 1 ? "grad" : "curl", masks[0] = 1;
+		names[1] = k == 1 ? "curl" : "grad", masks[1] = 2;
+		names[2] = o->mode == TANG ? "h_t" : "h_n";
+		masks[2] = 4;
+		names[3] = "rest", masks[3] = 16;
+		return 4;
 	case GRAD:	/* eta with the gradients: the curl part is tangential */
 		names[0] = "grad", masks[0] = 1 | 8 | 16;
 		names[1] = "curl", masks[1] = 2 | 4;
@@ -226,7 +236,7 @@ regions(hodge_ctx *c, const struct opts *o, const hodge_ops *op,
 static void
 report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
     const hodge_split *s, int qt, int qn, const char *hfrom,
-    const char *pfrom, double cond)
+    const char *pfrom, double cond, const char *const *pn)
 {
 	static const char *const set[3] = {"", "edges", "faces"};
 	int j, a, b, k = s->k;
@@ -258,15 +268,15 @@ report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
 		double worst = 0;
 		fprintf(f, "%scolumn %d energy", pre, j + 1);
 		for (a = 0; a < HODGE_NPARTS; a++)
-			fprintf(f, " %s %.6g", hodge_part_name[a],
+			fprintf(f, " %s %.6g", pn[a],
 			    s->energy[j * HODGE_NPARTS + a]);
 		fprintf(f, "\n%scolumn %d inner", pre, j + 1);
 		for (a = 0; a < HODGE_NPARTS; a++)
 			for (b = a + 1; b < HODGE_NPARTS; b++) {
 				double x = s->inner[(j * HODGE_NPARTS + a) *
 				    HODGE_NPARTS + b];
-				fprintf(f, " %s,%s %.3g", hodge_part_name[a],
-				    hodge_part_name[b], x);
+				fprintf(f, " %s,%s %.3g", pn[a],
+				    pn[b], x);
 				if (x < 0)
 					x = -x;
 				if (x > worst)
@@ -291,6 +301,7 @@ main(int argc, char **argv)
 	double *V = NULL, *Ht = NULL, *Hn = NULL;
 	int k, m, qt, qn, i, j, ng;
 	const char *hf1, *hf2, *pfrom, *names[HODGE_NPARTS];
+	const char *pn[HODGE_NPARTS];
 	unsigned masks[HODGE_NPARTS];
 	char tag[HODGE_NAMELEN], hfrom[160];
 	hodge_mixed_info mix;
@@ -330,7 +341,21 @@ main(int argc, char **argv)
 	hodge_field_tag(o.file ? o.file : o.field, V, (size_t)op.n[k] * m,
 	    tag, sizeof tag);
 	memset(&pot, 0, sizeof pot);
-	if (o.bc[0] || o.bc[1] || o.bc[2]) {
+	if (o.mode == TANG || o.mode == NORM) {
+		/* form convention: a tangential k-form keeps all rows, a
+		 * normal one its interior rows */
+		int nrm = o.mode == NORM;
+		if (o.bc[0] || o.bc[1] || o.bc[2]) {
+			hodge_fail(&c, HODGE_EUSAGE, "-m %s and mixed "
+			    "conditions exclude each other", modename[o.mode]);
+			return hodge_report(&c);
+		}
+		if (hodge_split_newton(&c, &in, &op, k, nrm, V, m, &sp) < 0)
+			return hodge_report(&c);
+		qt = qn = 0;
+		pfrom = "Newtonian";
+		snprintf(hfrom, sizeof hfrom, "-");
+	} else if (o.bc[0] || o.bc[1] || o.bc[2]) {
 		unsigned char *reg = hodge_malloc(&c, op.n[2], 1);
 		unsigned char *nf = hodge_calloc(&c, op.n[2], 1);
 		unsigned char *uf = hodge_calloc(&c, op.n[2], 1);
@@ -366,7 +391,17 @@ main(int argc, char **argv)
 		    strcmp(hf1, hf2) ? "/" : "", strcmp(hf1, hf2) ? hf2 : "");
 	}
 
-	ng = group(&o, names, masks);
+	ng = group(&o, k, names, masks);
+	/* the report names the five slots as this mode fills them */
+	if (o.mode == TANG || o.mode == NORM) {
+		pn[0] = names[0];
+		pn[1] = names[1];
+		pn[2] = names[2];
+		pn[3] = "unused";
+		pn[4] = "rest";
+	} else
+		for (i = 0; i < HODGE_NPARTS; i++)
+			pn[i] = hodge_part_name[i];
 	for (i = 0; i < ng; i++) {
 		hodge_obj ob;
 		int p;
@@ -404,7 +439,7 @@ main(int argc, char **argv)
 		return hodge_report(&c);
 	}
 	if (rep) {
-		report(rep, "", &o, &op, &sp, qt, qn, hfrom, pfrom, pot.cond);
+		report(rep, "", &o, &op, &sp, qt, qn, hfrom, pfrom, pot.cond, pn);
 		if (ferror(rep) || fclose(rep) == EOF) {
 			hodge_fail(&c, HODGE_EIO, "write error on %s",
 			    o.report);
@@ -414,7 +449,7 @@ main(int argc, char **argv)
 		char pre[32];
 		snprintf(pre, sizeof pre, "%s: ", prog);
 		report(stderr, pre, &o, &op, &sp, qt, qn, hfrom, pfrom,
-		    pot.cond);
+		    pot.cond, pn);
 	}
 	free(V);
 	free(Ht);

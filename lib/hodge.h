@@ -564,4 +564,10 @@ int hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, const unsigned char *nfaces,
     const unsigned char *ufaces, hodge_split *s, hodge_mixed_info *info);
 
+/* Specialized inputs (Sec. 5.2): d delta w, delta d w and the harmonic
+ * part in part[0..2] of a tangential (normal = 0) or normal input;
+ * part[4] what they do not reach. */
+int hodge_split_newton(hodge_ctx *c, hodge_set *set, const hodge_ops *op,
+    int k, int normal, const double *V, int m, hodge_split *s);
+
 #endif

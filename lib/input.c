@@ -199,8 +199,11 @@ hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
  *   scalar (k = 2): L3n e = S3 D2int P2 x           (x = delta e inside)
  *   vector (k = 1): L2n e = S2int D1int P1 x        (x = delta e inside)
  *   vector (k = 2): L1t e = D1^T S2 x               (x = D1 e)
- *   newton t: L1t w = S1 x (k = 1), L2n w = P2 S2 x (k = 2)
- *   newton n: L1n w = P1 S1 x (k = 1), L2t w = S2 x (k = 2)
+ *   newton t: L_{k,t} w = S_k x            (a tangential k-form)
+ *   newton n: L_{k,n} w = P_k S_k x        (a normal k-form)
+ * in the form convention: the paper's Sec. 5.2 speaks of vector fields,
+ * and a tangential vector field is a tangential 1-form but a normal
+ * 2-form.
  * The right-hand side is projected off the kernel (for the Newtonian
  * potential that removes the harmonic part, as Sec. 5.2 asks).
  * out gets r->n[d] x m values, r the restriction of its rows.
@@ -231,11 +234,11 @@ hodge_potential_extra(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 		break;
 	case HODGE_EXTRA_NEWTON_T:
 		dd = k;
-		b = k == 1 ? HODGE_BC_TANGENTIAL : HODGE_BC_NORMAL;
+		b = HODGE_BC_TANGENTIAL;
 		break;
 	default:
 		dd = k;
-		b = k == 1 ? HODGE_BC_NORMAL : HODGE_BC_TANGENTIAL;
+		b = HODGE_BC_NORMAL;
 		break;
 	}
 	*d = dd;

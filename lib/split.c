@@ -183,9 +183,14 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 			double na = sqrt(wdot(pa, pa, w, n));
 			s->energy[j * HODGE_NPARTS + a] = e > 0 ?
 			    na * na / e : 0;
+			/* a part at round-off level has no direction */
+			if (na * na <= 1e-20 * e)
+				na = 0;
 			for (b = 0; b < HODGE_NPARTS; b++) {
 				const double *pb = s->part[b] + (size_t)j * n;
 				double nb = sqrt(wdot(pb, pb, w, n));
+				if (nb * nb <= 1e-20 * e)
+					nb = 0;
 				s->inner[(j * HODGE_NPARTS + a) * HODGE_NPARTS +
 				    b] = na > 0 && nb > 0 ?
 				    wdot(pa, pb, w, n) / (na * nb) : 0;
@@ -244,5 +249,117 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 	rc = 0;
 out:
 	free(tmp);
+	return rc;
+}
+
+/*
+ * Specialized inputs (paper Sec. 5.2): a k-form known to be tangential
+ * (normal) is V = dd*w + d*d w + h, with the Newtonian potential w of
+ * hodge_potential_extra, in three S_k-orthogonal parts
+ *   part[0] = D_{k-1,r} S_{k-1,r}^{-1} D_{k-1,r}^T S_{k,r} w   (d delta w)
+ *   part[1] = S_{k,r}^{-1} D_{k,r}^T S_{k+1,r} D_{k,r} w       (delta d w)
+ *   part[2] = the harmonic part of that boundary condition,
+ * on the k-simplices r keeps; part[3] is left 0 and part[4] holds what
+ * the three do not reach (V on the dropped simplices: 0 for a truly
+ * normal input).
+ */
+int
+hodge_split_newton(hodge_ctx *c, hodge_set *set, const hodge_ops *op, int k,
+    int normal, const double *V, int m, hodge_split *s)
+{
+	hodge_restrict r;
+	hodge_csr Dm, Dk;
+	double *w = NULL, *t1 = NULL, *t2 = NULL, *H = NULL;
+	int d, q, i, j, a, n = op->n[k], rc = -1, nbig;
+	hodge_bc bc;
+	const char *from;
+
+	memset(s, 0, sizeof *s);
+	memset(&Dm, 0, sizeof Dm);
+	memset(&Dk, 0, sizeof Dk);
+	s->k = k;
+	s->n = n;
+	s->m = m;
+	if (hodge_potential_extra(c, set, op, k, normal ?
+	    HODGE_EXTRA_NEWTON_N : HODGE_EXTRA_NEWTON_T, V, m, &w, &d,
+	    &bc) < 0)
+		return -1;
+	if (hodge_restrict_make(c, op, bc, NULL, &r) < 0) {
+		free(w);
+		return -1;
+	}
+	for (i = 0; i < HODGE_NPARTS; i++)
+		if (!(s->part[i] = hodge_calloc(c, (size_t)n * m + 1,
+		    sizeof *s->part[i])))
+			goto out;
+	nbig = op->n[0];
+	for (i = 1; i < 4; i++)
+		if (op->n[i] > nbig)
+			nbig = op->n[i];
+	t1 = hodge_malloc(c, (size_t)nbig * m + 1, sizeof *t1);
+	t2 = hodge_malloc(c, (size_t)nbig * m + 1, sizeof *t2);
+	if (!t1 || !t2 ||
+	    hodge_csr_select(c, &op->D[k - 1], r.map[k], r.n[k], r.map[k - 1],
+	    r.n[k - 1], &Dm) < 0 ||
+	    (k < 3 && hodge_csr_select(c, &op->D[k], r.map[k + 1],
+	    r.n[k + 1], r.map[k], r.n[k], &Dk) < 0))
+		goto out;
+	/* d delta w: D S^{-1} D^T S w, restricted */
+	for (j = 0; j < m; j++)
+		for (i = 0; i < r.n[k]; i++)
+			t1[(size_t)j * r.n[k] + i] = op->S[k][r.idx[k][i]] *
+			    w[(size_t)j * r.n[k] + i];
+	hodge_csr_tmul(&Dm, t1, m, t2);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < r.n[k - 1]; i++)
+			t2[(size_t)j * r.n[k - 1] + i] /=
+			    op->S[k - 1][r.idx[k - 1][i]];
+	hodge_csr_mul(&Dm, t2, m, t1);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < r.n[k]; i++)
+			s->part[0][(size_t)j * n + r.idx[k][i]] =
+			    t1[(size_t)j * r.n[k] + i];
+	/* delta d w: S^{-1} D^T S D w, restricted */
+	hodge_csr_mul(&Dk, w, m, t1);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < r.n[k + 1]; i++)
+			t1[(size_t)j * r.n[k + 1] + i] *=
+			    op->S[k + 1][r.idx[k + 1][i]];
+	hodge_csr_tmul(&Dk, t1, m, t2);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < r.n[k]; i++)
+			s->part[1][(size_t)j * n + r.idx[k][i]] =
+			    t2[(size_t)j * r.n[k] + i] / op->S[k][r.idx[k][i]];
+	/* the harmonic part, projected on the kept rows */
+	if (hodge_harm_get(c, set, op, k, bc, &H, &q, &from) < 0)
+		goto out;
+	for (j = 0; j < m; j++)
+		for (a = 0; a < q; a++) {
+			const double *h = H + (size_t)a * r.n[k];
+			double dd = 0;
+			for (i = 0; i < r.n[k]; i++)
+				dd += h[i] * op->S[k][r.idx[k][i]] *
+				    V[(size_t)j * n + r.idx[k][i]];
+			for (i = 0; i < r.n[k]; i++)
+				s->part[2][(size_t)j * n + r.idx[k][i]] +=
+				    dd * h[i];
+		}
+	for (j = 0; j < m; j++)
+		for (i = 0; i < n; i++) {
+			size_t z = (size_t)j * n + i;
+			s->part[4][z] = V[z] - s->part[0][z] - s->part[1][z] -
+			    s->part[2][z];
+		}
+	rc = hodge_split_measure(c, op, k, V, m, s);
+out:
+	hodge_restrict_free(&r);
+	hodge_csr_free(&Dm);
+	hodge_csr_free(&Dk);
+	free(w);
+	free(t1);
+	free(t2);
+	free(H);
+	if (rc < 0)
+		hodge_split_free(s);
 	return rc;
 }

@@ -10,10 +10,6 @@ pages() { # every page of man/, one path a line
 	ls "$MAN"/*.[1-9]
 }
 
-section_of() { # page -> its .Sh titles, one a line
-	sed -n 's/^\.Sh  *//p' "$1" | sed 's/^"\(.*\)"$/\1/'
-}
-
 @test "docs: every page passes groff -mdoc -ww -z and mandoc -Tlint -W warning silently" {
 	command -v groff > /dev/null || fail "groff is not installed"
 	command -v mandoc > /dev/null || fail "mandoc is not installed"
@@ -31,39 +27,18 @@ $(basename "$p"): mandoc: $out"
 	[ -z "$bad" ] || fail "$bad"
 }
 
+mancheck() {
+	"$PYTHON" "$TESTS/lib/check_man.py" "$@"
+}
+
 @test "docs: every page has its sections, and the name of its file" {
-	bad=
-	for p in $(pages); do
-		page=$(basename "$p") sec=${p##*.} name=$(basename "$p" ".${p##*.}")
-		want="NAME:DESCRIPTION:EXAMPLES:SEE ALSO"
-		[ "$sec" != 1 ] || want="$want:SYNOPSIS:EXIT STATUS"
-		have=$(section_of "$p")
-		IFS=:
-		for s in $want; do
-			grep -qx "$s" <<< "$have" || bad="$bad
-$page: no section $s"
-		done
-		unset IFS
-		# .Dt NAME SECTION and the first .Nm are the file's name
-		dt=$(sed -n 's/^\.Dt  *//p' "$p" | head -n 1)
-		[ "$dt" = "$(echo "$name" | tr a-z A-Z) $sec" ] || bad="$bad
-$page: .Dt $dt"
-		nm=$(sed -n 's/^\.Nm  *\([^ ]*\).*/\1/p' "$p" | head -n 1)
-		[ "$nm" = "$name" ] || bad="$bad
-$page: .Nm $nm"
-	done
-	[ -z "$bad" ] || fail "$bad"
+	run mancheck sections "$MAN"
+	assert_success
 }
 
 @test "docs: every .Xr of a hodge page names a page of man/" {
-	bad=
-	for p in $(pages); do
-		while read -r _ name sec _; do
-			[ -f "$MAN/$name.${sec%%[!0-9]*}" ] || bad="$bad
-$(basename "$p"): .Xr $name $sec"
-		done < <(grep '^\.Xr  *hodge' "$p")
-	done
-	[ -z "$bad" ] || fail "$bad"
+	run mancheck xr "$MAN"
+	assert_success
 }
 
 @test "docs: every command has a page, every section 1 page a command" {
@@ -92,21 +67,8 @@ $(basename "$p"): .Xr $name $sec"
 }
 
 @test "docs: the options of each page's OPTIONS are those of its command's usage" {
-	bad=
-	for c in "$TOP"/cmd/hodge-*.c; do
-		cmd=$(basename "$c" .c)
-		p=$MAN/$cmd.1
-		[ -f "$p" ] || continue
-		# letters of -x and [-xyz] in the -h text, and -h itself
-		use=$( { "$cmd" -h | grep -oE '(^|[][ |])-[A-Za-z]+' |
-		    sed 's/^[^-]*-//' | fold -w 1; echo h; } | sort -u | tr -d '\n')
-		# every Fl of the .It lines (".It Fl t Ar tags , Fl n Ar tags")
-		doc=$(grep '^\.It Fl ' "$p" | grep -oE '(^\.It|[ ,]) *Fl [A-Za-z]' |
-		    sed 's/.*Fl //' | sort -u | tr -d '\n')
-		[ "$use" = "$doc" ] || bad="$bad
-$cmd: usage has -[$use], $cmd.1 OPTIONS has -[$doc]"
-	done
-	[ -z "$bad" ] || fail "$bad"
+	run mancheck options "$MAN" "$TOP/cmd"
+	assert_success
 }
 
 # ---- EXAMPLES -------------------------------------------------------------

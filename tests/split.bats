@@ -221,3 +221,33 @@ scipy.io.mmwrite('$T/V.mtx', W[:, ::-1] + 0.5)"
 	run "$PYTHON" "$TESTS/lib/check_extra.py" "$T/potw" "$T/parts" "$T/V.mtx" 1
 	assert_failure
 }
+
+@test "hodge-split -m tangential|normal: three orthogonal parts of specialized inputs" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	# form convention: any k-form is tangential in the discrete sense; a
+	# normal one vanishes on the boundary k-simplices
+	for c in 1:tangential:all 1:normal:inner 2:tangential:all 2:normal:inner; do
+		IFS=: read -r k mode rows <<< "$c"
+		field random "$T/ops" "$T/V.mtx" 2 "$k"
+		if [ "$rows" = inner ]; then
+			"$PYTHON" -c "
+import sys; sys.path.insert(0, '$TESTS/lib')
+import hodgeio, numpy as np, scipy.io
+o = hodgeio.load('$T/ops')
+b = o['boundary$k'][1].ravel().astype(bool)
+V = np.asarray(scipy.io.mmread('$T/V.mtx')); V[b] = 0
+scipy.io.mmwrite('$T/V.mtx', V)"
+		fi
+		hodge-split -N -m "$mode" -F "$T/V.mtx" -r "$T/rep" -i "$T/ops" > "$T/out"
+		# nothing left over, parts orthogonal
+		awk '$3 == "energy" && $13 > 1e-20 { bad = 1 }
+			$3 == "max_inner" && $4 > 1e-10 { bad = 1 } END { exit bad }' "$T/rep" ||
+			fail "$k-form $mode: $(cat "$T/rep")"
+		run bash -c "hodge-get -l -i '$T/out' | cut -f 1 | tr '\n' ' '"
+		[[ "$output" == "grad curl "* || "$output" == "curl grad "* ]] || fail "$output"
+	done
+	# a random 1-form is not normal: what it has on the boundary is left over
+	field random "$T/ops" "$T/V.mtx" 1 1
+	hodge-split -N -m normal -F "$T/V.mtx" -r "$T/rep" -i "$T/ops" > /dev/null
+	awk '$3 == "energy" && $13 > 0.01 { ok = 1 } END { exit !ok }' "$T/rep"
+}

@@ -58,8 +58,8 @@ else:
     close("e_vector", grad(full("e_vector", 1), 1), P("eta"), slice(None))
     close("phi_h_t", codiff(full("phi_h_t", 3), 3), P("h_t"), inner)
     close("psi_h_n", grad(full("psi_h_n", 1), 1), P("h_n"), slice(None))
-    L, keep = ops.lap(2, "n")
-    rhs = (S[2][:, None] * (V - P("h_n")))[keep]
+    L, keep = ops.lap(2, "t")
+    rhs = S[2][:, None] * (V - P("h_t"))
 w = A("w")
 r = abs(L @ w - rhs).max() / abs(rhs).max()
 if r > 1e-9:
