@@ -91,7 +91,7 @@ hodge_spanning_forest(hodge_ctx *c, int nnodes, int nedges, const int *ends,
 				if (seen[y])
 					continue;
 				seen[y] = 1;
-				in_tree[adj[k]] = 1;
+				in_tree[e2] = 1;
 				queue[qt++] = y;
 			}
 		}
@@ -119,7 +119,7 @@ struct peel {
 	int *piv;		/* DET: its pivot row; FREE: its parameter */
 	int *ord;		/* DET and FREE columns, elimination order */
 	int *pos;		/* position of a column in ord, -1 if fixed */
-	int *rord;		/* rows, in the order their last column closed */
+	int *rord;		/* rows, as their last open column closed */
 	int nord, nf;
 	unsigned char *used;	/* the row is the pivot of some column */
 	double anorm;		/* max_r sum |a_rk|, to scale round-off */
@@ -381,6 +381,30 @@ propagate_mod(const hodge_csr *A, const struct peel *pl, const uint32_t *P,
 	}
 }
 
+/* A new zero row of S and Sm (nf wide), their room doubled as needed. */
+static int
+add_slot(hodge_ctx *c, int nf, double **S, uint32_t **Sm, int *nslot,
+    int *cap)
+{
+	if (*nslot == *cap) {
+		int ncap = *cap ? 2 * *cap : 64;
+		double *ts;
+		uint32_t *tm;
+
+		if (!(ts = hodge_realloc(c, *S, (size_t)ncap * nf, sizeof **S)))
+			return -1;
+		*S = ts;
+		if (!(tm = hodge_realloc(c, *Sm, (size_t)ncap * nf,
+		    sizeof **Sm)))
+			return -1;
+		*Sm = tm;
+		*cap = ncap;
+	}
+	memset(*S + (size_t)*nslot * nf, 0, (size_t)nf * sizeof **S);
+	memset(*Sm + (size_t)*nslot * nf, 0, (size_t)nf * sizeof **Sm);
+	return (*nslot)++;
+}
+
 /*
  * Pass 2: the rows never used as pivots, as functions of the
  * parameters, BLOCK parameters at a time, in floating point (S) and
@@ -451,7 +475,8 @@ residual_rows(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
 					continue;
 				xm = modd(x);
 				for (i = 0; i < wb; i++)
-					accm[i] = modred(accm[i] + xm * Vm[o + i]);
+					accm[i] = modred(accm[i] +
+					    xm * Vm[o + i]);
 			}
 			/* exact values say whether the row vanishes */
 			for (i = 0; i < wb; i++) {
@@ -461,28 +486,9 @@ residual_rows(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
 			}
 			if (!nz)
 				continue;
-			if (slot[r] < 0) {
-				if (nslot == cap) {
-					double *ts;
-					uint32_t *tm;
-
-					cap = cap ? 2 * cap : 64;
-					ts = hodge_realloc(c, S, (size_t)cap * nf,
-					    sizeof *S);
-					if (ts)
-						S = ts;
-					tm = ts ? hodge_realloc(c, Sm,
-					    (size_t)cap * nf, sizeof *Sm) : NULL;
-					if (!tm)
-						goto out;
-					Sm = tm;
-				}
-				memset(S + (size_t)nslot * nf, 0,
-				    (size_t)nf * sizeof *S);
-				memset(Sm + (size_t)nslot * nf, 0,
-				    (size_t)nf * sizeof *Sm);
-				slot[r] = nslot++;
-			}
+			if (slot[r] < 0 && (slot[r] = add_slot(c, nf, &S, &Sm,
+			    &nslot, &cap)) < 0)
+				goto out;
 			for (i = 0; i < wb; i++) {
 				S[(size_t)slot[r] * nf + p0 + i] = acc[i];
 				Sm[(size_t)slot[r] * nf + p0 + i] =
@@ -564,7 +570,9 @@ out:
  * Pass 3b: one null vector of S per column q that leads no row: 1 at q,
  * 0 at the other such columns, and on the leading columns L the
  * solution of S_L x = -S_q, exact since S_L has full column rank (least
- * squares, dgels).  N is nf x expect, row-major.
+ * squares, dgels).  N is nf x expect, row-major.  Z's columns are
+ * then independent by construction: cochain i alone is nonzero on the
+ * free column of the i-th such parameter.
  */
 static int
 null_vectors(hodge_ctx *c, const double *S, int nslot, int nf,
@@ -689,9 +697,6 @@ fill_basis(hodge_ctx *c, const hodge_csr *A, const struct peel *pl,
 					res[i] = fabs(acc[i]);
 		}
 		for (i = 0; i < wb; i++) {
-#ifdef COHOM_TRACE
-			fprintf(stderr, "TRACE col %d res=%.3g zmax=%.3g quick=%d\n", c0 + i, res[i], zmax[i], quick);
-#endif
 			if (quick && res[i] != 0) {
 				rc = 1;
 				goto out;
@@ -762,9 +767,6 @@ hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
 		goto out;
 	if (peel_order(c, A, fixed, &pl) < 0)
 		goto out;
-#ifdef COHOM_TRACE
-	fprintf(stderr, "TRACE nc=%d nr=%d nord=%d nf=%d\n", nc, nr, pl.nord, pl.nf);
-#endif
 	if (pl.nf < expect) {
 		hodge_fail(c, HODGE_ENUM, "null basis: found at most %d "
 		    "independent closed cochains, expected %d", pl.nf, expect);
@@ -792,9 +794,6 @@ hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
 	if (residual_rows(c, A, &pl, &S, &Sm, &nslot) < 0 ||
 	    (rank = exact_rank(c, Sm, nslot, pl.nf, lead)) < 0)
 		goto out;
-#ifdef COHOM_TRACE
-	fprintf(stderr, "TRACE general nslot=%d rank=%d\n", nslot, rank);
-#endif
 	if (pl.nf - rank != expect) {
 		hodge_fail(c, HODGE_ENUM, "null basis: found %d independent "
 		    "closed cochains, expected %d (%d free parameters, %d "

@@ -382,7 +382,9 @@ int hodge_spanning_forest(hodge_ctx *c, int nnodes, int nedges,
  * rows are constraints) among the vectors that vanish on the columns
  * with fixed[j] set.  Used with A = D1 and fixed = a spanning tree of
  * edges, its null space is a set of closed 1-cochains, one per class of
- * H^1.  The dimension found must equal expect, else HODGE_ENUM.
+ * H^1.  Entries must be integers (|a| < 2^31), as the D_k are; the rank
+ * is decided exactly.  The dimension found must equal expect, else
+ * HODGE_ENUM.
  */
 int hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
     const unsigned char *fixed, int expect, double *Z);

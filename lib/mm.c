@@ -244,14 +244,21 @@ shortest_exact(double v, char *d, int *nd, int *x)
 
 			up = rem > half || (rem == half && (r || (q & 1)));
 		}
-		tp = q + (uint64_t)up;
-		D = tp * unit;
-		a = (u128)D << (s + 1 + wide - k);
-		/* Ties between doubles go to the even mantissa. */
-		if (prec == 17 || (m & 1 ? lo < a && a < hi :
-		    lo <= a && a <= hi))
-			break;
+		/* the rounded candidate first, then the other neighbour of
+		 * v at this precision: the shortest form is one of the two */
+		for (int side = 0; side < 2; side++) {
+			tp = q + (uint64_t)(side ? !up : up);
+			D = tp * unit;
+			a = (u128)D << (s + 1 + wide - k);
+			/* Ties between doubles go to the even mantissa. */
+			if (prec == 17 || (m & 1 ? lo < a && a < hi :
+			    lo <= a && a <= hi))
+				goto found;
+		}
 	}
+	prec = 17;	/* not reached: 17 digits always read back */
+	tp = q + (uint64_t)up;
+found:
 	*x = 16 - k;
 	if (tp == pow10_u64[prec]) {
 		tp /= 10;
@@ -264,6 +271,35 @@ shortest_exact(double v, char *d, int *nd, int *x)
 	return prec;
 }
 #endif
+
+/*
+ * Add delta (+1 or -1) to the last of the prec digits d (exponent *x).
+ * -1 when the result would lose a digit (1000 - 1): that candidate has
+ * a shorter form, found at a lower precision.
+ */
+static int
+bump(char *d, int prec, int *x, int delta)
+{
+	int k;
+
+	if (delta > 0) {
+		for (k = prec - 1; k >= 0 && d[k] == '9'; k--)
+			d[k] = '0';
+		if (k >= 0)
+			d[k]++;
+		else {
+			d[0] = '1';
+			++*x;
+		}
+		return 0;
+	}
+	for (k = prec - 1; k >= 0 && d[k] == '0'; k--)
+		d[k] = '9';
+	if (k < 0 || (k == 0 && d[0] == '1'))
+		return -1;
+	d[k]--;
+	return 0;
+}
 
 /*
  * Shortest of %.15g, %.16g, %.17g that strtod reads back as v.  One
@@ -324,12 +360,22 @@ fmt_real(char *p, double v)
 				}
 			}
 		}
-		for (n = prec; n > 1 && d[n - 1] == '0'; n--)
-			;
-		end = layout_g(out, 0, d, n, x, prec);
-		*end = '\0';
-		if (prec == 17 || strtod(out, NULL) == v)
-			break;
+		/* the rounded digits, then their two neighbours in the last
+		 * place: the shortest form that reads back is among them */
+		for (int side = 0; side < 3; side++) {
+			char e[20];
+			int ex = x;
+
+			memcpy(e, d, sizeof e);
+			if (side && bump(e, prec, &ex, side == 1 ? 1 : -1) < 0)
+				continue;
+			for (n = prec; n > 1 && e[n - 1] == '0'; n--)
+				;
+			end = layout_g(out, 0, e, n, ex, prec);
+			*end = '\0';
+			if (prec == 17 || strtod(out, NULL) == v)
+				goto done;
+		}
 	}
 done:
 	if (neg)

@@ -763,8 +763,16 @@ read_entries(hodge_reader *r, hodge_obj *o, long lines)
 				first = t;
 		}
 		if (first < n) {
-			parse_entry(o, k + first, lines,
-			    r->buf + r->ls[first],
+			const char *s = r->buf + r->ls[first];
+			/* a banner among the entries: the object was cut short */
+			if (r->ls[first + 1] - r->ls[first] >= 14 &&
+			    memcmp(s, "%%MatrixMarket", 14) == 0)
+				return bad(r, r->line + 1 + first, NULL, "%s: "
+				    "expected %ld entries, got %ld before the "
+				    "next object's banner",
+				    objref(o, ref, sizeof ref), lines,
+				    k + first);
+			parse_entry(o, k + first, lines, s,
 			    r->buf + r->ls[first + 1] - 1, msg, sizeof msg);
 			return bad(r, r->line + 1 + first, o, "%s", msg);
 		}

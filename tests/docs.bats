@@ -6,6 +6,37 @@ load common
 
 MAN=$TOP/man
 
+# The examples of the pages run in the background from setup_file, in as
+# many lanes as there are processors (up to 4), while the other tests run;
+# each examples test below waits for its page.  lib/run_examples.sh runs
+# them (and makes the inputs some examples take for granted).
+examples_page() { # page: run its examples, leave PAGE.log and PAGE.rc
+	local r=$BATS_FILE_TMPDIR/ex/$(basename "$1") st=0
+	bash "$TESTS/lib/run_examples.sh" "$1" "$r" > "$r.log" 2>&1 || st=$?
+	echo "$st" > "$r.tmp" && mv "$r.tmp" "$r.rc"
+}
+
+setup_file() {
+	local lanes k p
+	export TESTS MESHES PYTHON HODGE_BIN
+	mkdir -p "$BATS_FILE_TMPDIR/ex"
+	lanes=$(nproc 2> /dev/null || echo 1)
+	[ "$lanes" -le 4 ] || lanes=4
+	echo "$lanes" > "$BATS_FILE_TMPDIR/ex/lanes"
+	for ((k = 0; k < lanes; k++)); do
+		{
+			for p in $(pages | awk -v k=$k -v n=$lanes 'NR % n == k'); do
+				examples_page "$p"
+			done
+			: > "$BATS_FILE_TMPDIR/ex/lane-$k.done"
+		} 3>&- < /dev/null &
+	done
+}
+
+teardown_file() {
+	wait
+}
+
 pages() { # every page of man/, one path a line
 	ls "$MAN"/*.[1-9]
 }
@@ -126,66 +157,21 @@ pwd"
 	assert_output --partial "unknown roff escape"
 }
 
-# Inputs that some examples take for granted, made only for the pages that
-# need them (they are reported, not hidden):
-#  - hodge-get.1 and hodge.5 run "hodge-ops torus.msh": the bundled
-#    tests/meshes/torus.msh (the D1 shape they print, (4880, 3327), is its).
-#  - hodge.5 names a scipy file u.mtx with sed: a 1-form on the edges of that
-#    torus written by scipy.io.mmwrite, 3327 x 1.
-example_inputs() { # page, in the scratch directory
-	case $1 in
-	hodge-get.1)
-		cp "$MESHES/torus.msh" . ;;
-	hodge.5)
-		cp "$MESHES/torus.msh" .
-		"$PYTHON" -c 'import numpy, scipy.io
-scipy.io.mmwrite("u.mtx", numpy.linspace(0, 1, 3327).reshape(-1, 1))' ;;
-	esac
-}
-
-# run_examples PAGE: every command of the EXAMPLES of man/PAGE, in order,
-# with bash -e -o pipefail in one scratch directory where tests/ is the
-# source tree's, python3 is $PYTHON (with scipy), the commands are the
-# build tree's.  Each must exit 0 with nothing on stderr but the commands'
-# own "hodge-CMD: " lines; output a page shows after a "$ " prompt must
-# be what the command prints, word for word.
+# run_examples PAGE: wait for the examples of man/PAGE, fail with their
+# problems; then cd to the scratch directory they ran in.
 run_examples() {
-	local page=$1 d=$T/examples-$1 f n=0 bad= st
-	mkdir -p "$d/bin" "$d/work"
-	ln -s "$TESTS" "$d/work/tests"
-	ln -s "$PYTHON" "$d/bin/python3"
-	"$PYTHON" "$TESTS/lib/man_examples.py" "$MAN/$page" "$d/cmds" ||
-		fail "$page: the examples cannot be extracted"
-	(cd "$d/work" && example_inputs "$page")
-	for f in "$d"/cmds/*.sh; do
-		[ -f "$f" ] || break
-		n=$((n + 1))
-		bash -n "$f" 2> "$d/err" || {
-			bad="$bad
-$page:$(basename "$f" .sh): not a shell command: $(cat "$f")"
-			continue
-		}
-		st=0
-		(cd "$d/work" && PATH="$d/bin:$HODGE_BIN:$PATH" \
-		    bash -e -o pipefail "$f") > "$d/out" 2> "$d/err" < /dev/null || st=$?
-		[ "$st" -eq 0 ] || bad="$bad
-$page:$(basename "$f" .sh): status $st: $(cat "$f")
-$(cat "$d/err")"
-		if grep -qvE '^hodge-[a-z]+: ' "$d/err"; then
-			bad="$bad
-$page:$(basename "$f" .sh): stderr: $(cat "$f")
-$(grep -vE '^hodge-[a-z]+: ' "$d/err")"
-		fi
-		if [ -f "${f%.sh}.out" ] &&
-		    [ "$(tr -s ' \t\n' '   ' < "${f%.sh}.out")" != "$(tr -s ' \t\n' '   ' < "$d/out")" ]; then
-			bad="$bad
-$page:$(basename "$f" .sh): shows '$(cat "${f%.sh}.out")', prints '$(cat "$d/out")'"
-		fi
+	local r=$BATS_FILE_TMPDIR/ex/$1 k=0
+	[ -f "$MAN/$1" ] || fail "no page man/$1"
+	while [ ! -f "$r.rc" ]; do
+		set -- "$1" "$BATS_FILE_TMPDIR"/ex/lane-*.done
+		[ ! -f "$2" ] || [ $(($# - 1)) -lt "$(cat "$BATS_FILE_TMPDIR/ex/lanes")" ] ||
+			fail "$1: the examples were not run"
+		sleep 0.2
+		k=$((k + 1))
+		[ "$k" -lt 1500 ] || fail "$1: examples still running after 300 s"
 	done
-	[ "$n" -gt 0 ] || bad="$bad
-$page: no examples"
-	[ -z "$bad" ] || fail "${bad#?}"
-	cd "$d/work"
+	[ "$(cat "$r.rc")" -eq 0 ] || fail "$(cat "$r.log")"
+	cd "$r/work"
 }
 
 @test "docs: examples of hodge-ops.1" {
@@ -242,6 +228,6 @@ $page: no examples"
 	for p in $(pages); do
 		page=$(basename "$p")
 		[[ "$known" == *" $page"[[:space:]]* ]] && continue
-		(run_examples "$page") || fail "$page: see above"
+		run_examples "$page"
 	done
 }

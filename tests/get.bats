@@ -28,6 +28,10 @@ names_of() { # stream -> its object names in order, one a line
 	sed -n 's/^%hodge name=\([^ ]*\).*/\1/p' "$1"
 }
 
+index_of() { # stream name -> the object's number in the stream, as 001
+	printf '%03d' "$(names_of "$1" | grep -nx -m 1 "$2" | cut -d: -f1)"
+}
+
 split_stream() { # stream dir: each object's text as it stands, dir/001 ...
 	mkdir -p "$2"
 	awk -v d="$2" '/^%%MatrixMarket/ { if (f) close(f); f = sprintf("%s/%03d", d, ++k) }
@@ -80,7 +84,9 @@ fails_quick() {
 	assert_success
 	assert_equal "$stderr" ""
 	echo "$output" > "$T/list"
-	[ "$(wc -l < "$T/list")" -eq 21 ]
+	# every object has a line (hodge-ops names them all)
+	[ "$(wc -l < "$T/list")" -eq "$(grep -c '^%%MatrixMarket' "$S")" ]
+	[ "$(wc -l < "$T/list")" -ge 21 ]
 	diff <(cut -f 1 "$T/list") <(names_of "$S")
 	# tab-separated, 9 fields: each one as the stream text says
 	awk -F '\t' 'NF != 9 { print "line " NR ": " NF " fields"; bad = 1 }
@@ -112,23 +118,23 @@ fails_quick() {
 			fail "$n: status $?"
 		[ ! -s "$T/err" ] || fail "$n: $(cat "$T/err")"
 	done
-	[ "$k" -eq 21 ]
+	[ "$k" -eq "$(grep -c '^%%MatrixMarket' "$f")" ]
 	diff -r "$T/want" "$T/got"
 	# a large object of the torus stream, stderr empty
 	split_stream "$S" "$T/tobj"
 	run --separate-stderr hodge-get -i "$S" D1
 	assert_success
 	assert_equal "$stderr" ""
-	hodge-get -i "$S" D1 | cmp - "$T/tobj/016"
+	hodge-get -i "$S" D1 | cmp - "$T/tobj/$(index_of "$S" D1)"
 }
 
 @test "hodge-get: several names, in the order given" {
 	split_stream "$S" "$T/obj"
-	# objects 19 S1, 15 D0, 2 vertices, 1 betti
+	o() { echo "$T/obj/$(index_of "$S" "$1")"; }
 	hodge-get -i "$S" S1 D0 vertices betti > "$T/got"
-	cat "$T/obj/019" "$T/obj/015" "$T/obj/002" "$T/obj/001" | cmp - "$T/got"
+	cat "$(o S1)" "$(o D0)" "$(o vertices)" "$(o betti)" | cmp - "$T/got"
 	# a name given twice is written twice
-	hodge-get -i "$S" betti betti | cmp - <(cat "$T/obj/001" "$T/obj/001")
+	hodge-get -i "$S" betti betti | cmp - <(cat "$(o betti)" "$(o betti)")
 }
 
 @test "hodge-get: every object taken out and concatenated is the stream, byte for byte" {
@@ -313,9 +319,11 @@ EOF
 	run check shortest "$@" "$T/c" S1 S2 -- "$T/b" S0 S1 S2 S3 vertices -- \
 	    "$BATS_FILE_TMPDIR/ball.hodge" L1t
 	assert_success
-	# values checked per stream
+	# values checked per stream: V + E + F + T + 3 V
 	[ "${#lines[@]}" -eq 7 ] || fail "$output"
-	[ "${lines[0]}" -eq 12960 ] && [ "${lines[2]}" -eq 3768 ] || fail "$output"
+	[ "${lines[0]}" -eq $((640 + 3327 + 4880 + 2193 + 3 * 640)) ] &&
+	    [ "${lines[2]}" -eq $((204 + 986 + 1374 + 592 + 3 * 204)) ] ||
+		fail "$output"
 }
 
 @test "hodge-get: doubles hard to print come back in shortest form" {
@@ -497,11 +505,11 @@ EOF
 }
 
 @test "hodge-get: an object cut short before the next banner is reported as missing entries" {
-	# KNOWN BUG (see the report): the stream is torus.hodge with the last
-	# entry line of D1 deleted.  hodge.5 (Strictness) documents the message
-	# "object 'D1' (line N): expected 14640 entries, got ..."; hodge-get
-	# instead parses the next banner as an entry of D1 and says
-	# "expected 3 fields (row column value), got 5".
+	# torus.hodge with the last entry line of D1 deleted.  hodge.5
+	# (Strictness) documents the message "object 'D1' (line N): expected
+	# 14640 entries, got ..."; the first build tested parsed the next banner
+	# as an entry of D1 and said "expected 3 fields (row column value),
+	# got 5".
 	d2=$(grep -n '^%hodge name=D2 ' "$S" | cut -d: -f1)
 	d1=$(grep -n '^%hodge name=D1 ' "$S" | cut -d: -f1)
 	sed "$((d2 - 2))d" "$S" > "$T/bad.mtx"
@@ -510,6 +518,22 @@ EOF
 		fail "file:line or object: $stderr"
 	[[ "$stderr" == *"object 'D1' (line $((d1 - 1))): expected 14640 entries, got 14639"* ]] ||
 		fail "does not say entries are missing: $stderr"
+	# the next banner in other letter case (hodge.5: "The words are read
+	# without regard to case"; %%MatrixMarket too, as is_banner reads it)
+	{ good; cat <<'EOF'; } > "$T/bad.mtx"
+%%MatrixMarket matrix array real general
+%hodge name=A
+3 1
+1
+2
+%%matrixmarket matrix array real general
+%hodge name=B
+1 1
+1
+EOF
+	fails_quick 1 hodge-get -i "$T/bad.mtx" A
+	[[ "$stderr" == "hodge-get: $T/bad.mtx:11: object 'A' (line 6): expected 3 entries, got 2"* ]] ||
+		fail "lower-case banner: $stderr"
 }
 
 @test "hodge-get: malformed headers and stream structure fail cleanly" {
@@ -624,7 +648,7 @@ EOF
 	[[ "$stderr" == "hodge-get: $T/nonexistent: No such file or directory" ]] ||
 		fail "$stderr"
 	fails_cleanly 4 hodge-get -l -i "$T/nonexistent"
-	[ -w /dev/full ] || skip "no /dev/full"
+	[ -w /dev/full ] || fail "no writable /dev/full to test write errors"
 	for args in "S1" "betti" "-l" "$(names_of "$S" | tr '\n' ' ')"; do
 		run bash -c "hodge-get -i '$S' $args > /dev/full"
 		assert_equal "$status" 4
@@ -646,12 +670,15 @@ EOF
 	sed 's/$/\r/' "$S" > "$T/crlf"
 	hodge-get -i "$T/crlf" $names | cmp - "$S"
 	hodge-get -l -i "$T/crlf" | cmp - <(hodge-get -l -i "$S")
-	sed 's/$/ \t  /' "$S" > "$T/blanks"
-	hodge-get -i "$T/blanks" $names | cmp - "$S"
-	sed 's/$/\t \r/' "$S" > "$T/both"
-	hodge-get -i "$T/both" $names | cmp - "$S"
+	# the smaller stream for the other forms
+	f=$BATS_FILE_TMPDIR/tet.hodge
+	names=$(names_of "$f")
+	sed 's/$/ \t  /' "$f" > "$T/blanks"
+	hodge-get -i "$T/blanks" $names | cmp - "$f"
+	sed 's/$/\t \r/' "$f" > "$T/both"
+	hodge-get -i "$T/both" $names | cmp - "$f"
 	hodge-get -d "$T/d" -i "$T/both"
-	hodge-get -i "$S" D2 | cmp - "$T/d/D2.mtx"
+	hodge-get -i "$f" D2 | cmp - "$T/d/D2.mtx"
 	# and a last line without its newline
 	printf '%%%%MatrixMarket matrix array real general\r\n%%hodge name=x  \r\n1 1\r\n0.25' > "$T/nonl"
 	run hodge-get -i "$T/nonl" x
