@@ -766,7 +766,7 @@ read_entries(hodge_reader *r, hodge_obj *o, long lines)
 			const char *s = r->buf + r->ls[first];
 			/* a banner among the entries: the object was cut short */
 			if (r->ls[first + 1] - r->ls[first] >= 14 &&
-			    memcmp(s, "%%MatrixMarket", 14) == 0)
+			    strncasecmp(s, "%%MatrixMarket", 14) == 0)
 				return bad(r, r->line + 1 + first, NULL, "%s: "
 				    "expected %ld entries, got %ld before the "
 				    "next object's banner",
