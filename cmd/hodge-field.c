@@ -261,11 +261,8 @@ main(int argc, char **argv)
 			return hodge_report(&c);
 	if (hodge_obj_write(&c, stdout, &obj) < 0)
 		return hodge_report(&c);
-	if (fflush(stdout) == EOF || ferror(stdout) || fclose(stdout) == EOF) {
-		hodge_fail(&c, HODGE_EIO, "write error on stdout: %s",
-		    strerror(errno));
+	if (hodge_close_stdout(&c) < 0)
 		return hodge_report(&c);
-	}
 	for (i = 0; i < o.nexpr; i++)
 		hodge_expr_free(ex[i]);
 	free(ex);

@@ -277,7 +277,6 @@ main(int argc, char **argv)
 	unsigned char *region = NULL;
 	char desc[HODGE_NAMELEN] = "";
 	const char *from;
-	FILE *in = stdin;
 	int i;
 
 	if (parse(argc, argv, &o) < 0) {
@@ -286,13 +285,7 @@ main(int argc, char **argv)
 	}
 	hodge_ctx_init(&c, prog);
 	from = o.input ? o.input : "<stdin>";
-	if (o.input && !(in = fopen(o.input, "r"))) {
-		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.input,
-		    strerror(errno));
-		return hodge_report(&c);
-	}
-	hodge_set_init(&set);
-	if (hodge_set_read(&c, &set, in, from) < 0 ||
+	if (hodge_stage_read(&c, o.input, &set) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)
 		return hodge_report(&c);
 	for (i = 0; i < o.nspec; i++)
@@ -313,17 +306,8 @@ main(int argc, char **argv)
 		hodge_csr_free(&L);
 		hodge_restrict_free(&r);
 	}
-	for (i = 0; !o.only_new && i < set.n; i++)
-		if (hodge_obj_write(&c, stdout, &set.obj[i]) < 0)
-			return hodge_report(&c);
-	for (i = 0; i < out.n; i++)
-		if (hodge_obj_write(&c, stdout, &out.obj[i]) < 0)
-			return hodge_report(&c);
-	if (fflush(stdout) == EOF || ferror(stdout) || fclose(stdout) == EOF) {
-		hodge_fail(&c, HODGE_EIO, "write error on stdout: %s",
-		    strerror(errno));
+	if (hodge_stage_write(&c, &set, &out, o.only_new) < 0)
 		return hodge_report(&c);
-	}
 	free(region);
 	hodge_ops_free(&op);
 	hodge_set_free(&set);

@@ -141,10 +141,8 @@ main(int argc, char **argv)
 	summary(&c, &o, &m, &k, &s);
 	if (hodge_emit_complex(&c, stdout, &k, &m, &s) < 0)
 		return hodge_report(&c);
-	if (fflush(stdout) == EOF || ferror(stdout) || fclose(stdout) == EOF) {
-		hodge_fail(&c, HODGE_EIO, "write error on stdout");
+	if (hodge_close_stdout(&c) < 0)
 		return hodge_report(&c);
-	}
 	hodge_star_free(&s);
 	hodge_complex_free(&k);
 	hodge_mesh_free(&m);

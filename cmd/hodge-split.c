@@ -305,7 +305,7 @@ main(int argc, char **argv)
 	unsigned masks[HODGE_NPARTS];
 	char tag[HODGE_NAMELEN], hfrom[160];
 	hodge_mixed_info mix;
-	FILE *f = stdin, *rep = NULL;
+	FILE *rep = NULL;
 
 	if (parse(argc, argv, &o) < 0) {
 		usage(stderr);
@@ -319,15 +319,9 @@ main(int argc, char **argv)
 		    strerror(errno));
 		return hodge_report(&c);
 	}
-	if (o.input && !(f = fopen(o.input, "r"))) {
-		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.input,
-		    strerror(errno));
-		return hodge_report(&c);
-	}
-	hodge_set_init(&in);
 	hodge_set_init(&out);
 	k = o.k;
-	if (hodge_set_read(&c, &in, f, o.input ? o.input : "<stdin>") < 0 ||
+	if (hodge_stage_read(&c, o.input, &in) < 0 ||
 	    hodge_ops_load(&c, &in, o.input ? o.input : "<stdin>", &op) < 0 ||
 	    hodge_field_get(&c, &in, &op, o.field, o.file, &k, &V, &m) < 0)
 		return hodge_report(&c);
@@ -427,17 +421,8 @@ main(int argc, char **argv)
 		if (hodge_set_add(&c, &out, &ob) < 0)
 			return hodge_report(&c);
 	}
-	for (i = 0; !o.only_new && i < in.n; i++)
-		if (hodge_obj_write(&c, stdout, &in.obj[i]) < 0)
-			return hodge_report(&c);
-	for (i = 0; i < out.n; i++)
-		if (hodge_obj_write(&c, stdout, &out.obj[i]) < 0)
-			return hodge_report(&c);
-	if (fflush(stdout) == EOF || ferror(stdout) || fclose(stdout) == EOF) {
-		hodge_fail(&c, HODGE_EIO, "write error on stdout: %s",
-		    strerror(errno));
+	if (hodge_stage_write(&c, &in, &out, o.only_new) < 0)
 		return hodge_report(&c);
-	}
 	if (rep) {
 		report(rep, "", &o, &op, &sp, qt, qn, hfrom, pfrom, pot.cond, pn);
 		if (ferror(rep) || fclose(rep) == EOF) {

@@ -572,4 +572,14 @@ int hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k,
 int hodge_split_newton(hodge_ctx *c, hodge_set *set, const hodge_ops *op,
     int k, int normal, const double *V, int m, hodge_split *s);
 
+/* ---- stages (stage.c) --------------------------------------------- */
+
+/* Read a whole stream from path (NULL or "-": stdin) into s. */
+int hodge_stage_read(hodge_ctx *c, const char *path, hodge_set *s);
+/* Write in (unless only_new), then out, then close stdout, checked. */
+int hodge_stage_write(hodge_ctx *c, const hodge_set *in,
+    const hodge_set *out, int only_new);
+/* fflush, ferror and fclose of stdout: a full disk is an error. */
+int hodge_close_stdout(hodge_ctx *c);
+
 #endif
