@@ -52,7 +52,7 @@ static void usage(void)
 {
 	fprintf(stderr,
 	    "usage: %s [-n N] [-f tetgen|gmsh] [-j jitter] [-s seed] [-L len]"
-	    " [-b] [-o base]\n"
+	    " [-bH] [-o base]\n"
 	    "  -n N       about N tets (6 n^3 for an n^3 grid of cubes;"
 	    " default 6000)\n"
 	    "  -f fmt     tetgen (.node then .ele, default) or gmsh (msh 2.2)\n"
@@ -60,6 +60,7 @@ static void usage(void)
 	    "  -s seed    seed of the generator (default 1)\n"
 	    "  -L len     box [0,len]^3 (default 1)\n"
 	    "  -b         gmsh: also write boundary triangles tagged 1..6\n"
+	    "  -H         holes: a tunnel along z and a cavity, Betti 1 1 1\n"
 	    "  -o base    write base.node + base.ele (or base.msh), not stdout\n",
 	    prog);
 	exit(2);
@@ -225,6 +226,29 @@ static double tet_volume(const double *a, const double *b, const double *c,
 	    u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0;
 }
 
+/*
+ * -H: the cubes of a tunnel along z (i, j in [n/3, n/2)) and of a cavity
+ * (i in [2n/3, 5n/6), j, k in [n/3, 2n/3)) are left out, so that the
+ * benchmarks meet harmonic fields (beta1 = beta2 = 1).
+ */
+static int holes;
+static long grid_n;
+
+static int
+cube_kept(long i, long j, long k)
+{
+	long n = grid_n;
+
+	if (!holes)
+		return 1;
+	if (i >= n / 3 && i < n / 2 && j >= n / 3 && j < n / 2)
+		return 0;
+	if (i >= 2 * n / 3 && i < 5 * n / 6 && j >= n / 3 && j < 2 * n / 3 &&
+	    k >= n / 3 && k < 2 * n / 3)
+		return 0;
+	return 1;
+}
+
 int main(int argc, char **argv)
 {
 	double ntarget = 6000, jitter = 0.2, len = 1.0;
@@ -239,6 +263,10 @@ int main(int argc, char **argv)
 			usage();
 		if (a[1] == 'b') {
 			bnd = 1;
+			continue;
+		}
+		if (a[1] == 'H') {
+			holes = 1;
 			continue;
 		}
 		if (a[1] == 'h')
@@ -289,6 +317,8 @@ int main(int argc, char **argv)
 	}
 	if (bnd && !gmsh)
 		die(2, "-b needs -f gmsh%s", "");
+	if (bnd && holes)
+		die(2, "-b and -H exclude each other%s", "");
 	if (jitter > 0.25)
 		fprintf(stderr, "%s: warning: jitter %g > 0.25 may invert tets\n",
 		    prog, jitter);
@@ -299,8 +329,11 @@ int main(int argc, char **argv)
 	/* grid too big for int indices */
 	if (n > 700)
 		die(2, "-n: too many tets (at most about 2e9)%s", "");
+	if (holes && n < 6)
+		die(2, "-H needs at least 6 cubes a side (-n 1296)%s", "");
+	grid_n = n;
 	const long m = n + 1;
-	const long nv = m * m * m, nt = 6 * n * n * n;
+	long nv = m * m * m, nt = 6 * n * n * n;
 	const double h = len / (double)n;
 
 	/* vertices, jittered */
@@ -344,6 +377,8 @@ int main(int argc, char **argv)
 		for (long j = 0; j < n; j++)
 			for (long i = 0; i < n; i++) {
 				const long v0 = i + m * (j + m * k);
+				if (!cube_kept(i, j, k))
+					continue;
 				for (int q = 0; q < 6; q++) {
 					long t[4];
 					cube_tet(q, v0, off, t);
@@ -362,6 +397,33 @@ int main(int argc, char **argv)
 		return 1;
 	}
 
+	/* with holes, number only the vertices that kept cubes use */
+	long *vnum = malloc((size_t)nv * sizeof *vnum);
+	if (!vnum)
+		die(5, "out of memory%s", "");
+	for (long p = 0; p < nv; p++)
+		vnum[p] = holes ? -1 : p;
+	if (holes) {
+		long used = 0, kept = 0;
+		for (long k = 0; k < n; k++)
+			for (long j = 0; j < n; j++)
+				for (long i = 0; i < n; i++) {
+					if (!cube_kept(i, j, k))
+						continue;
+					kept++;
+					for (int c = 0; c < 8; c++) {
+						long p = (i + (c & 1)) + m * ((j +
+						    (c >> 1 & 1)) + m * (k + (c >> 2)));
+						vnum[p] = 0;
+					}
+				}
+		for (long p = 0; p < nv; p++)
+			if (vnum[p] == 0)
+				vnum[p] = used++;
+		nv = used;
+		nt = 6 * kept;
+	}
+
 	out_t o;
 	char *path = NULL;
 	if (base) {
@@ -377,8 +439,10 @@ int main(int argc, char **argv)
 	}
 	out_long(&o, nv);
 	out_str(&o, gmsh ? "\n" : " 3 0 0\n");
-	for (long p = 0; p < nv; p++) {
-		out_long(&o, p + 1);
+	for (long p = 0; p < m * m * m; p++) {
+		if (vnum[p] < 0)
+			continue;
+		out_long(&o, vnum[p] + 1);
 		for (int a = 0; a < 3; a++) {
 			out_char(&o, ' ');
 			out_double(&o, xyz[3 * p + a]);
@@ -401,6 +465,8 @@ int main(int argc, char **argv)
 		for (long j = 0; j < n; j++)
 			for (long i = 0; i < n; i++) {
 				const long v0 = i + m * (j + m * k);
+				if (!cube_kept(i, j, k))
+					continue;
 				for (int q = 0; q < 6; q++) {
 					long t[4];
 					cube_tet(q, v0, off, t);
@@ -408,7 +474,7 @@ int main(int argc, char **argv)
 					out_str(&o, gmsh ? " 4 2 1 1" : "");
 					for (int a = 0; a < 4; a++) {
 						out_char(&o, ' ');
-						out_long(&o, t[a] + 1);
+						out_long(&o, vnum[t[a]] + 1);
 					}
 					out_char(&o, '\n');
 				}
