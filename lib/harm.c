@@ -53,19 +53,6 @@ hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m, const double *w)
 	return 0;
 }
 
-/* The entries of S_k kept by r. */
-static double *
-kept(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k)
-{
-	double *w = hodge_malloc(c, r->n[k], sizeof *w);
-	int i;
-
-	if (w)
-		for (i = 0; i < r->n[k]; i++)
-			w[i] = op->S[k][r->idx[k][i]];
-	return w;
-}
-
 /* Component of each tet: that of its first vertex (via D2, D1, D0). */
 static int
 tet_component(const hodge_ops *op, int t)
@@ -549,7 +536,7 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 	n = r.n[k];
 	info->n = n;
 	info->dim = dim;
-	if (!(w = kept(c, op, &r, k)) ||
+	if (!(w = hodge_star_kept(c, op, &r, k, 0)) ||
 	    !(H = hodge_calloc(c, (size_t)n * dim + 1, sizeof *H)))
 		goto out;
 	if (k == 0 || k == 3 || (dim == 0 && route == HODGE_HARM_FREE)) {

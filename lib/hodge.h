@@ -336,6 +336,9 @@ typedef struct hodge_restrict {
 int hodge_restrict_make(hodge_ctx *c, const hodge_ops *op, hodge_bc bc,
     const unsigned char *region, hodge_restrict *r);
 void hodge_restrict_free(hodge_restrict *r);
+/* The entries of S_d kept by r (their inverses if inv), a new array. */
+double *hodge_star_kept(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int d, int inv);
 /* L_{k,X}, lower triangle, indexed by the kept k-simplices of r. */
 int hodge_laplacian(hodge_ctx *c, const hodge_ops *op,
     const hodge_restrict *r, int k, hodge_csr *L);

@@ -96,11 +96,11 @@ out:
 }
 
 /* The entries of S_d kept by the restriction (inverted if inv). */
-static double *
-star_kept(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int d,
-    int inv)
+double *
+hodge_star_kept(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int d, int inv)
 {
-	double *w = hodge_malloc(c, r->n[d], sizeof *w);
+	double *w = hodge_malloc(c, r->n[d] + 1, sizeof *w);
 	int i;
 
 	if (w)
@@ -128,7 +128,7 @@ hodge_laplacian(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		/* D_{k,X}^T S_{k+1,X} D_{k,X} */
 		if (hodge_csr_select(c, &op->D[k], r->map[k + 1], r->n[k + 1],
 		    r->map[k], r->n[k], &b1) < 0 ||
-		    !(w1 = star_kept(c, op, r, k + 1, 0)))
+		    !(w1 = hodge_star_kept(c, op, r, k + 1, 0)))
 			goto out;
 		b[nterm] = &b1;
 		w[nterm++] = w1;
@@ -138,8 +138,8 @@ hodge_laplacian(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		if (hodge_csr_select(c, &op->D[k - 1], r->map[k], r->n[k],
 		    r->map[k - 1], r->n[k - 1], &t2) < 0 ||
 		    hodge_csr_transpose(c, &t2, &b2) < 0 ||
-		    !(sk = star_kept(c, op, r, k, 0)) ||
-		    !(w2 = star_kept(c, op, r, k - 1, 1)))
+		    !(sk = hodge_star_kept(c, op, r, k, 0)) ||
+		    !(w2 = hodge_star_kept(c, op, r, k - 1, 1)))
 			goto out;
 		hodge_csr_scale_cols(&b2, sk);
 		b[nterm] = &b2;

@@ -22,18 +22,6 @@
 #define ZERO_TOL 1e-8
 #define MAX_KERNEL 64
 
-static double *
-kept(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k)
-{
-	double *w = hodge_malloc(c, r->n[k] + 1, sizeof *w);
-	int i;
-
-	if (w)
-		for (i = 0; i < r->n[k]; i++)
-			w[i] = op->S[k][r->idx[k][i]];
-	return w;
-}
-
 /*
  * ker L_{k,r} by the eigen route without an expected dimension: more
  * eigenvalues are computed until one is clearly not zero.
@@ -54,7 +42,8 @@ hodge_kernel_basis(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		*K = hodge_malloc(c, 1, sizeof **K);
 		return *K ? 0 : -1;
 	}
-	if (!(w = kept(c, op, r, k)) || hodge_laplacian(c, op, r, k, &L) < 0)
+	if (!(w = hodge_star_kept(c, op, r, k, 0)) ||
+	    hodge_laplacian(c, op, r, k, &L) < 0)
 		goto out;
 	for (i = 0; i < n; i++) {
 		trs += w[i];
@@ -158,7 +147,8 @@ solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int d,
 	if (r->n[d] == 0)
 		return 0;
 	if (hodge_kernel_basis(c, op, r, d, &K, &q) < 0 ||
-	    !(w = kept(c, op, r, d)) || hodge_laplacian(c, op, r, d, &L) < 0 ||
+	    !(w = hodge_star_kept(c, op, r, d, 0)) ||
+	    hodge_laplacian(c, op, r, d, &L) < 0 ||
 	    hodge_solve_kernel(c, &L, K, q, w, b, m, cond) < 0)
 		goto out;
 	*qout = q;
