@@ -20,6 +20,9 @@
  *              (at least one is done; default 60)
  *   -t NT      call openblas_set_num_threads(NT) at start-up if the loaded
  *              BLAS provides it (looked up with dlsym, so optional)
+ *   -s NT      the same, then undo its side effect on the program's own
+ *              OpenMP thread count (OpenMP builds of OpenBLAS call
+ *              omp_set_num_threads inside openblas_set_num_threads)
  *   -q         only print the RESULT line
  *
  * The matrix is assembled column by column in an OpenMP parallel loop
@@ -30,6 +33,8 @@
  *
  * Output: one line
  *   RESULT key=value ...
+ * set is NT for -t, -NT for -s when it had to restore the OpenMP count;
+ * ompmax is omp_get_max_threads() before/after that call;
  * fact_min / fact_med are the best / median of the REPS factorizations;
  * cpu is this process's CPU time / wall time during them (2.0 = both
  * cores busy, spinning included) and other the average number of CPUs
@@ -324,20 +329,21 @@ static const char *ordname(int o)
 int main(int argc, char **argv)
 {
 	const char *prob = "scalar";
-	int reps = 3, nt = 0, quiet = 0, opt;
+	int reps = 3, nt = 0, quiet = 0, restore = 0, opt;
 	double tmax = 60;
 	const char *grid = NULL;
-	while ((opt = getopt(argc, argv, "p:n:r:T:t:q")) != -1) {
+	while ((opt = getopt(argc, argv, "p:n:r:T:t:s:q")) != -1) {
 		switch (opt) {
 		case 'p': prob = optarg; break;
 		case 'n': grid = optarg; break;
 		case 'r': reps = atoi(optarg); break;
 		case 'T': tmax = atof(optarg); break;
-		case 't': nt = atoi(optarg); break;
+		case 't': nt = atoi(optarg); restore = 0; break;
+		case 's': nt = atoi(optarg); restore = 1; break;
 		case 'q': quiet = 1; break;
 		default:
 			fprintf(stderr, "usage: cholbench [-p scalar|vector] [-n NX[xNYxNZ]] "
-			        "[-r REPS] [-T SECS] [-t OPENBLAS_THREADS] [-q]\n");
+			        "[-r REPS] [-T SECS] [-t|-s OPENBLAS_THREADS] [-q]\n");
 			return 2;
 		}
 	}
@@ -364,6 +370,11 @@ int main(int argc, char **argv)
 	int set_called = 0;
 	if (nt > 0 && ob_set) { ob_set(nt); set_called = 1; }
 	int omp_after = omp_get_max_threads();
+	if (restore && omp_after != omp_before) {
+		omp_set_num_threads(omp_before);
+		omp_after = omp_get_max_threads();
+		set_called = 2;
+	}
 
 	cholmod_common c, *cm = &c;
 	cholmod_start(cm);
@@ -437,7 +448,8 @@ int main(int argc, char **argv)
 		printf("LAPACK dpotrf_ from %s\n", libof("dpotrf_"));
 		if (ob_cfg) printf("OpenBLAS config: %s\n", ob_cfg());
 		printf("omp_get_max_threads: %d before, %d after "
-		       "openblas_set_num_threads\n", omp_before, omp_after);
+		       "openblas_set_num_threads%s\n", omp_before, omp_after,
+		       set_called == 2 ? " and restoring it" : "");
 	}
 	const char *e1 = getenv("OMP_NUM_THREADS"), *e2 = getenv("OMP_WAIT_POLICY"),
 	           *e3 = getenv("OPENBLAS_NUM_THREADS");
@@ -448,7 +460,8 @@ int main(int argc, char **argv)
 	       "solve=%.3f resid=%.1e err=%.1e ord=%s nsuper=%d cpu=%.2f "
 	       "other=%.2f chk=%.3g\n",
 	       prob, NX, NY, NZ, reps, n, nzA, lnz, fl / 1e9,
-	       e1 ? e1 : "-", e2 ? e2 : "-", e3 ? e3 : "-", set_called ? nt : 0,
+	       e1 ? e1 : "-", e2 ? e2 : "-", e3 ? e3 : "-",
+	       set_called ? (set_called == 2 ? -nt : nt) : 0,
 	       omp_before, omp_after, ob_par ? ob_par() : -1,
 	       ob_get ? ob_get() : -1, t_asm, t_touch / reps, t_an,
 	       first, fmin, fmed, fl / 1e9 / fmin, t_sol, rres, err,
