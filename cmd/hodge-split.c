@@ -27,6 +27,7 @@ struct opts {
 	int only_new;        /* -N */
 	int quiet;           /* -q */
 	const char *bc[3];   /* -t, -n, -u: tags of the T, N, U regions */
+	const char *label;   /* -b: object giving each face its region */
 };
 
 enum { REG_T, REG_N, REG_U };
@@ -36,7 +37,7 @@ usage(FILE *f)
 {
 	fprintf(f, "usage: %s [-Nq] [-f name | -F file] [-k 1|2] [-m mode] "
 	    "[-r report]\n"
-	    "       [-t tags] [-n tags] [-u tags] [-i file]\n"
+	    "       [-t tags] [-n tags] [-u tags | -b name] [-i file]\n"
 	    "  -f name  the field object of the stream (default V)\n"
 	    "  -F file  the field from a Matrix Market file (e.g. scipy's)\n"
 	    "  -k 1|2   its degree, when its rows do not tell\n"
@@ -46,6 +47,8 @@ usage(FILE *f)
 	    "  -t tags  mixed conditions: boundary faces where every part is\n"
 	    "  -n tags  tangential (-t), normal (-n), unconstrained (-u);\n"
 	    "  -u tags  tags comma-separated, or 'rest' for all others\n"
+	    "  -b name  the regions from an object: per face 1 = T, 2 = N,\n"
+	    "           3 = U on boundary faces, 0 inside\n"
 	    "  -r file  write the report to file instead of stderr\n"
 	    "  -i file  read the stream from file (default: stdin)\n"
 	    "  -N       write only the new objects, not the input\n"
@@ -62,7 +65,7 @@ parse(int argc, char **argv, struct opts *o)
 
 	memset(o, 0, sizeof *o);
 	o->field = "V";
-	while ((ch = getopt(argc, argv, "F:f:hi:k:m:Nn:qr:t:u:")) != -1) {
+	while ((ch = getopt(argc, argv, "b:F:f:hi:k:m:Nn:qr:t:u:")) != -1) {
 		switch (ch) {
 		case 't':
 			o->bc[REG_T] = optarg;
@@ -72,6 +75,9 @@ parse(int argc, char **argv, struct opts *o)
 			break;
 		case 'u':
 			o->bc[REG_U] = optarg;
+			break;
+		case 'b':
+			o->label = optarg;
 			break;
 		case 'F':
 			o->file = optarg;
@@ -115,6 +121,11 @@ parse(int argc, char **argv, struct opts *o)
 		default:
 			return -1;
 		}
+	}
+	if (o->label && (o->bc[0] || o->bc[1] || o->bc[2])) {
+		fprintf(stderr, "%s: -b and -t/-n/-u exclude each other\n",
+		    prog);
+		return -1;
 	}
 	if (optind < argc) {
 		fprintf(stderr, "%s: unexpected argument '%s'\n", prog,
@@ -177,14 +188,35 @@ group(const struct opts *o, int k, const char **names, unsigned *masks)
  * in exactly one region; 'rest' takes the faces no list names.
  */
 static int
-regions(hodge_ctx *c, const struct opts *o, const hodge_ops *op,
-    unsigned char *reg)
+regions(hodge_ctx *c, const struct opts *o, hodge_set *set,
+    const hodge_ops *op, unsigned char *reg)
 {
 	static const char opt[3] = {'t', 'n', 'u'};
 	int r, f, rest = -1;
 
 	for (f = 0; f < op->n[2]; f++)
 		reg[f] = 255;
+	if (o->label) {
+		hodge_obj *lo = hodge_set_need(c, set, o->label, "the stream");
+		if (!lo)
+			return -1;
+		if (lo->layout != HODGE_MM_ARRAY || lo->nrows != op->n[2] ||
+		    lo->ncols != 1)
+			return hodge_fail(c, HODGE_EDATA, "object '%s' (line %ld) "
+			    "must be an array of %d x 1, one region per face",
+			    o->label, lo->line, op->n[2]);
+		for (f = 0; f < op->n[2]; f++) {
+			double v = lo->v[f];
+			if (op->bnd[2][f] ? !(v == 1 || v == 2 || v == 3) : v != 0)
+				return hodge_fail(c, HODGE_EDATA, "object '%s': "
+				    "face %d is %g; a boundary face wants 1 (T), "
+				    "2 (N) or 3 (U), an interior face 0", o->label,
+				    f + 1, v);
+			if (op->bnd[2][f])
+				reg[f] = (unsigned char)(v - 1);
+		}
+		return 0;
+	}
 	for (r = 0; r < 3; r++) {
 		char buf[1024], *tok, *save;
 		if (!o->bc[r])
@@ -245,7 +277,10 @@ report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
 	    pre, o->file ? o->file : o->field, k, s->n, set[k], s->m,
 	    s->m == 1 ? "" : "s", modename[o->mode]);
 	/* Table 1 of the paper: the dimension of each part's space */
-	if (o->bc[0] || o->bc[1] || o->bc[2])
+	if (o->label)
+		fprintf(f, "%sdims h_t %d h_n %d (mixed conditions from %s)\n",
+		    pre, qt, qn, o->label);
+	else if (o->bc[0] || o->bc[1] || o->bc[2])
 		fprintf(f, "%sdims h_t %d h_n %d (mixed conditions: T %s, N %s, "
 		    "U %s)\n", pre, qt, qn, o->bc[0] ? o->bc[0] : "-",
 		    o->bc[1] ? o->bc[1] : "-", o->bc[2] ? o->bc[2] : "-");
@@ -339,7 +374,7 @@ main(int argc, char **argv)
 		/* form convention: a tangential k-form keeps all rows, a
 		 * normal one its interior rows */
 		int nrm = o.mode == NORM;
-		if (o.bc[0] || o.bc[1] || o.bc[2]) {
+		if (o.bc[0] || o.bc[1] || o.bc[2] || o.label) {
 			hodge_fail(&c, HODGE_EUSAGE, "-m %s and mixed "
 			    "conditions exclude each other", modename[o.mode]);
 			return hodge_report(&c);
@@ -349,11 +384,11 @@ main(int argc, char **argv)
 		qt = qn = 0;
 		pfrom = "Newtonian";
 		snprintf(hfrom, sizeof hfrom, "-");
-	} else if (o.bc[0] || o.bc[1] || o.bc[2]) {
+	} else if (o.bc[0] || o.bc[1] || o.bc[2] || o.label) {
 		unsigned char *reg = hodge_malloc(&c, op.n[2], 1);
 		unsigned char *nf = hodge_calloc(&c, op.n[2], 1);
 		unsigned char *uf = hodge_calloc(&c, op.n[2], 1);
-		if (!reg || !nf || !uf || regions(&c, &o, &op, reg) < 0)
+		if (!reg || !nf || !uf || regions(&c, &o, &in, &op, reg) < 0)
 			return hodge_report(&c);
 		for (i = 0; i < op.n[2]; i++) {
 			nf[i] = op.bnd[2][i] && reg[i] == REG_N;

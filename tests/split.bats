@@ -251,3 +251,23 @@ scipy.io.mmwrite('$T/V.mtx', V)"
 	hodge-split -N -m normal -F "$T/V.mtx" -r "$T/rep" -i "$T/ops" > /dev/null
 	awk '$3 == "energy" && $13 > 0.01 { ok = 1 } END { exit !ok }' "$T/rep"
 }
+
+@test "hodge-split -b: regions from a label object equal regions from tags" {
+	hodge-ops -q "$MESHES/tube.msh" > "$T/ops"
+	field random "$T/ops" "$T/V.mtx" 1 1
+	{
+		cat "$T/ops"
+		id=$(grep -o 'mesh=[0-9a-f]*' "$T/ops" | head -n 1)
+		echo '%%MatrixMarket matrix array integer general'
+		echo "%hodge name=bc $id rows=faces cols=region"
+		hodge-get -i "$T/ops" face_tag | grep -v '^%' |
+			awk 'NR == 1 { print; next } { print ($1 == 0 ? 0 : $1 == 1 ? 1 : 3) }'
+	} > "$T/lab"
+	hodge-split -q -N -F "$T/V.mtx" -b bc -i "$T/lab" > "$T/a"
+	hodge-split -q -N -F "$T/V.mtx" -t 1 -u 2,3 -i "$T/ops" > "$T/b"
+	splitcheck same "$T/a" "$T/b"
+	# a face with a bad region
+	sed '$s/.*/7/' "$T/lab" > "$T/bad"
+	fails_cleanly 1 hodge-split -F "$T/V.mtx" -b bc -i "$T/bad"
+	fails_cleanly 2 hodge-split -F "$T/V.mtx" -b bc -u 2 -i "$T/lab"
+}
