@@ -4,7 +4,7 @@
  * the BLAS variant and thread defaults for the hodge suite.
  *
  *   cholbench [-p scalar|vector] [-n NX[xNYxNZ]] [-r REPS] [-T SECS]
- *             [-t NT] [-q]
+ *             [-t NT | -s NT] [-w] [-q]
  *
  *   -p scalar  P1 (linear FEM) Laplacian + lumped mass shift on a
  *              jittered Kuhn tetrahedral mesh of an NX*NY*NZ vertex grid
@@ -14,7 +14,8 @@
  *              edge, plus a diagonal shift (3*NX*NY*NZ unknowns); the
  *              dense 3x3 coupling gives fill like an edge Laplacian
  *   -n G       grid vertices: NX (a cube) or NXxNYxNZ
- *              (default 48x48x48 scalar, 32x32x32 vector)
+ *              (default 48x48x48 scalar, 32x32x32 vector; bench/blas/run
+ *              uses 200x200x5 / 160x160x3 and the cubes 50 / 30)
  *   -r REPS    numeric factorizations after the one analysis (default 3)
  *   -T SECS    stop repeating once the factorizations took SECS in total
  *              (at least one is done; default 60)
@@ -23,6 +24,8 @@
  *   -s NT      the same, then undo its side effect on the program's own
  *              OpenMP thread count (OpenMP builds of OpenBLAS call
  *              omp_set_num_threads inside openblas_set_num_threads)
+ *   -w         wrap cholmod_factorize in omp_set_num_threads(1) ... restore
+ *              (what an OpenMP build of OpenBLAS follows for its threads)
  *   -q         only print the RESULT line
  *
  * The matrix is assembled column by column in an OpenMP parallel loop
@@ -329,10 +332,10 @@ static const char *ordname(int o)
 int main(int argc, char **argv)
 {
 	const char *prob = "scalar";
-	int reps = 3, nt = 0, quiet = 0, restore = 0, opt;
+	int reps = 3, nt = 0, quiet = 0, restore = 0, wrap = 0, opt;
 	double tmax = 60;
 	const char *grid = NULL;
-	while ((opt = getopt(argc, argv, "p:n:r:T:t:s:q")) != -1) {
+	while ((opt = getopt(argc, argv, "p:n:r:T:t:s:wq")) != -1) {
 		switch (opt) {
 		case 'p': prob = optarg; break;
 		case 'n': grid = optarg; break;
@@ -341,9 +344,10 @@ int main(int argc, char **argv)
 		case 't': nt = atoi(optarg); restore = 0; break;
 		case 's': nt = atoi(optarg); restore = 1; break;
 		case 'q': quiet = 1; break;
+		case 'w': wrap = 1; break;
 		default:
 			fprintf(stderr, "usage: cholbench [-p scalar|vector] [-n NX[xNYxNZ]] "
-			        "[-r REPS] [-T SECS] [-t|-s OPENBLAS_THREADS] [-q]\n");
+			        "[-r REPS] [-T SECS] [-t|-s OPENBLAS_THREADS] [-w] [-q]\n");
 			return 2;
 		}
 	}
@@ -408,8 +412,11 @@ int main(int argc, char **argv)
 		t0 = now();
 		chk += omp_touch(A);            /* libgomp workers now awake */
 		t_touch += now() - t0;
+		int nomp = omp_get_max_threads();
 		t0 = now();
+		if (wrap) omp_set_num_threads(1);
 		int ok = cholmod_factorize(A, L, cm);
+		if (wrap) omp_set_num_threads(nomp);
 		tf[r] = now() - t0;
 		wall += tf[r];
 		if (!ok || cm->status != CHOLMOD_OK) die("cholmod_factorize failed");
@@ -454,14 +461,14 @@ int main(int argc, char **argv)
 	const char *e1 = getenv("OMP_NUM_THREADS"), *e2 = getenv("OMP_WAIT_POLICY"),
 	           *e3 = getenv("OPENBLAS_NUM_THREADS");
 	printf("RESULT prob=%s grid=%dx%dx%d reps=%d n=%ld nnzA=%ld lnz=%.0f gflop=%.2f "
-	       "omp=%s wait=%s obenv=%s set=%d ompmax=%d/%d "
+	       "omp=%s wait=%s obenv=%s set=%d wrap=%d ompmax=%d/%d "
 	       "obpar=%d obthr=%d asm=%.3f touch=%.4f analyze=%.3f "
 	       "fact_first=%.3f fact_min=%.3f fact_med=%.3f gflops=%.1f "
 	       "solve=%.3f resid=%.1e err=%.1e ord=%s nsuper=%d cpu=%.2f "
 	       "other=%.2f chk=%.3g\n",
 	       prob, NX, NY, NZ, reps, n, nzA, lnz, fl / 1e9,
 	       e1 ? e1 : "-", e2 ? e2 : "-", e3 ? e3 : "-",
-	       set_called ? (set_called == 2 ? -nt : nt) : 0,
+	       set_called ? (set_called == 2 ? -nt : nt) : 0, wrap,
 	       omp_before, omp_after, ob_par ? ob_par() : -1,
 	       ob_get ? ob_get() : -1, t_asm, t_touch / reps, t_an,
 	       first, fmin, fmed, fl / 1e9 / fmin, t_sol, rres, err,
