@@ -255,6 +255,8 @@ main(int argc, char **argv)
 			return hodge_report(&c);
 	}
 
+	if (hodge_obj_check(&c, &obj) < 0)
+		return hodge_report(&c);
 	for (i = 0; !o.only_new && i < set.n; i++)
 		if (&set.obj[i] != old &&
 		    hodge_obj_write(&c, stdout, &set.obj[i]) < 0)

@@ -217,8 +217,13 @@ void hodge_obj_free(hodge_obj *o);
 /* Allocate i/j/v for the object's layout and sizes (already set). */
 int hodge_obj_alloc(hodge_ctx *c, hodge_obj *o);
 
+/* 0 if every value of o is finite; else -1 with HODGE_ENUM recorded,
+ * naming the object and the first bad entry's row and column. */
+int hodge_obj_check(hodge_ctx *c, const hodge_obj *o);
+
 /* Write one object.  Doubles are printed in the shortest form that reads
- * back bit-exact.  Returns 0, or -1 with HODGE_EIO recorded. */
+ * back bit-exact.  Returns 0, or -1 with HODGE_EIO recorded (or
+ * HODGE_ENUM, before anything is written, for a non-finite value). */
 int hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o);
 
 /* Buffered, strict reader of a stream of objects. */
@@ -311,7 +316,8 @@ typedef struct hodge_ops {
 int hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from,
     hodge_ops *op);
 void hodge_ops_free(hodge_ops *op);
-/* First non-positive entry of S_d (-1 if none); count if non-NULL. */
+/* First entry of S_d that is not positive with a finite inverse (-1 if
+ * none); count if non-NULL. */
 long hodge_ops_nonpos(const hodge_ops *op, int d, long *count);
 
 /* ---- Laplacians (lap.c) ------------------------------------------- */

@@ -9,6 +9,7 @@
  * where P_{k,X} drops the k-simplices in X: nothing for t, the boundary
  * for n, the closure of the boundary region A for L_{k,A}.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -107,6 +108,15 @@ hodge_star_kept(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		for (i = 0; i < r->n[d]; i++) {
 			double s = op->S[d][r->idx[d][i]];
 			w[i] = inv ? 1 / s : s;
+			/* a zero (or subnormal) entry cannot be inverted: say
+			 * so here rather than write infinities later */
+			if (inv && !isfinite(w[i])) {
+				hodge_fail(c, HODGE_ENUM, "S%d entry %d is %g: "
+				    "its inverse, in S%d^-1, is not finite",
+				    d, r->idx[d][i] + 1, s, d);
+				free(w);
+				return NULL;
+			}
 		}
 	return w;
 }

@@ -157,7 +157,9 @@ layout_g(char *p, int neg, const char *d, int n, int x, int prec)
 	return p;
 }
 
-/* The digits and exponent of printf's "%.*e" of v (v > 0). */
+/* The digits and exponent of printf's "%.*e" of v (v > 0 and finite:
+ * hodge_obj_write refuses the others before any formatting, and the
+ * loop is bounded all the same, for "inf" has no 'e'). */
 static int
 sci_digits(double v, int prec, char *d, int *x)
 {
@@ -165,10 +167,10 @@ sci_digits(double v, int prec, char *d, int *x)
 	int n = 0;
 
 	snprintf(s, sizeof s, "%.*e", prec - 1, v);
-	for (e = s; *e != 'e'; e++)
+	for (e = s; *e && *e != 'e' && n < 18; e++)
 		if (*e != '.')
 			d[n++] = *e;
-	*x = atoi(e + 1);
+	*x = *e == 'e' ? atoi(e + 1) : 0;
 	return n;
 }
 
@@ -483,6 +485,32 @@ chunk_buf(char *buf, long t)
 }
 
 int
+hodge_obj_check(hodge_ctx *c, const hodge_obj *o)
+{
+	long n = o->layout == HODGE_MM_ARRAY ? o->nrows * o->ncols : o->nnz;
+	long k, bad = -1;
+
+	/* The reader refuses inf and nan, so one here came from arithmetic
+	 * (an overflow, a division by a zero star): HODGE_ENUM. */
+#pragma omp parallel for reduction(max:bad) if (n > 65536)
+	for (k = 0; k < n; k++)
+		if (!isfinite(o->v[k]) && bad < 0)
+			bad = k;
+	if (bad < 0)
+		return 0;
+	for (k = 0; k < n && isfinite(o->v[k]); k++)
+		;
+	if (o->layout == HODGE_MM_COORD)
+		return hodge_fail(c, HODGE_ENUM, "object '%s': entry (%d,%d) is "
+		    "%s; nothing written", o->name, o->i[k] + 1, o->j[k] + 1,
+		    isnan(o->v[k]) ? "nan" : "infinite");
+	return hodge_fail(c, HODGE_ENUM, "object '%s': row %ld, column %ld "
+	    "is %s; nothing written", o->name, o->nrows ? k % o->nrows + 1 : 0,
+	    o->nrows ? k / o->nrows + 1 : 0, isnan(o->v[k]) ? "nan" :
+	    "infinite");
+}
+
+int
 hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o)
 {
 	char *buf;
@@ -490,7 +518,8 @@ hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o)
 	long nchunk, nbuf, c0, c1, ch, n;
 	int nt, rc = 0;
 
-	if (write_header(c, f, o) < 0)
+	/* Nothing of an object that could not be read back goes out. */
+	if (hodge_obj_check(c, o) < 0 || write_header(c, f, o) < 0)
 		return -1;
 	/* An array holds all its values, whatever nnz says. */
 	n = o->layout == HODGE_MM_ARRAY ? o->nrows * o->ncols : o->nnz;

@@ -3,6 +3,7 @@
  * taken from a set of objects and checked against each other, so that a
  * later stage never multiplies matrices of different sizes or meshes.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -174,14 +175,15 @@ fail:
 	return -1;
 }
 
-/* The first non-positive entry of S_d, or -1 if S_d is positive. */
+/* The first entry of S_d that is not positive with a finite inverse
+ * (the stages divide by star entries), or -1 if there is none. */
 long
 hodge_ops_nonpos(const hodge_ops *op, int d, long *count)
 {
 	long i, first = -1, n = 0;
 
 	for (i = 0; i < op->n[d]; i++)
-		if (!(op->S[d][i] > 0)) {
+		if (!(op->S[d][i] > 0) || !isfinite(1 / op->S[d][i])) {
 			if (first < 0)
 				first = i;
 			n++;

@@ -40,6 +40,10 @@ hodge_stage_write(hodge_ctx *c, const hodge_set *in, const hodge_set *out,
 {
 	int i;
 
+	/* All objects checked first, so that a bad one leaves stdout empty. */
+	for (i = 0; i < out->n; i++)
+		if (hodge_obj_check(c, &out->obj[i]) < 0)
+			return -1;
 	for (i = 0; !only_new && i < in->n; i++)
 		if (hodge_obj_write(c, stdout, &in->obj[i]) < 0)
 			return -1;
