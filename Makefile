@@ -15,7 +15,7 @@ MANDIR ?= $(PREFIX)/share/man
 
 CC ?= cc
 CFLAGS ?= -O2 -g
-WARN = -Wall -Wextra -Wshadow -Wno-unused-parameter
+WARN = -Wall -Wextra -Wshadow -Wno-unused-parameter -Wno-missing-field-initializers
 PKG_CONFIG ?= pkg-config
 
 # SuiteSparse 5.x on Debian ships no .pc files: try pkg-config first,
@@ -30,7 +30,8 @@ ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -fopenmp $(WARN) -Ilib \
 	$(SS_CFLAGS) $(ARPACK_CFLAGS) $(CFLAGS)
 LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(BLAS_LIBS) -fopenmp -lm
 
-LIBSRC = $(wildcard lib/*.c)
+LIBDIRS = util mesh dec solve split field stream stage
+LIBSRC = $(foreach d,$(LIBDIRS),$(wildcard lib/$(d)/*.c))
 LIBOBJ = $(LIBSRC:.c=.o)
 CMDSRC = $(wildcard cmd/*.c)
 CMDS = $(CMDSRC:.c=)
@@ -39,14 +40,16 @@ MAN57 = $(wildcard man/*.5) $(wildcard man/*.7)
 
 all: $(CMDS)
 
-lib/%.o: lib/%.c lib/hodge.h
+LIBHDR = lib/hodge.h lib/hodge_stage.h lib/impl.h $(wildcard lib/*/*.h)
+
+lib/%.o: lib/%.c $(LIBHDR)
 	$(CC) $(ALL_CFLAGS) -c -o $@ $<
 
 lib/libhodge.a: $(LIBOBJ)
 	rm -f $@
 	ar rcs $@ $(LIBOBJ)
 
-cmd/%: cmd/%.c lib/libhodge.a
+cmd/%: cmd/%.c lib/libhodge.a lib/hodge.h lib/hodge_stage.h
 	$(CC) $(ALL_CFLAGS) -o $@ $< lib/libhodge.a $(LDLIBS) $(LDFLAGS)
 
 scripts/genmesh: scripts/genmesh.c
@@ -66,13 +69,13 @@ install: all
 		$(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(MANDIR)/man7
 	install -m 755 $(CMDS) $(DESTDIR)$(BINDIR)
 	install -m 644 lib/libhodge.a $(DESTDIR)$(LIBDIR)
-	install -m 644 lib/hodge.h $(DESTDIR)$(INCDIR)
+	install -m 644 lib/hodge.h lib/hodge_stage.h $(DESTDIR)$(INCDIR)
 	install -m 644 $(MAN1) $(DESTDIR)$(MANDIR)/man1
 	for f in $(MAN57); do \
 		s=$${f##*.}; install -m 644 $$f $(DESTDIR)$(MANDIR)/man$$s; done
 
 clean:
-	rm -f lib/*.o lib/libhodge.a $(CMDS) scripts/genmesh
+	rm -f lib/*.o lib/*/*.o lib/libhodge.a $(CMDS) scripts/genmesh
 	rm -rf tests/tmp
 
 .PHONY: all check bench demo install clean

@@ -6,98 +6,67 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
-#include "hodge.h"
+#include "hodge_stage.h"
 
 static const char *prog = "hodge-field";
 
 struct opts {
-	const char *input;   /* -i, NULL: stdin */
-	int only_new;        /* -N: do not pass the input through */
-	int k;               /* -k: 1 or 2 */
+	hodge_common co;     /* -i, -N, -k */
 	const char *name;    /* -n: name of the new object */
-	char **expr;         /* 3 * nfield expressions: vx vy vz ... */
+	const char *expr[HODGE_CLI_MAXOPERAND]; /* vx vy vz ... */
 	int nexpr;
+	int quiet;
 };
 
-static void
-usage(FILE *f)
-{
-	fprintf(f, "usage: %s [-N] [-k 1|2] [-n name] [-i file] vx vy vz "
-	    "[vx vy vz ...]\n"
-	    "  vx vy vz  one vector field: three expressions in x, y, z with\n"
-	    "            numbers, pi, + - * / ^ ( ), sin cos tan exp log "
-	    "sqrt abs\n"
-	    "  -k 1      a 1-form: line integral along each edge (default)\n"
-	    "  -k 2      a 2-form: flux through each face\n"
-	    "  -n name   name of the new object (default V)\n"
-	    "  -i file   read the stream from file (default: stdin)\n"
-	    "  -N        write only the new object, not the input\n"
-	    "  -h        this help\n"
-	    "  Options come first; put -- before a first expression that "
-	    "starts with -.\n", prog);
-}
+static const hodge_opt table[] = {
+	{'k', "degree", "1|2", "1: a 1-form, line integrals along the edges "
+	    "(default); 2: a 2-form, fluxes through the faces"},
+	{'n', "name", "name", "name of the new object (default V)"},
+	HODGE_OPT_INPUT,
+	HODGE_OPT_NEW,
+	{0}
+};
 
 static int
 parse(int argc, char **argv, struct opts *o)
 {
-	const char *p;
-	int ch;
-	long k;
+	/* options first: "y -x 0" are three expressions, not an option */
+	hodge_cli cl = {prog, "[-Nq] [-k 1|2] [-n name] [-i file] vx vy vz "
+	    "[vx vy vz ...]", "  vx vy vz  one vector field: three "
+	    "expressions in x, y, z with numbers,\n            pi, + - * / ^ "
+	    "( ), sin cos tan exp log sqrt abs; put -- before\n            a "
+	    "first expression that starts with -\n", table, 1, -1,
+	    "no field given (want vx vy vz)", 1};
+	const char *arg, *p;
+	int ch, r;
 
 	memset(o, 0, sizeof *o);
-	o->k = 1;
+	o->co.k = 1;
 	o->name = "V";
-	/* '+': stop at the first expression, so that "y -x 0" are three
-	 * expressions and not an option -x */
-	while ((ch = getopt(argc, argv, "+hi:k:Nn:")) != -1) {
-		switch (ch) {
-		case 'h':
-			usage(stdout);
-			exit(0);
-		case 'i':
-			o->input = strcmp(optarg, "-") ? optarg : NULL;
-			break;
-		case 'k':
-			if (hodge_parse_long(optarg, 1, 2, &k) < 0) {
-				fprintf(stderr, "%s: -k wants 1 (edges) or 2 "
-				    "(faces), not '%s'\n", prog, optarg);
-				return -1;
-			}
-			o->k = (int)k;
-			break;
-		case 'N':
-			o->only_new = 1;
-			break;
-		case 'n':
-			for (p = optarg; *p >= '!' && *p <= '~'; p++)
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
+		if ((r = hodge_cli_common(&cl, ch, arg, &o->co)) < 0)
+			return HODGE_EUSAGE;
+		if (r == 0 && ch == 'n') {
+			for (p = arg; *p >= '!' && *p <= '~'; p++)
 				;
-			if (!*optarg || *p || p - optarg >= HODGE_NAMELEN) {
-				fprintf(stderr, "%s: -n wants a name of 1 to %d "
-				    "printable characters without blanks, not "
-				    "'%s'\n", prog, HODGE_NAMELEN - 1, optarg);
-				return -1;
-			}
-			o->name = optarg;
-			break;
-		default:
-			return -1;
+			if (!*arg || *p || p - arg >= HODGE_NAMELEN)
+				return hodge_cli_usage(&cl, "-n wants a name of "
+				    "1 to %d printable characters without "
+				    "blanks, not '%s'", HODGE_NAMELEN - 1, arg);
+			o->name = arg;
 		}
 	}
-	o->expr = argv + optind;
-	o->nexpr = argc - optind;
-	if (o->nexpr == 0) {
-		fprintf(stderr, "%s: no field given (want vx vy vz)\n", prog);
-		return -1;
-	}
-	if (o->nexpr % 3 != 0) {
-		fprintf(stderr, "%s: %d expression%s given: a field is three "
-		    "(vx vy vz), so the count must be a multiple of 3\n", prog,
+	if (ch < 0 || hodge_cli_end(&cl) < 0)
+		return cl.status;
+	o->quiet = cl.quiet;
+	memcpy(o->expr, cl.operand, sizeof o->expr);
+	o->nexpr = cl.noperand;
+	if (o->nexpr % 3 != 0)
+		return hodge_cli_usage(&cl, "%d expression%s given: a field is "
+		    "three (vx vy vz), so the count must be a multiple of 3",
 		    o->nexpr, o->nexpr == 1 ? "" : "s");
-		return -1;
-	}
-	return 0;
+	return -1;
 }
 
 /*
@@ -191,11 +160,10 @@ main(int argc, char **argv)
 	int *simp, ns, i, nfield;
 	long nv;
 
-	if (parse(argc, argv, &o) < 0) {
-		usage(stderr);
-		return HODGE_EUSAGE;
-	}
+	if ((i = parse(argc, argv, &o)) >= 0)
+		return i;
 	hodge_ctx_init(&c, prog);
+	c.quiet = o.quiet;
 	nfield = o.nexpr / 3;
 	/* every expression is checked before any input is read */
 	if (!(ex = hodge_calloc(&c, (size_t)o.nexpr, sizeof *ex)))
@@ -204,28 +172,24 @@ main(int argc, char **argv)
 		char label[32];
 
 		snprintf(label, sizeof label, "expression %d", i + 1);
-		if (hodge_expr_parse(&c, o.expr[i], label, &ex[i]) < 0) {
-			hodge_report(&c);
-			if (c.status == HODGE_EUSAGE)
-				usage(stderr);
-			return c.status;
-		}
+		if (hodge_expr_parse(&c, o.expr[i], label, &ex[i]) < 0)
+			return hodge_report(&c);
 	}
-	from = o.input ? o.input : "<stdin>";
-	if (o.input && !(in = fopen(o.input, "r"))) {
-		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.input,
+	from = o.co.input ? o.co.input : "<stdin>";
+	if (o.co.input && !(in = fopen(o.co.input, "r"))) {
+		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.co.input,
 		    strerror(errno));
 		return hodge_report(&c);
 	}
 	hodge_set_init(&set);
 	if (hodge_set_read(&c, &set, in, from) < 0 ||
 	    !(xyz = coordinates(&c, &set, from, &nv)) ||
-	    !(simp = simplices(&c, &set, setname[o.k], o.k + 1, nv, from,
+	    !(simp = simplices(&c, &set, setname[o.co.k], o.co.k + 1, nv, from,
 	    &ns)))
 		return hodge_report(&c);
 	/* a field replaces an older field of its name, nothing else */
 	old = hodge_set_find(&set, o.name);
-	if (!o.only_new && old && strcmp(old->kind, "1-form") != 0 &&
+	if (!o.co.only_new && old && strcmp(old->kind, "1-form") != 0 &&
 	    strcmp(old->kind, "2-form") != 0) {
 		hodge_fail(&c, HODGE_EDATA, "%s: the new object would replace "
 		    "object '%s' (line %ld), which is not a field; choose "
@@ -236,9 +200,9 @@ main(int argc, char **argv)
 	hodge_obj_init(&obj);
 	snprintf(obj.name, sizeof obj.name, "%s", o.name);
 	snprintf(obj.mesh, sizeof obj.mesh, "%s", set.mesh);
-	snprintf(obj.rows, sizeof obj.rows, "%s", setname[o.k]);
+	snprintf(obj.rows, sizeof obj.rows, "%s", setname[o.co.k]);
 	snprintf(obj.cols, sizeof obj.cols, "fields");
-	snprintf(obj.kind, sizeof obj.kind, "%d-form", o.k);
+	snprintf(obj.kind, sizeof obj.kind, "%d-form", o.co.k);
 	obj.layout = HODGE_MM_ARRAY;
 	obj.field = HODGE_MM_REAL;
 	obj.nrows = ns;
@@ -250,14 +214,14 @@ main(int argc, char **argv)
 		char what[32];
 
 		snprintf(what, sizeof what, "field %d", i + 1);
-		if (hodge_field_sample(&c, o.k, xyz, ns, simp, ex + 3 * i, what,
+		if (hodge_field_sample(&c, o.co.k, xyz, ns, simp, ex + 3 * i, what,
 		    obj.v + (size_t)ns * i) < 0)
 			return hodge_report(&c);
 	}
 
 	if (hodge_obj_check(&c, &obj) < 0)
 		return hodge_report(&c);
-	for (i = 0; !o.only_new && i < set.n; i++)
+	for (i = 0; !o.co.only_new && i < set.n; i++)
 		if (&set.obj[i] != old &&
 		    hodge_obj_write(&c, stdout, &set.obj[i]) < 0)
 			return hodge_report(&c);

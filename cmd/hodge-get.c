@@ -3,9 +3,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
-#include "hodge.h"
+#include "hodge_stage.h"
 
 static const char *prog = "hodge-get";
 
@@ -13,71 +12,57 @@ struct opts {
 	int list;          /* -l */
 	const char *dir;   /* -d dir */
 	const char *input; /* -i file, NULL or "-" for stdin */
-	char **names;      /* the objects asked for */
+	const char *names[HODGE_CLI_MAXOPERAND]; /* the objects asked for */
 	int nnames;
+	int quiet;
 };
 
-static void
-usage(int status)
-{
-	FILE *f = status ? stderr : stdout;
+static const hodge_opt table[] = {
+	{'l', "list", NULL, "list the objects: name, size, rows, columns, "
+	    "kind"},
+	{'d', "dir", "dir", "write each object (or each named one) to "
+	    "dir/NAME.mtx"},
+	HODGE_OPT_INPUT,
+	{0}
+};
 
-	fprintf(f, "usage: %s [-i file] name ...\n"
-	    "       %s -l [-i file]\n"
-	    "       %s -d dir [-i file] [name ...]\n", prog, prog, prog);
-	exit(status);
-}
-
-static void
+/* -1: go on; else the status to exit with */
+static int
 parse_opts(int argc, char **argv, struct opts *op)
 {
+	hodge_cli cl = {prog, "[-i file] name ... | -l [-i file] | -d dir "
+	    "[-i file] [name ...]", NULL, table, 0, -1, NULL, 0};
+	const char *arg;
 	int ch, k;
 
 	memset(op, 0, sizeof *op);
-	opterr = 0;	/* our own messages, with our name */
-	while ((ch = getopt(argc, argv, ":d:hi:l")) != -1)
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0)
 		switch (ch) {
 		case 'd':
-			op->dir = optarg;
-			break;
-		case 'h':
-			usage(0);
+			op->dir = arg;
 			break;
 		case 'i':
-			op->input = optarg;
+			op->input = arg;
 			break;
 		case 'l':
 			op->list = 1;
 			break;
-		case ':':
-			fprintf(stderr, "%s: option -%c needs an argument\n",
-			    prog, optopt);
-			usage(HODGE_EUSAGE);
-			break;
-		default:
-			fprintf(stderr, "%s: unknown option -%c\n", prog,
-			    optopt);
-			usage(HODGE_EUSAGE);
 		}
-	op->names = argv + optind;
-	op->nnames = argc - optind;
-	if (op->list && op->dir) {
-		fprintf(stderr, "%s: -l and -d exclude each other\n", prog);
-		usage(HODGE_EUSAGE);
-	}
-	if (op->list && op->nnames) {
-		fprintf(stderr, "%s: -l takes no names\n", prog);
-		usage(HODGE_EUSAGE);
-	}
+	if (ch < 0 || hodge_cli_end(&cl) < 0)
+		return cl.status;
+	op->quiet = cl.quiet;
+	memcpy(op->names, cl.operand, sizeof op->names);
+	op->nnames = cl.noperand;
+	if (op->list && op->dir)
+		return hodge_cli_usage(&cl, "-l and -d exclude each other");
+	if (op->list && op->nnames)
+		return hodge_cli_usage(&cl, "-l takes no names");
 	for (k = 0; k < op->nnames; k++)
-		if (!op->names[k][0]) {
-			fprintf(stderr, "%s: empty object name\n", prog);
-			usage(HODGE_EUSAGE);
-		}
-	if (!op->list && !op->dir && !op->nnames) {
-		fprintf(stderr, "%s: no object names given\n", prog);
-		usage(HODGE_EUSAGE);
-	}
+		if (!op->names[k][0])
+			return hodge_cli_usage(&cl, "empty object name");
+	if (!op->list && !op->dir && !op->nnames)
+		return hodge_cli_usage(&cl, "no object names given");
+	return -1;
 }
 
 static int
@@ -255,9 +240,12 @@ main(int argc, char **argv)
 	struct opts op;
 	const char *file = "<stdin>";
 	FILE *in = stdin;
+	int rc;
 
+	if ((rc = parse_opts(argc, argv, &op)) >= 0)
+		return rc;
 	hodge_ctx_init(&c, prog);
-	parse_opts(argc, argv, &op);
+	c.quiet = op.quiet;
 	if (op.input && strcmp(op.input, "-") != 0) {
 		file = op.input;
 		if (!(in = fopen(file, "r"))) {

@@ -6,9 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include <unistd.h>
 
-#include "hodge.h"
+#include "hodge_stage.h"
 
 static const char *prog = "hodge-harm";
 
@@ -16,115 +15,82 @@ static const char *prog = "hodge-harm";
  * leaves stdout empty. */
 static hodge_set out;
 
-#define MAXSPEC 8
-
 struct opts {
 	const char *input;         /* -i, NULL: stdin */
 	int only_new;              /* -N */
-	hodge_harm_route route;    /* -r */
-	long spectrum;             /* -s N: the N lowest eigenpairs instead */
+	hodge_harm_route route;    /* -a */
+	long spectrum;             /* -S N: the N lowest eigenpairs instead */
 	int quiet;                 /* -q */
-	int k[MAXSPEC];
-	hodge_bc bc[MAXSPEC];
-	int nspec;
+	hodge_specs sp;
 };
 
 static const char *const setname[4] = {"vertices", "edges", "faces", "tets"};
 
-static void
-usage(FILE *f)
-{
-	fprintf(f, "usage: %s [-Nq] [-r eigen|free] [-s N] [-i file] "
-	    "[spec ...]\n"
-	    "  spec   kX, k = 0..3, X = t or n; default: 1t 1n 2t 2n\n"
-	    "  -r     route: eigen (ARPACK, default) or free (no eigensolve)\n"
-	    "  -s N   write the N lowest eigenpairs of each L_kX instead\n"
-	    "  -i     read the stream from file (default: stdin)\n"
-	    "  -N     write only the new objects, not the input\n"
-	    "  -q     no report on stderr\n"
-	    "  -h     this help\n", prog);
-}
-
-static int
-add(struct opts *o, int k, hodge_bc bc)
-{
-	int i;
-
-	for (i = 0; i < o->nspec; i++)
-		if (o->k[i] == k && o->bc[i] == bc)
-			return 0;
-	if (o->nspec == MAXSPEC)
-		return -1;
-	o->k[o->nspec] = k;
-	o->bc[o->nspec++] = bc;
-	return 0;
-}
+static const hodge_opt table[] = {
+	{'i', "input", "file", "read the stream from file (default: stdin)"},
+	{'N', "new-only", NULL, "write only the new objects, not the input"},
+	{'a', "route", "route", "eigen (ARPACK, default) or free (no "
+	    "eigensolve)"},
+	{'S', "spectrum", "N", "write the N lowest eigenpairs of each L_kX "
+	    "instead"},
+	{'r', NULL, "route", "", "the route is -a now (-r is a report file "
+	    "everywhere)"},
+	{'s', NULL, "N", "", "the spectrum is -S now (-s is the star "
+	    "everywhere)"},
+	{0}
+};
 
 static int
 parse(int argc, char **argv, struct opts *o)
 {
-	int ch, i;
+	static const char *const routes[] = {"eigen", "free"};
+	hodge_cli cl = {prog, "[-Nq] [-a eigen|free] [-S N] [-i file] "
+	    "[spec ...]", "  spec  kX, k = 0..3, X = t or n; default: 1t 1n "
+	    "2t 2n\n", table, 0, -1, NULL, 0};
+	const char *arg;
+	int ch, i, k, x;
 
 	memset(o, 0, sizeof *o);
-	while ((ch = getopt(argc, argv, "hi:Nqr:s:")) != -1) {
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0)
 		switch (ch) {
-		case 'h':
-			usage(stdout);
-			exit(0);
 		case 'i':
-			o->input = strcmp(optarg, "-") ? optarg : NULL;
+			o->input = strcmp(arg, "-") ? arg : NULL;
 			break;
 		case 'N':
 			o->only_new = 1;
 			break;
-		case 'q':
-			o->quiet = 1;
-			break;
+		case 'a':
 		case 'r':
-			if (strcmp(optarg, "eigen") == 0)
-				o->route = HODGE_HARM_EIGEN;
-			else if (strcmp(optarg, "free") == 0)
-				o->route = HODGE_HARM_FREE;
-			else {
-				fprintf(stderr, "%s: unknown route '%s' (eigen "
-				    "or free)\n", prog, optarg);
-				return -1;
-			}
+			if ((i = hodge_cli_word(&cl, "-a", arg, routes, 2)) < 0)
+				return HODGE_EUSAGE;
+			o->route = i ? HODGE_HARM_FREE : HODGE_HARM_EIGEN;
 			break;
+		case 'S':
 		case 's':
-			if (hodge_parse_long(optarg, 1, 100000, &o->spectrum) < 0) {
-				fprintf(stderr, "%s: -s wants a count of "
-				    "eigenpairs in 1..100000, not '%s'\n", prog,
-				    optarg);
-				return -1;
-			}
+			if (hodge_cli_int(&cl, "-S", arg, 1, 100000,
+			    &o->spectrum) < 0)
+				return HODGE_EUSAGE;
 			break;
-		default:
-			return -1;
 		}
+	if (ch < 0 || hodge_cli_end(&cl) < 0)
+		return cl.status;
+	o->quiet = cl.quiet;
+	for (i = 0; i < cl.noperand; i++) {
+		if ((x = hodge_cli_laplacian(&cl, cl.operand[i], "tn", &k)) < 0)
+			return HODGE_EUSAGE;
+		if (hodge_specs_add(&o->sp, k, x ? HODGE_BC_NORMAL :
+		    HODGE_BC_TANGENTIAL) < 0)
+			return hodge_cli_usage(&cl, "too many spaces");
 	}
-	for (i = optind; i < argc; i++) {
-		const char *s = argv[i];
-		if (strlen(s) != 2 || s[0] < '0' || s[0] > '3' ||
-		    (s[1] != 't' && s[1] != 'n')) {
-			fprintf(stderr, "%s: bad space '%s' (want 0t..3t or "
-			    "0n..3n)\n", prog, s);
-			return -1;
-		}
-		add(o, s[0] - '0', s[1] == 't' ? HODGE_BC_TANGENTIAL :
-		    HODGE_BC_NORMAL);
+	if (o->sp.n == 0) {
+		hodge_specs_add(&o->sp, 1, HODGE_BC_TANGENTIAL);
+		hodge_specs_add(&o->sp, 1, HODGE_BC_NORMAL);
+		hodge_specs_add(&o->sp, 2, HODGE_BC_TANGENTIAL);
+		hodge_specs_add(&o->sp, 2, HODGE_BC_NORMAL);
 	}
-	if (o->nspec == 0) {
-		add(o, 1, HODGE_BC_TANGENTIAL);
-		add(o, 1, HODGE_BC_NORMAL);
-		add(o, 2, HODGE_BC_TANGENTIAL);
-		add(o, 2, HODGE_BC_NORMAL);
-	}
-	if (o->spectrum && o->route == HODGE_HARM_FREE) {
-		fprintf(stderr, "%s: -s needs the eigen route\n", prog);
-		return -1;
-	}
-	return 0;
+	if (o->spectrum && o->route == HODGE_HARM_FREE)
+		return hodge_cli_usage(&cl, "-S needs the eigen route");
+	return -1;
 }
 
 static double
@@ -305,32 +271,31 @@ main(int argc, char **argv)
 	const char *from;
 	int i;
 
-	if (parse(argc, argv, &o) < 0) {
-		usage(stderr);
-		return HODGE_EUSAGE;
-	}
+	if ((i = parse(argc, argv, &o)) >= 0)
+		return i;
 	hodge_ctx_init(&c, prog);
+	c.quiet = o.quiet;
 	from = o.input ? o.input : "<stdin>";
 	if (hodge_stage_read(&c, o.input, &set) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)
 		return hodge_report(&c);
-	for (i = 0; i < o.nspec; i++)
-		if (check_stars(&c, &op, o.k[i], o.bc[i], from) < 0)
+	for (i = 0; i < o.sp.n; i++)
+		if (check_stars(&c, &op, o.sp.k[i], o.sp.bc[i], from) < 0)
 			return hodge_report(&c);
 	hodge_set_init(&out);
-	for (i = 0; i < o.nspec; i++) {
-		char bcl = o.bc[i] == HODGE_BC_TANGENTIAL ? 't' : 'n';
+	for (i = 0; i < o.sp.n; i++) {
+		char bcl = o.sp.bc[i] == HODGE_BC_TANGENTIAL ? 't' : 'n';
 		char name[16];
 		hodge_harm_info info;
 		double *H, t0 = now();
 
 		if (o.spectrum) {
-			if (spectrum(&c, &o, &op, o.k[i], o.bc[i]) < 0)
+			if (spectrum(&c, &o, &op, o.sp.k[i], o.sp.bc[i]) < 0)
 				return hodge_report(&c);
 			continue;
 		}
-		snprintf(name, sizeof name, "H%d%c", o.k[i], bcl);
-		if (hodge_harm_basis(&c, &op, o.k[i], o.bc[i], o.route, &info,
+		snprintf(name, sizeof name, "H%d%c", o.sp.k[i], bcl);
+		if (hodge_harm_basis(&c, &op, o.sp.k[i], o.sp.bc[i], o.route, &info,
 		    &H) < 0)
 			return hodge_report(&c);
 		if (!o.quiet) {
@@ -338,12 +303,12 @@ main(int argc, char **argv)
 				report_vals(&c, name, &info, now() - t0);
 			else
 				hodge_warn(&c, "%s: dim %d, %d rows, %s; %.2f s",
-				    name, info.dim, info.n, o.k[i] == 0 ||
-				    o.k[i] == 3 ? "constants per component" :
+				    name, info.dim, info.n, o.sp.k[i] == 0 ||
+				    o.sp.k[i] == 3 ? "constants per component" :
 				    "eigen-free", now() - t0);
 		}
-		if (emit(&c, &op, name, o.k[i], o.bc[i], info.n, info.dim, H,
-		    o.k[i] == 0 || o.k[i] == 3 ? "constants" :
+		if (emit(&c, &op, name, o.sp.k[i], o.sp.bc[i], info.n, info.dim, H,
+		    o.sp.k[i] == 0 || o.sp.k[i] == 3 ? "constants" :
 		    o.route == HODGE_HARM_FREE ? "free" : "eigen",
 		    "harmonic") < 0)
 			return hodge_report(&c);

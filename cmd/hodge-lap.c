@@ -4,9 +4,8 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
-#include "hodge.h"
+#include "hodge_stage.h"
 
 static const char *prog = "hodge-lap";
 
@@ -14,203 +13,126 @@ static const char *prog = "hodge-lap";
  * leaves stdout empty. */
 static hodge_set out;
 
-#define MAXSPEC 16
-#define MAXTAGS 64
-
 struct opts {
 	const char *input;      /* -i, NULL: stdin */
 	int only_new;           /* -N: do not pass the input through */
-	int tags[MAXTAGS];      /* -A: tags of region A */
-	int ntags;
-	const char *label;      /* -a: object flagging the faces of A */
-	int k[MAXSPEC];         /* requested Laplacians: degree ... */
-	hodge_bc bc[MAXSPEC];   /* ... and boundary condition */
-	int nspec;
+	hodge_regions reg;      /* -b n=TAGS, -B OBJECT: region A */
+	hodge_specs sp;         /* the Laplacians asked for */
+	int quiet;
 };
 
-static void
-usage(FILE *f)
-{
-	fprintf(f, "usage: %s [-N] [-A tag[,tag...] | -a object] [-i file] "
-	    "spec ...\n"
-	    "  spec   kX with k = 0..3 and X = t (tangential), n (normal),\n"
-	    "         A (normal on region A, tangential elsewhere); "
-	    "or 'all'\n"
-	    "  -A     region A: boundary faces with these tags (face_tag)\n"
-	    "  -a     region A: boundary faces flagged by this object\n"
-	    "  -i     read the stream from file (default: stdin)\n"
-	    "  -N     write only the new objects, not the input\n"
-	    "  -h     this help\n", prog);
-}
-
-static int
-parse_tags(const char *s, struct opts *o)
-{
-	char buf[1024], *tok, *save;
-
-	if (strlen(s) >= sizeof buf)
-		return -1;
-	strcpy(buf, s);
-	for (tok = strtok_r(buf, ",", &save); tok;
-	    tok = strtok_r(NULL, ",", &save)) {
-		long v;
-		if (o->ntags == MAXTAGS ||
-		    hodge_parse_long(tok, 1, 1L << 30, &v) < 0)
-			return -1;
-		o->tags[o->ntags++] = (int)v;
-	}
-	return o->ntags ? 0 : -1;
-}
-
-static int
-add_spec(struct opts *o, int k, hodge_bc bc)
-{
-	int i;
-
-	for (i = 0; i < o->nspec; i++)
-		if (o->k[i] == k && o->bc[i] == bc)
-			return 0;
-	if (o->nspec == MAXSPEC)
-		return -1;
-	o->k[o->nspec] = k;
-	o->bc[o->nspec++] = bc;
-	return 0;
-}
+static const hodge_opt table[] = {
+	{'i', "input", "file", "read the stream from file (default: stdin)"},
+	{'N', "new-only", NULL, "write only the new objects, not the input"},
+	{'b', "boundary", "n=tags", "region A of the A Laplacians: the "
+	    "boundary faces with these tags (face_tag); the others are T"},
+	{'B', "boundary-object", "object", "region A from an object: 2 (N) on "
+	    "the faces of A, 1 (T) on the other boundary faces, 0 inside"},
+	{'A', NULL, "tags", "", "use -b n=TAGS"},
+	{'a', NULL, "object", "", "use -B OBJECT (with 2 on the faces of A; "
+	    "the old 0/1 flags are still read)"},
+	{0}
+};
 
 static int
 parse(int argc, char **argv, struct opts *o)
 {
-	int ch, i, region = 0;
+	static const hodge_bc bcs[3] = {HODGE_BC_TANGENTIAL, HODGE_BC_NORMAL,
+	    HODGE_BC_REGION};
+	hodge_cli cl = {prog, "[-Nq] [-b n=tags | -B object] [-i file] "
+	    "spec ...", "  spec  kX, k = 0..3, X = t (tangential), n (normal) "
+	    "or A (normal on\n        region A, tangential elsewhere); or "
+	    "'all' (every kt and kn)\n", table, 1, -1,
+	    "no Laplacian asked for", 0};
+	const char *arg;
+	int ch, i, k, x, region = 0;
 
 	memset(o, 0, sizeof *o);
-	while ((ch = getopt(argc, argv, "A:a:hi:N")) != -1) {
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0)
 		switch (ch) {
 		case 'A':
-			if (parse_tags(optarg, o) < 0) {
-				fprintf(stderr, "%s: -A wants positive tags "
-				    "separated by commas, not '%s'\n", prog,
-				    optarg);
-				return -1;
-			}
+			if (o->reg.tags[HODGE_REGION_N])
+				return hodge_cli_usage(&cl, "region A given "
+				    "twice");
+			o->reg.tags[HODGE_REGION_N] = arg;
+			break;
+		case 'b':
+			if (hodge_regions_add(&cl, &o->reg, arg) < 0)
+				return HODGE_EUSAGE;
+			if (o->reg.tags[HODGE_REGION_U] ||
+			    o->reg.tags[HODGE_REGION_T])
+				return hodge_cli_usage(&cl, "L_{k,A} has one "
+				    "region, A (-b n=TAGS); the rest is "
+				    "tangential");
 			break;
 		case 'a':
-			o->label = optarg;
+			o->reg.flags_object = 1;
+			/* FALLTHROUGH */
+		case 'B':
+			o->reg.object = arg;
 			break;
-		case 'h':
-			usage(stdout);
-			exit(0);
 		case 'i':
-			o->input = strcmp(optarg, "-") ? optarg : NULL;
+			o->input = strcmp(arg, "-") ? arg : NULL;
 			break;
 		case 'N':
 			o->only_new = 1;
 			break;
-		default:
-			return -1;
 		}
-	}
-	for (i = optind; i < argc; i++) {
-		const char *s = argv[i];
-		int k;
-
-		if (strcmp(s, "all") == 0) {
+	if (ch < 0 || hodge_cli_end(&cl) < 0)
+		return cl.status;
+	o->quiet = cl.quiet;
+	for (i = 0; i < cl.noperand; i++) {
+		if (strcmp(cl.operand[i], "all") == 0) {
 			for (k = 0; k < 4; k++)
-				if (add_spec(o, k, HODGE_BC_TANGENTIAL) < 0 ||
-				    add_spec(o, k, HODGE_BC_NORMAL) < 0)
-					return -1;
+				if (hodge_specs_add(&o->sp, k, HODGE_BC_TANGENTIAL) < 0 ||
+				    hodge_specs_add(&o->sp, k, HODGE_BC_NORMAL) < 0)
+					return hodge_cli_usage(&cl, "too many "
+					    "Laplacians");
 			continue;
 		}
-		if (strlen(s) != 2 || s[0] < '0' || s[0] > '3' ||
-		    !strchr("tnA", s[1])) {
-			fprintf(stderr, "%s: bad Laplacian '%s' (want 0t..3t, "
-			    "0n..3n, 0A..3A or all)\n", prog, s);
-			return -1;
-		}
-		k = s[0] - '0';
-		region |= s[1] == 'A';
-		if (add_spec(o, k, s[1] == 't' ? HODGE_BC_TANGENTIAL :
-		    s[1] == 'n' ? HODGE_BC_NORMAL : HODGE_BC_REGION) < 0) {
-			fprintf(stderr, "%s: too many Laplacians\n", prog);
-			return -1;
-		}
+		if ((x = hodge_cli_laplacian(&cl, cl.operand[i], "tnA", &k)) < 0)
+			return HODGE_EUSAGE;
+		region |= x == 2;
+		if (hodge_specs_add(&o->sp, k, bcs[x]) < 0)
+			return hodge_cli_usage(&cl, "too many Laplacians");
 	}
-	if (o->nspec == 0) {
-		fprintf(stderr, "%s: no Laplacian asked for\n", prog);
-		return -1;
-	}
-	if (region && !o->ntags == !o->label) {
-		fprintf(stderr, "%s: an A Laplacian needs exactly one of -A "
-		    "and -a\n", prog);
-		return -1;
-	}
-	if (!region && (o->ntags || o->label)) {
-		fprintf(stderr, "%s: -A and -a only go with an A Laplacian\n",
-		    prog);
-		return -1;
-	}
-	return 0;
+	if (region && !hodge_regions_any(&o->reg))
+		return hodge_cli_usage(&cl, "an A Laplacian needs its region: "
+		    "-b n=TAGS or -B OBJECT");
+	if (!region && hodge_regions_any(&o->reg))
+		return hodge_cli_usage(&cl, "-b and -B only go with an A "
+		    "Laplacian");
+	if (o->reg.object && o->reg.tags[HODGE_REGION_N])
+		return hodge_cli_usage(&cl, "-b and -B exclude each other");
+	return -1;
 }
 
-/* Flags of the faces of region A, from tags or from a label object. */
+/* Flags of the faces of region A (the N region; the rest is T). */
 static unsigned char *
 region_faces(hodge_ctx *c, const struct opts *o, hodge_set *set,
     const hodge_ops *op, const char *from, char *desc, size_t desclen)
 {
 	unsigned char *r = hodge_calloc(c, op->n[2], 1);
-	int f, i, n = 0;
-	size_t len = 0;
+	int f, n = 0;
 
 	if (!r)
 		return NULL;
-	if (o->label) {
-		hodge_obj *lo = hodge_set_need(c, set, o->label, from);
-		if (!lo)
-			goto fail;
-		if (lo->layout != HODGE_MM_ARRAY || lo->nrows != op->n[2] ||
-		    lo->ncols != 1) {
-			hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld) "
-			    "must be an array of %d x 1 (one flag per face)",
-			    from, o->label, lo->line, op->n[2]);
+	if (hodge_regions_faces(c, &o->reg, set, op, HODGE_REGION_T, r) < 0)
+		goto fail;
+	for (f = 0; f < op->n[2]; f++) {
+		if (r[f] == HODGE_REGION_U) {
+			hodge_fail(c, HODGE_EDATA, "object '%s': face %d is U; "
+			    "L_{k,A} knows only N (2) and T (1)", o->reg.object,
+			    f + 1);
 			goto fail;
 		}
-		for (f = 0; f < op->n[2]; f++) {
-			if (lo->v[f] != 0 && lo->v[f] != 1) {
-				hodge_fail(c, HODGE_EDATA, "%s: object '%s': "
-				    "face %d is flagged %g, expected 0 or 1",
-				    from, o->label, f + 1, lo->v[f]);
-				goto fail;
-			}
-			if (lo->v[f] && !op->bnd[2][f]) {
-				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
-				    "flags face %d, which is not a boundary "
-				    "face", from, o->label, f + 1);
-				goto fail;
-			}
-			r[f] = lo->v[f] != 0;
-			n += r[f];
-		}
-		snprintf(desc, desclen, "A=%s", o->label);
-	} else {
-		len = snprintf(desc, desclen, "A=tags:");
-		for (i = 0; i < o->ntags; i++) {
-			int m = 0;
-			for (f = 0; f < op->n[2]; f++)
-				if (op->bnd[2][f] && op->ftag[f] == o->tags[i]) {
-					r[f] = 1;
-					m++;
-				}
-			if (m == 0) {
-				hodge_fail(c, HODGE_EDATA, "%s: no boundary face "
-				    "has tag %d (see the face_tag object)",
-				    from, o->tags[i]);
-				goto fail;
-			}
-			n += m;
-			if (len < desclen)
-				len += snprintf(desc + len, desclen - len,
-				    "%s%d", i ? "," : "", o->tags[i]);
-		}
+		r[f] = r[f] == HODGE_REGION_N;
+		n += r[f];
 	}
+	if (o->reg.object)
+		snprintf(desc, desclen, "A=%s", o->reg.object);
+	else
+		snprintf(desc, desclen, "A=tags:%s", o->reg.tags[HODGE_REGION_N]);
 	if (n == 0) {
 		hodge_fail(c, HODGE_EDATA, "%s: region A has no faces", from);
 		goto fail;
@@ -279,29 +201,28 @@ main(int argc, char **argv)
 	const char *from;
 	int i;
 
-	if (parse(argc, argv, &o) < 0) {
-		usage(stderr);
-		return HODGE_EUSAGE;
-	}
+	if ((i = parse(argc, argv, &o)) >= 0)
+		return i;
 	hodge_ctx_init(&c, prog);
+	c.quiet = o.quiet;
 	from = o.input ? o.input : "<stdin>";
 	if (hodge_stage_read(&c, o.input, &set) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)
 		return hodge_report(&c);
-	for (i = 0; i < o.nspec; i++)
-		if (o.bc[i] == HODGE_BC_REGION && !region &&
+	for (i = 0; i < o.sp.n; i++)
+		if (o.sp.bc[i] == HODGE_BC_REGION && !region &&
 		    !(region = region_faces(&c, &o, &set, &op, from, desc,
 		    sizeof desc)))
 			return hodge_report(&c);
 	hodge_set_init(&out);
-	for (i = 0; i < o.nspec; i++) {
+	for (i = 0; i < o.sp.n; i++) {
 		hodge_restrict r;
 		hodge_csr L;
 
-		if (hodge_restrict_make(&c, &op, o.bc[i], region, &r) < 0 ||
-		    hodge_laplacian(&c, &op, &r, o.k[i], &L) < 0 ||
-		    emit(&c, &op, &r, o.k[i],
-		    o.bc[i] == HODGE_BC_REGION ? desc : "", &L) < 0)
+		if (hodge_restrict_make(&c, &op, o.sp.bc[i], region, &r) < 0 ||
+		    hodge_laplacian(&c, &op, &r, o.sp.k[i], &L) < 0 ||
+		    emit(&c, &op, &r, o.sp.k[i],
+		    o.sp.bc[i] == HODGE_BC_REGION ? desc : "", &L) < 0)
 			return hodge_report(&c);
 		hodge_csr_free(&L);
 		hodge_restrict_free(&r);

@@ -3,9 +3,8 @@
  */
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
-#include "hodge.h"
+#include "hodge_stage.h"
 
 static const char *prog = "hodge-ops";
 
@@ -17,62 +16,52 @@ struct opts {
 	int quiet;
 };
 
-static void
-usage(FILE *f)
-{
-	fprintf(f, "usage: %s [-Iq] [-F format] [-s star] [mesh]\n"
-	    "  -F format  tetgen, gmsh, medit (default: from name or content)\n"
-	    "  -s star    auto (default), circumcentric, "
-	    "circumcentric-unsigned, barycentric\n"
-	    "  -I         allow a star with non-positive entries "
-	    "(with -s circumcentric)\n"
-	    "  -q         no summary on stderr\n"
-	    "  -h         this help\n", prog);
-}
+static const hodge_opt table[] = {
+	{'M', "mesh-format", "format", "tetgen, gmsh or medit (default: from "
+	    "the name or the content)"},
+	{'s', "star", "star", "auto (default), circumcentric, "
+	    "circumcentric-unsigned, barycentric"},
+	{'I', "indefinite", NULL, "write a star even with non-positive "
+	    "entries"},
+	{'F', NULL, "format", "", "the mesh format is -M now (-F is a field "
+	    "file everywhere)"},
+	{0}
+};
 
 static int
 parse(int argc, char **argv, struct opts *o)
 {
+	hodge_cli cl = {prog, "[-Iq] [-M format] [-s star] [mesh]", NULL, table,
+	    0, 1, NULL, 0};
+	const char *arg;
 	int ch;
 
 	memset(o, 0, sizeof *o);
-	while ((ch = getopt(argc, argv, "F:Ihqs:")) != -1) {
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0)
 		switch (ch) {
 		case 'F':
-			if (hodge_mesh_format_parse(optarg, &o->format) < 0 ||
-			    o->format == HODGE_FMT_AUTO) {
-				fprintf(stderr, "%s: unknown mesh format '%s'\n",
-				    prog, optarg);
-				return -1;
-			}
+		case 'M':
+			if (hodge_mesh_format_parse(arg, &o->format) < 0 ||
+			    o->format == HODGE_FMT_AUTO)
+				return hodge_cli_usage(&cl, "unknown mesh format "
+				    "'%s' (tetgen, gmsh, medit)", arg);
 			break;
 		case 'I':
 			o->indefinite = 1;
 			break;
-		case 'h':
-			usage(stdout);
-			exit(0);
-		case 'q':
-			o->quiet = 1;
-			break;
 		case 's':
-			if (hodge_star_parse(optarg, &o->star) < 0) {
-				fprintf(stderr, "%s: unknown star '%s'\n", prog,
-				    optarg);
-				return -1;
-			}
+			if (hodge_star_parse(arg, &o->star) < 0)
+				return hodge_cli_usage(&cl, "unknown star '%s' "
+				    "(auto, circumcentric, "
+				    "circumcentric-unsigned, barycentric)", arg);
 			break;
-		default:
-			return -1;
 		}
-	}
-	if (argc - optind > 1) {
-		fprintf(stderr, "%s: more than one mesh given\n", prog);
-		return -1;
-	}
-	if (argc > optind && strcmp(argv[optind], "-") != 0)
-		o->mesh = argv[optind];
-	return 0;
+	if (ch < 0 || hodge_cli_end(&cl) < 0)
+		return cl.status;
+	if (cl.noperand && strcmp(cl.operand[0], "-") != 0)
+		o->mesh = cl.operand[0];
+	o->quiet = cl.quiet;
+	return -1;
 }
 
 static void
@@ -118,11 +107,10 @@ main(int argc, char **argv)
 	hodge_star s;
 	int d;
 
-	if (parse(argc, argv, &o) < 0) {
-		usage(stderr);
-		return HODGE_EUSAGE;
-	}
+	if ((d = parse(argc, argv, &o)) >= 0)
+		return d;
 	hodge_ctx_init(&c, prog);
+	c.quiet = o.quiet;	/* from the first message on */
 	memset(&m, 0, sizeof m);
 	if (hodge_mesh_read(&c, o.mesh, o.format, &m) < 0 ||
 	    hodge_complex_build(&c, &m, &k) < 0 ||
@@ -137,7 +125,6 @@ main(int argc, char **argv)
 			    s.nonpos[d], k.n[d]);
 			return hodge_report(&c);
 		}
-	c.quiet = o.quiet;
 	summary(&c, &o, &m, &k, &s);
 	if (hodge_emit_complex(&c, stdout, &k, &m, &s) < 0)
 		return hodge_report(&c);

@@ -4,9 +4,8 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
-#include "hodge.h"
+#include "hodge_stage.h"
 
 static const char *prog = "hodge-solve";
 
@@ -22,34 +21,34 @@ struct opts {
 	char newton;         /* -w t|n: Newtonian potential */
 };
 
-static void
-usage(FILE *f)
-{
-	fprintf(f, "usage: %s [-epNq] [-w t|n] [-f name | -F file] [-k 1|2] "
-	    "[-i file]\n"
-	    "  -e       also the scalar and vector potentials of eta\n"
-	    "  -p       also the potentials of h_n (scalar) and h_t (vector)\n"
-	    "  -w t|n   also the Newtonian potential of a tangential or\n"
-	    "           normal input (paper Sec. 5.2)\n"
-	    "  -f name  the field object of the stream (default V)\n"
-	    "  -F file  the field from a Matrix Market file (e.g. scipy's)\n"
-	    "  -k 1|2   its degree, when its rows do not tell\n"
-	    "  -i file  read the stream from file (default: stdin)\n"
-	    "  -N       write only the new objects, not the input\n"
-	    "  -q       no report on stderr\n"
-	    "  -h       this help\n", prog);
-}
+static const hodge_opt table[] = {
+	{'e', "eta", NULL, "also the scalar and vector potentials of eta"},
+	{'p', "harmonic-potentials", NULL, "also the potentials of h_n "
+	    "(scalar) and h_t (vector)"},
+	{'w', "newton", "t|n", "also the Newtonian potential of a tangential "
+	    "or normal input (paper Sec. 5.2)"},
+	HODGE_OPT_FIELD,
+	HODGE_OPT_FIELD_FILE,
+	HODGE_OPT_DEGREE,
+	HODGE_OPT_INPUT,
+	HODGE_OPT_NEW,
+	{0}
+};
 
 static int
 parse(int argc, char **argv, struct opts *o)
 {
-	int ch;
-	long v;
+	hodge_cli cl = {prog, "[-epNq] [-w t|n] [-f name | -F file] [-k 1|2] "
+	    "[-i file]", NULL, table, 0, 0, NULL, 0};
+	hodge_common co = {NULL, 0, "V", NULL, 0};
+	const char *arg;
+	int ch, r;
 
 	memset(o, 0, sizeof *o);
-	o->field = "V";
-	while ((ch = getopt(argc, argv, "eF:f:hi:k:Npqw:")) != -1) {
-		switch (ch) {
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
+		if ((r = hodge_cli_common(&cl, ch, arg, &co)) < 0)
+			return HODGE_EUSAGE;
+		switch (r ? 0 : ch) {
 		case 'e':
 			o->eta = 1;
 			break;
@@ -57,47 +56,22 @@ parse(int argc, char **argv, struct opts *o)
 			o->harm = 1;
 			break;
 		case 'w':
-			if (strcmp(optarg, "t") && strcmp(optarg, "n")) {
-				fprintf(stderr, "%s: -w wants t or n\n", prog);
-				return -1;
-			}
-			o->newton = optarg[0];
+			if (strcmp(arg, "t") && strcmp(arg, "n"))
+				return hodge_cli_usage(&cl, "-w wants t or n, "
+				    "not '%s'", arg);
+			o->newton = arg[0];
 			break;
-		case 'F':
-			o->file = optarg;
-			break;
-		case 'f':
-			o->field = optarg;
-			break;
-		case 'h':
-			usage(stdout);
-			exit(0);
-		case 'i':
-			o->input = strcmp(optarg, "-") ? optarg : NULL;
-			break;
-		case 'k':
-			if (hodge_parse_long(optarg, 1, 2, &v) < 0) {
-				fprintf(stderr, "%s: -k wants 1 or 2\n", prog);
-				return -1;
-			}
-			o->k = (int)v;
-			break;
-		case 'N':
-			o->only_new = 1;
-			break;
-		case 'q':
-			o->quiet = 1;
-			break;
-		default:
-			return -1;
 		}
 	}
-	if (optind < argc) {
-		fprintf(stderr, "%s: unexpected argument '%s'\n", prog,
-		    argv[optind]);
-		return -1;
-	}
-	return 0;
+	if (ch < 0 || hodge_cli_end(&cl) < 0)
+		return cl.status;
+	o->input = co.input;
+	o->field = co.field;
+	o->file = co.file;
+	o->k = co.k;
+	o->only_new = co.only_new;
+	o->quiet = cl.quiet;
+	return -1;
 }
 
 static int
@@ -125,7 +99,7 @@ put(hodge_ctx *c, hodge_set *out, const char *name, const char *mesh,
 	return hodge_set_add(c, out, &o);
 }
 
-/* One potential of hodge_potential_extra, as an object (+ its rows). */
+/* One potential of hodge_stage_extra, as an object (+ its rows). */
 static int
 extra(hodge_ctx *c, hodge_set *in, hodge_set *out, const hodge_ops *op,
     int k, hodge_extra which, const double *x, int m, const char *name,
@@ -138,7 +112,7 @@ extra(hodge_ctx *c, hodge_set *in, hodge_set *out, const hodge_ops *op,
 	int d, i, n, rc;
 	hodge_bc bc;
 
-	if (hodge_potential_extra(c, in, op, k, which, x, m, &e, &d, &bc) < 0)
+	if (hodge_stage_extra(c, in, op, k, which, x, m, &e, &d, &bc) < 0)
 		return -1;
 	n = bc == HODGE_BC_NORMAL ? op->n[d] - op->nb[d] : op->n[d];
 	snprintf(rows, sizeof rows, "%s%s", set[d],
@@ -217,11 +191,10 @@ main(int argc, char **argv)
 	const char *from;
 	char tag[HODGE_NAMELEN], rname[HODGE_NAMELEN];
 
-	if (parse(argc, argv, &o) < 0) {
-		usage(stderr);
-		return HODGE_EUSAGE;
-	}
+	if ((i = parse(argc, argv, &o)) >= 0)
+		return i;
 	hodge_ctx_init(&c, prog);
+	c.quiet = o.quiet;
 	hodge_set_init(&out);
 	k = o.k;
 	if (hodge_stage_read(&c, o.input, &in) < 0 ||

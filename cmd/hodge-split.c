@@ -5,9 +5,8 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
-#include "hodge.h"
+#include "hodge_stage.h"
 
 static const char *prog = "hodge-split";
 
@@ -26,118 +25,94 @@ struct opts {
 	enum mode mode;      /* -m */
 	int only_new;        /* -N */
 	int quiet;           /* -q */
-	const char *bc[3];   /* -t, -n, -u: tags of the T, N, U regions */
-	const char *label;   /* -b: object giving each face its region */
+	hodge_regions reg;   /* -b, -B: mixed conditions */
 };
 
-enum { REG_T, REG_N, REG_U };
-
-static void
-usage(FILE *f)
-{
-	fprintf(f, "usage: %s [-Nq] [-f name | -F file] [-k 1|2] [-m mode] "
-	    "[-r report]\n"
-	    "       [-t tags] [-n tags] [-u tags | -b name] [-i file]\n"
-	    "  -f name  the field object of the stream (default V)\n"
-	    "  -F file  the field from a Matrix Market file (e.g. scipy's)\n"
-	    "  -k 1|2   its degree, when its rows do not tell\n"
-	    "  -m mode  five (default), helmholtz-grad, helmholtz-curl,\n"
-	    "           friedrichs-t, friedrichs-n; tangential, normal for\n"
-	    "           inputs known to be so (three parts)\n"
-	    "  -t tags  mixed conditions: boundary faces where every part is\n"
-	    "  -n tags  tangential (-t), normal (-n), unconstrained (-u);\n"
-	    "  -u tags  tags comma-separated, or 'rest' for all others\n"
-	    "  -b name  the regions from an object: per face 1 = T, 2 = N,\n"
-	    "           3 = U on boundary faces, 0 inside\n"
-	    "  -r file  write the report to file instead of stderr\n"
-	    "  -i file  read the stream from file (default: stdin)\n"
-	    "  -N       write only the new objects, not the input\n"
-	    "  -q       no report\n"
-	    "  -h       this help\n", prog);
-}
+static const hodge_opt table[] = {
+	HODGE_OPT_FIELD,
+	HODGE_OPT_FIELD_FILE,
+	HODGE_OPT_DEGREE,
+	{'m', "mode", "mode", "five (default), helmholtz-grad, helmholtz-curl, "
+	    "friedrichs-t, friedrichs-n; tangential, normal for inputs known "
+	    "to be so (three parts)"},
+	{'b', "boundary", "X=tags", "mixed conditions: the boundary faces with "
+	    "these tags (comma-separated, or 'rest') are X = t (tangential), "
+	    "n (normal) or u (unconstrained); once per region"},
+	{'B', "boundary-object", "object", "the regions from an object: per "
+	    "face 1 = T, 2 = N, 3 = U on boundary faces, 0 inside"},
+	{'r', "report", "file", "write the report to file instead of stderr"},
+	HODGE_OPT_INPUT,
+	HODGE_OPT_NEW,
+	{'t', NULL, "tags", "", "use -b t=TAGS"},
+	{'n', NULL, "tags", "", "use -b n=TAGS"},
+	{'u', NULL, "tags", "", "use -b u=TAGS"},
+	{0}
+};
 
 static int
 parse(int argc, char **argv, struct opts *o)
 {
-	int ch;
-	long v;
-	size_t i;
+	static const char old[] = "tnu";
+	hodge_cli cl = {prog, "[-Nq] [-f name | -F file] [-k 1|2] [-m mode] "
+	    "[-r report]\n       [-b X=tags ... | -B object] [-i file]", NULL,
+	    table, 0, 0, NULL, 0};
+	hodge_common co = {NULL, 0, "V", NULL, 0};
+	const char *arg;
+	int ch, r;
+	static hodge_opt oldb = {'b', NULL, "name", "", "-b NAME (an object) "
+	    "is -B NAME now; -b takes X=tags"};
 
 	memset(o, 0, sizeof *o);
-	o->field = "V";
-	while ((ch = getopt(argc, argv, "b:F:f:hi:k:m:Nn:qr:t:u:")) != -1) {
-		switch (ch) {
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
+		if ((r = hodge_cli_common(&cl, ch, arg, &co)) < 0)
+			return HODGE_EUSAGE;
+		switch (r ? 0 : ch) {
 		case 't':
-			o->bc[REG_T] = optarg;
-			break;
 		case 'n':
-			o->bc[REG_N] = optarg;
-			break;
 		case 'u':
-			o->bc[REG_U] = optarg;
+			if (o->reg.tags[strchr(old, ch) - old])
+				return hodge_cli_usage(&cl, "-b %c= given twice",
+				    ch);
+			o->reg.tags[strchr(old, ch) - old] = arg;
 			break;
 		case 'b':
-			o->label = optarg;
+			if (!strchr(arg, '=')) {
+				/* the old -b NAME: an object */
+				if (cl.nold < HODGE_CLI_MAXOLD)
+					cl.old[cl.nold++] = &oldb;
+				o->reg.object = arg;
+			} else if (hodge_regions_add(&cl, &o->reg, arg) < 0)
+				return HODGE_EUSAGE;
 			break;
-		case 'F':
-			o->file = optarg;
-			break;
-		case 'f':
-			o->field = optarg;
-			break;
-		case 'h':
-			usage(stdout);
-			exit(0);
-		case 'i':
-			o->input = strcmp(optarg, "-") ? optarg : NULL;
-			break;
-		case 'k':
-			if (hodge_parse_long(optarg, 1, 2, &v) < 0) {
-				fprintf(stderr, "%s: -k wants 1 or 2\n", prog);
-				return -1;
-			}
-			o->k = (int)v;
+		case 'B':
+			o->reg.object = arg;
 			break;
 		case 'm':
-			for (i = 0; i < sizeof modename / sizeof *modename; i++)
-				if (strcmp(optarg, modename[i]) == 0)
-					break;
-			if (i == sizeof modename / sizeof *modename) {
-				fprintf(stderr, "%s: unknown mode '%s'\n", prog,
-				    optarg);
-				return -1;
-			}
-			o->mode = (enum mode)i;
-			break;
-		case 'N':
-			o->only_new = 1;
-			break;
-		case 'q':
-			o->quiet = 1;
+			if ((r = hodge_cli_word(&cl, "-m", arg, modename,
+			    sizeof modename / sizeof *modename)) < 0)
+				return HODGE_EUSAGE;
+			o->mode = (enum mode)r;
 			break;
 		case 'r':
-			o->report = optarg;
+			o->report = arg;
 			break;
-		default:
-			return -1;
 		}
 	}
-	if (o->label && (o->bc[0] || o->bc[1] || o->bc[2])) {
-		fprintf(stderr, "%s: -b and -t/-n/-u exclude each other\n",
-		    prog);
-		return -1;
-	}
-	if (optind < argc) {
-		fprintf(stderr, "%s: unexpected argument '%s'\n", prog,
-		    argv[optind]);
-		return -1;
-	}
-	if (o->file && !o->input && strcmp(o->file, "-") == 0) {
-		fprintf(stderr, "%s: the stream and the field cannot both be "
-		    "stdin\n", prog);
-		return -1;
-	}
-	return 0;
+	if (ch < 0 || hodge_cli_end(&cl) < 0)
+		return cl.status;
+	o->input = co.input;
+	o->field = co.field;
+	o->file = co.file;
+	o->k = co.k;
+	o->only_new = co.only_new;
+	o->quiet = cl.quiet;
+	if (o->reg.object && (o->reg.tags[0] || o->reg.tags[1] ||
+	    o->reg.tags[2]))
+		return hodge_cli_usage(&cl, "-B and -b exclude each other");
+	if (o->file && !o->input && strcmp(o->file, "-") == 0)
+		return hodge_cli_usage(&cl, "the stream and the field cannot "
+		    "both be stdin");
+	return -1;
 }
 
 /* The output objects of a mode: sums of the five parts. */
@@ -183,88 +158,6 @@ group(const struct opts *o, int k, const char **names, unsigned *masks)
 	}
 }
 
-/*
- * The region of each boundary face from -t/-n/-u: every boundary face
- * in exactly one region; 'rest' takes the faces no list names.
- */
-static int
-regions(hodge_ctx *c, const struct opts *o, hodge_set *set,
-    const hodge_ops *op, unsigned char *reg)
-{
-	static const char opt[3] = {'t', 'n', 'u'};
-	int r, f, rest = -1;
-
-	for (f = 0; f < op->n[2]; f++)
-		reg[f] = 255;
-	if (o->label) {
-		hodge_obj *lo = hodge_set_need(c, set, o->label, "the stream");
-		if (!lo)
-			return -1;
-		if (lo->layout != HODGE_MM_ARRAY || lo->nrows != op->n[2] ||
-		    lo->ncols != 1)
-			return hodge_fail(c, HODGE_EDATA, "object '%s' (line %ld) "
-			    "must be an array of %d x 1, one region per face",
-			    o->label, lo->line, op->n[2]);
-		for (f = 0; f < op->n[2]; f++) {
-			double v = lo->v[f];
-			if (op->bnd[2][f] ? !(v == 1 || v == 2 || v == 3) : v != 0)
-				return hodge_fail(c, HODGE_EDATA, "object '%s': "
-				    "face %d is %g; a boundary face wants 1 (T), "
-				    "2 (N) or 3 (U), an interior face 0", o->label,
-				    f + 1, v);
-			if (op->bnd[2][f])
-				reg[f] = (unsigned char)(v - 1);
-		}
-		return 0;
-	}
-	for (r = 0; r < 3; r++) {
-		char buf[1024], *tok, *save;
-		if (!o->bc[r])
-			continue;
-		if (strlen(o->bc[r]) >= sizeof buf)
-			return hodge_fail(c, HODGE_EUSAGE, "-%c: too long",
-			    opt[r]);
-		strcpy(buf, o->bc[r]);
-		for (tok = strtok_r(buf, ",", &save); tok;
-		    tok = strtok_r(NULL, ",", &save)) {
-			long t;
-			int hit = 0;
-			if (strcmp(tok, "rest") == 0) {
-				if (rest >= 0)
-					return hodge_fail(c, HODGE_EUSAGE, "'rest' "
-					    "given twice");
-				rest = r;
-				continue;
-			}
-			if (hodge_parse_long(tok, 0, 1L << 30, &t) < 0)
-				return hodge_fail(c, HODGE_EUSAGE, "-%c: bad tag "
-				    "'%s'", opt[r], tok);
-			for (f = 0; f < op->n[2]; f++) {
-				if (!op->bnd[2][f] || op->ftag[f] != t)
-					continue;
-				if (reg[f] != 255 && reg[f] != r)
-					return hodge_fail(c, HODGE_EUSAGE, "tag "
-					    "%ld is given to two regions", t);
-				reg[f] = (unsigned char)r;
-				hit = 1;
-			}
-			if (!hit)
-				return hodge_fail(c, HODGE_EDATA, "-%c: no "
-				    "boundary face has tag %ld (see face_tag)",
-				    opt[r], t);
-		}
-	}
-	for (f = 0; f < op->n[2]; f++)
-		if (op->bnd[2][f] && reg[f] == 255) {
-			if (rest < 0)
-				return hodge_fail(c, HODGE_EDATA, "boundary face "
-				    "%d (tag %d) is in no region: list its tag "
-				    "or use 'rest'", f + 1, op->ftag[f]);
-			reg[f] = (unsigned char)rest;
-		}
-	return 0;
-}
-
 static void
 report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
     const hodge_split *s, int qt, int qn, const char *hfrom,
@@ -277,13 +170,13 @@ report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
 	    pre, o->file ? o->file : o->field, k, s->n, set[k], s->m,
 	    s->m == 1 ? "" : "s", modename[o->mode]);
 	/* Table 1 of the paper: the dimension of each part's space */
-	if (o->label)
-		fprintf(f, "%sdims h_t %d h_n %d (mixed conditions from %s)\n",
-		    pre, qt, qn, o->label);
-	else if (o->bc[0] || o->bc[1] || o->bc[2])
-		fprintf(f, "%sdims h_t %d h_n %d (mixed conditions: T %s, N %s, "
-		    "U %s)\n", pre, qt, qn, o->bc[0] ? o->bc[0] : "-",
-		    o->bc[1] ? o->bc[1] : "-", o->bc[2] ? o->bc[2] : "-");
+	if (hodge_regions_any(&o->reg)) {
+		char d[256];
+
+		hodge_regions_describe(&o->reg, d, sizeof d);
+		fprintf(f, "%sdims h_t %d h_n %d (mixed conditions %s)\n", pre,
+		    qt, qn, d);
+	}
 	else if (k == 1)
 		fprintf(f, "%sdims d_alpha %d delta_beta %d h_t %d h_n %d "
 		    "eta %d\n", pre, op->n[0] - op->nb[0],
@@ -342,11 +235,10 @@ main(int argc, char **argv)
 	hodge_mixed_info mix;
 	FILE *rep = NULL;
 
-	if (parse(argc, argv, &o) < 0) {
-		usage(stderr);
-		return HODGE_EUSAGE;
-	}
+	if ((i = parse(argc, argv, &o)) >= 0)
+		return i;
 	hodge_ctx_init(&c, prog);
+	c.quiet = o.quiet;
 	/* opened first: a report that cannot be written stops the run
 	 * before anything reaches stdout */
 	if (o.report && !(rep = fopen(o.report, "w"))) {
@@ -374,25 +266,26 @@ main(int argc, char **argv)
 		/* form convention: a tangential k-form keeps all rows, a
 		 * normal one its interior rows */
 		int nrm = o.mode == NORM;
-		if (o.bc[0] || o.bc[1] || o.bc[2] || o.label) {
+		if (hodge_regions_any(&o.reg)) {
 			hodge_fail(&c, HODGE_EUSAGE, "-m %s and mixed "
 			    "conditions exclude each other", modename[o.mode]);
 			return hodge_report(&c);
 		}
-		if (hodge_split_newton(&c, &in, &op, k, nrm, V, m, &sp) < 0)
+		if (hodge_stage_newton(&c, &in, &op, k, nrm, V, m, &sp) < 0)
 			return hodge_report(&c);
 		qt = qn = 0;
 		pfrom = "Newtonian";
 		snprintf(hfrom, sizeof hfrom, "-");
-	} else if (o.bc[0] || o.bc[1] || o.bc[2] || o.label) {
+	} else if (hodge_regions_any(&o.reg)) {
 		unsigned char *reg = hodge_malloc(&c, op.n[2], 1);
 		unsigned char *nf = hodge_calloc(&c, op.n[2], 1);
 		unsigned char *uf = hodge_calloc(&c, op.n[2], 1);
-		if (!reg || !nf || !uf || regions(&c, &o, &in, &op, reg) < 0)
+		if (!reg || !nf || !uf || hodge_regions_faces(&c, &o.reg, &in,
+		    &op, -1, reg) < 0)
 			return hodge_report(&c);
 		for (i = 0; i < op.n[2]; i++) {
-			nf[i] = op.bnd[2][i] && reg[i] == REG_N;
-			uf[i] = op.bnd[2][i] && reg[i] == REG_U;
+			nf[i] = op.bnd[2][i] && reg[i] == HODGE_REGION_N;
+			uf[i] = op.bnd[2][i] && reg[i] == HODGE_REGION_U;
 		}
 		if (hodge_split_mixed(&c, &op, k, V, m, nf, uf, &sp, &mix) < 0)
 			return hodge_report(&c);

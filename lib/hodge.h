@@ -1,5 +1,8 @@
 /*
- * hodge.h - the one public header of libhodge.
+ * hodge.h - the numerical core of libhodge: meshes, the complex, stars,
+ * Laplacians, solves, harmonic bases, potentials and the five parts.
+ * It takes arrays and sparse matrices and knows nothing of the stream;
+ * hodge_stage.h is the stream and the stages built on this.
  *
  * Five-component Hodge decompositions of discrete 1- and 2-forms on
  * tetrahedral meshes (Zhao, Desbrun, Wei, Tong, ACM TOG 38(6), 2019).
@@ -34,7 +37,10 @@ enum {
 	HODGE_ENOMEM = 5  /* out of memory */
 };
 
-/* ---- context (err.c) ---------------------------------------------- */
+/* Length of the names the core keeps (star kinds, mesh ids, objects). */
+#define HODGE_NAMELEN 64
+
+/* ---- context (util/err.c) -------------------------------------------- */
 
 typedef struct hodge_ctx {
 	const char *prog; /* program name used in messages */
@@ -64,7 +70,7 @@ void *hodge_realloc(hodge_ctx *c, void *p, size_t n, size_t size);
 int hodge_parse_long(const char *s, long lo, long hi, long *out);
 int hodge_parse_double(const char *s, double *out);
 
-/* ---- meshes (mesh*.c) --------------------------------------------- */
+/* ---- meshes (mesh/) -------------------------------------------------- */
 
 typedef enum {
 	HODGE_FMT_AUTO = 0,
@@ -108,19 +114,12 @@ void hodge_mesh_free(hodge_mesh *m);
 const char *hodge_mesh_format_name(hodge_mesh_format f);
 int hodge_mesh_format_parse(const char *s, hodge_mesh_format *f);
 
-/* Format-specific readers, on an open stream; used by hodge_mesh_read. */
-int hodge_read_tetgen(hodge_ctx *c, FILE *node, const char *nodename,
-    FILE *ele, const char *elename, hodge_mesh *m);
-int hodge_read_gmsh(hodge_ctx *c, FILE *f, const char *name, hodge_mesh *m);
-int hodge_read_medit(hodge_ctx *c, FILE *f, const char *name, hodge_mesh *m);
-/* Checks and clean-up shared by all readers (mesh.c). */
-int hodge_mesh_validate(hodge_ctx *c, hodge_mesh *m);
 
 /* Signed volume of the tet (a,b,c,d): det[b-a, c-a, d-a] / 6. */
 double hodge_tet_volume(const double *a, const double *b, const double *c,
     const double *d);
 
-/* ---- the simplicial complex (complex.c) --------------------------- */
+/* ---- the simplicial complex (dec/complex.c) -------------------------- */
 
 /*
  * Vertices, edges, faces, tets, all oriented by sorted vertex indices.
@@ -159,7 +158,7 @@ typedef struct hodge_complex {
 int hodge_complex_build(hodge_ctx *c, const hodge_mesh *m, hodge_complex *k);
 void hodge_complex_free(hodge_complex *k);
 
-/* ---- Hodge stars (star.c) ----------------------------------------- */
+/* ---- Hodge stars (dec/star.c) ---------------------------------------- */
 
 typedef enum {
 	HODGE_STAR_AUTO = 0,       /* per dimension, first positive of the chain */
@@ -181,87 +180,7 @@ void hodge_star_free(hodge_star *s);
 const char *hodge_star_name(hodge_star_kind k);
 int hodge_star_parse(const char *s, hodge_star_kind *k);
 
-/* ---- Matrix Market objects and the stream (mm.c, stream.c) -------- */
-
-typedef enum { HODGE_MM_COORD, HODGE_MM_ARRAY } hodge_mm_layout;
-typedef enum { HODGE_MM_REAL, HODGE_MM_INTEGER } hodge_mm_field;
-typedef enum { HODGE_MM_GENERAL, HODGE_MM_SYMMETRIC } hodge_mm_symmetry;
-
-#define HODGE_NAMELEN 64
-
-/*
- * One named object of the stream.  Coordinate objects hold nnz triplets
- * (0-based i[], j[], values v[]); symmetric ones hold the lower triangle
- * only.  Array objects hold nrows*ncols values, column-major, in v[].
- * Integer objects keep their values in v[] as doubles (exact below 2^53).
- * The metadata lines are "%hodge key=value ..." comments after the
- * Matrix Market banner, which scipy and Octave skip.
- */
-typedef struct hodge_obj {
-	char name[HODGE_NAMELEN];  /* name=  e.g. D1, S2, vertices */
-	char mesh[17];             /* mesh=  16 hex digits, "" if absent */
-	char rows[HODGE_NAMELEN];  /* rows=  index set of the rows, e.g. edges */
-	char cols[HODGE_NAMELEN];  /* cols=  index set of the columns */
-	char kind[HODGE_NAMELEN];  /* kind=  e.g. the star kind, "" if none */
-	hodge_mm_layout layout;
-	hodge_mm_field field;
-	hodge_mm_symmetry symmetry;
-	long nrows, ncols, nnz;    /* nnz = nrows*ncols for arrays */
-	int *i, *j;                /* coordinate only */
-	double *v;
-	long line;                 /* line of the banner in its input */
-} hodge_obj;
-
-void hodge_obj_init(hodge_obj *o);
-void hodge_obj_free(hodge_obj *o);
-/* Allocate i/j/v for the object's layout and sizes (already set). */
-int hodge_obj_alloc(hodge_ctx *c, hodge_obj *o);
-
-/* 0 if every value of o is finite; else -1 with HODGE_ENUM recorded,
- * naming the object and the first bad entry's row and column. */
-int hodge_obj_check(hodge_ctx *c, const hodge_obj *o);
-
-/* Write one object.  Doubles are printed in the shortest form that reads
- * back bit-exact.  Returns 0, or -1 with HODGE_EIO recorded (or
- * HODGE_ENUM, before anything is written, for a non-finite value). */
-int hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o);
-
-/* Buffered, strict reader of a stream of objects. */
-typedef struct hodge_reader hodge_reader;
-hodge_reader *hodge_reader_open(hodge_ctx *c, FILE *f, const char *name);
-/* 1: an object was read into o; 0: clean end of input; -1: error
- * (message names the file, the line and the object). */
-int hodge_reader_next(hodge_reader *r, hodge_obj *o);
-void hodge_reader_close(hodge_reader *r);
-
-/* A set of objects read from one or more inputs, all of one mesh. */
-typedef struct hodge_set {
-	int n, cap;
-	hodge_obj *obj;
-	char mesh[17];
-} hodge_set;
-
-void hodge_set_init(hodge_set *s);
-void hodge_set_free(hodge_set *s);
-/* Read a whole stream into s; objects of another mesh are an error. */
-int hodge_set_read(hodge_ctx *c, hodge_set *s, FILE *f, const char *name);
-/* Take ownership of o (o is reset).  Same-name objects replace. */
-int hodge_set_add(hodge_ctx *c, hodge_set *s, hodge_obj *o);
-hodge_obj *hodge_set_find(hodge_set *s, const char *name);
-/* Find or fail with a message naming the missing object. */
-hodge_obj *hodge_set_need(hodge_ctx *c, hodge_set *s, const char *name,
-    const char *from);
-/* Check that o is of the set's mesh (the first object with a mesh id
- * fixes it, in s->mesh); the message names file and o's banner line.
- * For stages that read a stream object by object. */
-int hodge_set_check(hodge_ctx *c, hodge_set *s, const hodge_obj *o,
-    const char *file);
-
-/* Objects of the complex and the stars, as emitted by hodge-ops. */
-int hodge_emit_complex(hodge_ctx *c, FILE *f, const hodge_complex *k,
-    const hodge_mesh *m, const hodge_star *s);
-
-/* ---- sparse matrices (sparse.c) ----------------------------------- */
+/* ---- sparse matrices (dec/sparse.c) ---------------------------------- */
 
 /* Compressed sparse rows, 0-based, columns sorted within a row. */
 typedef struct hodge_csr {
@@ -274,25 +193,12 @@ typedef struct hodge_csr {
 int hodge_csr_alloc(hodge_ctx *c, hodge_csr *a, int nrows, int ncols,
     long nnz);
 void hodge_csr_free(hodge_csr *a);
-int hodge_csr_from_triplets(hodge_ctx *c, hodge_csr *a, int nrows,
-    int ncols, long nnz, const int *ti, const int *tj, const double *tx);
-int hodge_csr_from_obj(hodge_ctx *c, hodge_csr *a, const hodge_obj *o);
 int hodge_csr_transpose(hodge_ctx *c, const hodge_csr *a, hodge_csr *t);
-/* Rows with rmap[r] >= 0 and columns with cmap[j] >= 0, renumbered;
- * a NULL map keeps all (P_r A P_c^T). */
-int hodge_csr_select(hodge_ctx *c, const hodge_csr *a, const int *rmap,
-    int nr, const int *cmap, int nc, hodge_csr *s);
-/* a := a diag(s) */
-void hodge_csr_scale_cols(hodge_csr *a, const double *s);
-/* out = sum_t b[t]^T diag(w[t]) b[t] (w[t] NULL: identity), lower
- * triangle only if lower; parallel over rows. */
-int hodge_csr_btwb(hodge_ctx *c, int nterm, const hodge_csr *const *b,
-    const double *const *w, int lower, hodge_csr *out);
-/* A CSR matrix as a coordinate object (lower triangle if symmetric). */
-int hodge_obj_from_csr(hodge_ctx *c, const hodge_csr *a,
-    hodge_mm_symmetry sym, hodge_obj *o);
+/* y = A x and y = A^T x, m columns, column-major. */
+void hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y);
+void hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y);
 
-/* ---- operators of a stream (ops.c) -------------------------------- */
+/* ---- the operators of a mesh (dec/ops.c) ----------------------------- */
 
 /* D_k, diagonal S_k, boundary masks and face tags taken from a set and
  * checked against each other (sizes, diagonality). */
@@ -313,14 +219,12 @@ typedef struct hodge_ops {
 	char mesh[17];
 } hodge_ops;
 
-int hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from,
-    hodge_ops *op);
 void hodge_ops_free(hodge_ops *op);
 /* First entry of S_d that is not positive with a finite inverse (-1 if
  * none); count if non-NULL. */
 long hodge_ops_nonpos(const hodge_ops *op, int d, long *count);
 
-/* ---- Laplacians (lap.c) ------------------------------------------- */
+/* ---- Laplacians (dec/lap.c) ------------------------------------------ */
 
 /* Boundary conditions, in the form convention of the paper. */
 typedef enum {
@@ -342,14 +246,11 @@ typedef struct hodge_restrict {
 int hodge_restrict_make(hodge_ctx *c, const hodge_ops *op, hodge_bc bc,
     const unsigned char *region, hodge_restrict *r);
 void hodge_restrict_free(hodge_restrict *r);
-/* The entries of S_d kept by r (their inverses if inv), a new array. */
-double *hodge_star_kept(hodge_ctx *c, const hodge_ops *op,
-    const hodge_restrict *r, int d, int inv);
 /* L_{k,X}, lower triangle, indexed by the kept k-simplices of r. */
 int hodge_laplacian(hodge_ctx *c, const hodge_ops *op,
     const hodge_restrict *r, int k, hodge_csr *L);
 
-/* ---- factorizations (factor.c) ------------------------------------ */
+/* ---- factorizations (solve/factor.c) --------------------------------- */
 
 /*
  * Sparse Cholesky (CHOLMOD, supernodal) of the symmetric matrix whose
@@ -364,7 +265,7 @@ hodge_factor *hodge_factor_chol(hodge_ctx *c, const hodge_csr *A,
 int hodge_factor_solve(hodge_ctx *c, hodge_factor *f, double *B, int ncol);
 void hodge_factor_free(hodge_factor *f);
 
-/* ---- eigenproblems (eig.c) ---------------------------------------- */
+/* ---- eigenproblems (solve/eig.c) ------------------------------------- */
 
 /*
  * The nev eigenpairs of A x = lambda diag(m) x closest to sigma (ARPACK
@@ -376,29 +277,9 @@ void hodge_factor_free(hodge_factor *f);
 int hodge_eig_near(hodge_ctx *c, const hodge_csr *A, const double *m,
     int nev, double sigma, double *vals, double *vecs);
 
-/* ---- cohomology generators (cohom.c) ------------------------------ */
+/* ---- cohomology generators (solve/cohom.c) --------------------------- */
 
-/*
- * Spanning forest of a graph: nodes 0..nnodes-1, edge e joins ends[2e]
- * and ends[2e+1] (an edge with ends[2e] < 0 is absent).  in_tree[e] is
- * set to 1 for the forest's edges, 0 otherwise.  Returns the number of
- * trees.
- */
-int hodge_spanning_forest(hodge_ctx *c, int nnodes, int nedges,
-    const int *ends, unsigned char *in_tree);
-/*
- * A basis Z (ncols x expect, column-major) of the null space of A (CSR,
- * rows are constraints) among the vectors that vanish on the columns
- * with fixed[j] set.  Used with A = D1 and fixed = a spanning tree of
- * edges, its null space is a set of closed 1-cochains, one per class of
- * H^1.  Entries must be integers (|a| < 2^31), as the D_k are; the rank
- * is decided exactly.  The dimension found must equal expect, else
- * HODGE_ENUM.
- */
-int hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
-    const unsigned char *fixed, int expect, double *Z);
-
-/* ---- harmonic bases (harm.c) -------------------------------------- */
+/* ---- harmonic bases (solve/harm.c) ----------------------------------- */
 
 typedef enum { HODGE_HARM_EIGEN = 0, HODGE_HARM_FREE } hodge_harm_route;
 
@@ -426,19 +307,12 @@ void hodge_harm_info_free(hodge_harm_info *info);
 int hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m,
     const double *w);
 
-/* ---- potentials (solve.c) ----------------------------------------- */
+/* ---- potentials (solve/potentials.c, solve/extra.c) ------------------ */
 
-/* Pick q of n unknowns whose rows of K (n x q) form a well-conditioned
- * block (the paper's Sec. 3.7 heuristic, greedy pivoting as fallback). */
-int hodge_pick_pins(hodge_ctx *c, const double *K, int n, int q, int *idx,
-    double *cond);
 /* Solve L X = B (m columns, in place) for L with kernel span(K), K
  * orthonormal in diag(w); X comes out w-orthogonal to K. */
 int hodge_solve_kernel(hodge_ctx *c, const hodge_csr *L, const double *K,
     int q, const double *w, double *B, int m, double *cond);
-/* y = A x and y = A^T x, m columns, column-major. */
-void hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y);
-void hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y);
 
 /* alpha^{k-1} (interior (k-1)-simplices) and beta^{k+1} (all) of a
  * k-form with m columns. */
@@ -455,7 +329,22 @@ int hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, const double *Hker, int q, hodge_potentials *p);
 void hodge_potentials_free(hodge_potentials *p);
 
-/* ---- the five parts (split.c) ------------------------------------- */
+/* The potentials of eta and of the harmonic parts (Sec. 3.8), and the
+ * Newtonian potential of tangential or normal inputs (Sec. 5.2). */
+typedef enum {
+	HODGE_EXTRA_SCALAR, HODGE_EXTRA_VECTOR, HODGE_EXTRA_NEWTON_T,
+	HODGE_EXTRA_NEWTON_N
+} hodge_extra;
+/* The system of a potential: its degree d and boundary condition. */
+void hodge_extra_system(int k, hodge_extra which, int *d, hodge_bc *bc);
+/* out: the potential on the d-simplices kept by bc (interior if normal),
+ * m columns; K (q columns) the S_d-orthonormal basis of the system's
+ * kernel, or NULL to compute it by the eigen-free route. */
+int hodge_potential_extra(hodge_ctx *c, const hodge_ops *op, int k,
+    hodge_extra which, const double *x, int m, const double *K, int q,
+    double **out, int *d, hodge_bc *bc);
+
+/* ---- the five parts (split/split.c) ---------------------------------- */
 
 #define HODGE_NPARTS 5
 /* d_alpha delta_beta h_t h_n eta: the part names of the stream */
@@ -476,49 +365,31 @@ int hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, const hodge_potentials *p, const double *Ht,
     int qt, const double *Hn, int qn, hodge_split *s);
 void hodge_split_free(hodge_split *s);
-/* Fill the report fields of s from its parts. */
-int hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
-    const double *V, int m, hodge_split *s);
 
-/* ---- what a stage takes from its input (input.c) ------------------ */
+/* ---- mixed conditions, specialized inputs (split/) ------------------- */
 
-/*
- * The field: object name of the set, or the only object of file (a
- * plain .mtx as scipy writes it) when file is not NULL.  Its degree
- * comes from its rows (edges: 1, faces: 2) unless k > 0 is given.
- * V is a copy (n_k x m, column-major).
- */
-int hodge_field_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
-    const char *name, const char *file, int *k, double **V, int *m);
-/*
- * The basis of ker L_{k,bc}: object H<k><t|n> of the set if present
- * (checked: size, mesh), else computed by the eigen-free route.  *from
- * says which ("stream" or "computed").
- */
-int hodge_harm_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
-    hodge_bc bc, double **H, int *dim, const char **from);
-/* "name:hash of the values", the kind= that ties potentials to a field */
-void hodge_field_tag(const char *name, const double *V, size_t n, char *out,
-    size_t len);
+typedef struct hodge_mixed_info {
+	int qalpha, qbeta;   /* kernels of the alpha and beta systems */
+	int qt, qn;          /* dim ker L_{k,N}, dim ker L_{k,N+U} */
+	int qn_kept;         /* h_n fields left outside span(H_t) */
+	double tn_inner;     /* largest |<h_t, h_n>| of the two bases */
+	double cond;         /* worst kernel block condition */
+} hodge_mixed_info;
 
-/* The potentials of eta and of the harmonic parts (Sec. 3.8), and the
- * Newtonian potential of tangential or normal inputs (Sec. 5.2). */
-typedef enum {
-	HODGE_EXTRA_SCALAR, HODGE_EXTRA_VECTOR, HODGE_EXTRA_NEWTON_T,
-	HODGE_EXTRA_NEWTON_N
-} hodge_extra;
-/* out: the potential on the d-simplices kept by bc (interior if normal),
- * m columns. */
-int hodge_potential_extra(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
-    int k, hodge_extra which, const double *x, int m, double **out, int *d,
-    hodge_bc *bc);
-/* alpha and beta of V: the stream's (objects alpha, beta with the kind
- * tag) when they match, else solved. */
-int hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
-    int k, const double *V, int m, const char *tag, hodge_potentials *p,
-    const char **from);
+/* The five parts with regions N (nfaces) and U (ufaces) flagged among
+ * the faces; the other boundary faces are T.  Paper Sec. 5.3. */
+int hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, const unsigned char *nfaces,
+    const unsigned char *ufaces, hodge_split *s, hodge_mixed_info *info);
 
-/* ---- fields (field.c) --------------------------------------------- */
+/* Specialized inputs (Sec. 5.2): d delta w, delta d w and the harmonic
+ * part in part[0..2] of a tangential (normal = 0) or normal input;
+ * part[4] what they do not reach.  H (q columns): the basis of
+ * ker L_{k,t} (ker L_{k,n} if normal), or NULL to compute it. */
+int hodge_split_newton(hodge_ctx *c, const hodge_ops *op, int k, int normal,
+    const double *V, int m, const double *H, int q, hodge_split *s);
+
+/* ---- fields (field/field.c) ------------------------------------------ */
 
 /*
  * An expression in x, y, z: numbers (decimal, with exponents), the
@@ -555,40 +426,5 @@ void hodge_expr_eval(const hodge_expr *e, size_t n, const double *x,
 int hodge_field_sample(hodge_ctx *c, int k, const double *xyz, int ns,
     const int *simp, hodge_expr *const v[3], const char *what,
     double *out);
-
-/* ---- mixed boundary conditions (mixed.c) -------------------------- */
-
-typedef struct hodge_mixed_info {
-	int qalpha, qbeta;   /* kernels of the alpha and beta systems */
-	int qt, qn;          /* dim ker L_{k,N}, dim ker L_{k,N+U} */
-	int qn_kept;         /* h_n fields left outside span(H_t) */
-	double tn_inner;     /* largest |<h_t, h_n>| of the two bases */
-	double cond;         /* worst kernel block condition */
-} hodge_mixed_info;
-
-/* ker L_{k,r} by the eigen route, its dimension found by the gap. */
-int hodge_kernel_basis(hodge_ctx *c, const hodge_ops *op,
-    const hodge_restrict *r, int k, double **K, int *dim);
-/* The five parts with regions N (nfaces) and U (ufaces) flagged among
- * the faces; the other boundary faces are T.  Paper Sec. 5.3. */
-int hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k,
-    const double *V, int m, const unsigned char *nfaces,
-    const unsigned char *ufaces, hodge_split *s, hodge_mixed_info *info);
-
-/* Specialized inputs (Sec. 5.2): d delta w, delta d w and the harmonic
- * part in part[0..2] of a tangential (normal = 0) or normal input;
- * part[4] what they do not reach. */
-int hodge_split_newton(hodge_ctx *c, hodge_set *set, const hodge_ops *op,
-    int k, int normal, const double *V, int m, hodge_split *s);
-
-/* ---- stages (stage.c) --------------------------------------------- */
-
-/* Read a whole stream from path (NULL or "-": stdin) into s. */
-int hodge_stage_read(hodge_ctx *c, const char *path, hodge_set *s);
-/* Write in (unless only_new), then out, then close stdout, checked. */
-int hodge_stage_write(hodge_ctx *c, const hodge_set *in,
-    const hodge_set *out, int only_new);
-/* fflush, ferror and fclose of stdout: a full disk is an error. */
-int hodge_close_stdout(hodge_ctx *c);
 
 #endif

@@ -1,11 +1,90 @@
 /*
- * impl.h - library-internal helpers (not installed).  Same prefix as
- * the public header; nothing here is part of the API.
+ * impl.h - library-internal helpers (not installed): what the core's
+ * files share beyond hodge.h, and the one declaration of each LAPACK
+ * routine the library calls.  Same prefix; nothing here is API.
  */
 #ifndef HODGE_IMPL_H
 #define HODGE_IMPL_H
 
 #include "hodge.h"
+
+/* ---- LAPACK (Fortran calling convention: every argument by address,
+ * and one hidden length per character argument, after the others, as
+ * gfortran passes them) ------------------------------------------------ */
+
+void dgels_(const char *trans, const int *m, const int *n, const int *nrhs,
+    double *a, const int *lda, double *b, const int *ldb, double *work,
+    const int *lwork, int *info, size_t ltrans);
+void dsygv_(const int *itype, const char *jobz, const char *uplo,
+    const int *n, double *a, const int *lda, double *b, const int *ldb,
+    double *w, double *work, const int *lwork, int *info, size_t ljobz,
+    size_t luplo);
+void dgesvd_(const char *jobu, const char *jobvt, const int *m, const int *n,
+    double *a, const int *lda, double *s, double *u, const int *ldu,
+    double *vt, const int *ldvt, double *work, const int *lwork, int *info,
+    size_t ljobu, size_t ljobvt);
+
+/* ---- core internals ------------------------------------------------ */
+
+/* Format-specific readers, on an open stream; used by hodge_mesh_read. */
+int hodge_read_tetgen(hodge_ctx *c, FILE *node, const char *nodename,
+    FILE *ele, const char *elename, hodge_mesh *m);
+int hodge_read_gmsh(hodge_ctx *c, FILE *f, const char *name, hodge_mesh *m);
+int hodge_read_medit(hodge_ctx *c, FILE *f, const char *name, hodge_mesh *m);
+/* Checks and clean-up shared by all readers (mesh.c). */
+int hodge_mesh_validate(hodge_ctx *c, hodge_mesh *m);
+
+int hodge_csr_from_triplets(hodge_ctx *c, hodge_csr *a, int nrows,
+    int ncols, long nnz, const int *ti, const int *tj, const double *tx);
+
+/* Rows with rmap[r] >= 0 and columns with cmap[j] >= 0, renumbered;
+ * a NULL map keeps all (P_r A P_c^T). */
+int hodge_csr_select(hodge_ctx *c, const hodge_csr *a, const int *rmap,
+    int nr, const int *cmap, int nc, hodge_csr *s);
+/* a := a diag(s) */
+void hodge_csr_scale_cols(hodge_csr *a, const double *s);
+/* out = sum_t b[t]^T diag(w[t]) b[t] (w[t] NULL: identity), lower
+ * triangle only if lower; parallel over rows. */
+int hodge_csr_btwb(hodge_ctx *c, int nterm, const hodge_csr *const *b,
+    const double *const *w, int lower, hodge_csr *out);
+
+/* The entries of S_d kept by r (their inverses if inv), a new array. */
+double *hodge_star_kept(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int d, int inv);
+
+/*
+ * Spanning forest of a graph: nodes 0..nnodes-1, edge e joins ends[2e]
+ * and ends[2e+1] (an edge with ends[2e] < 0 is absent).  in_tree[e] is
+ * set to 1 for the forest's edges, 0 otherwise.  Returns the number of
+ * trees.
+ */
+int hodge_spanning_forest(hodge_ctx *c, int nnodes, int nedges,
+    const int *ends, unsigned char *in_tree);
+/*
+ * A basis Z (ncols x expect, column-major) of the null space of A (CSR,
+ * rows are constraints) among the vectors that vanish on the columns
+ * with fixed[j] set.  Used with A = D1 and fixed = a spanning tree of
+ * edges, its null space is a set of closed 1-cochains, one per class of
+ * H^1.  Entries must be integers (|a| < 2^31), as the D_k are; the rank
+ * is decided exactly.  The dimension found must equal expect, else
+ * HODGE_ENUM.
+ */
+int hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
+    const unsigned char *fixed, int expect, double *Z);
+
+/* Pick q of n unknowns whose rows of K (n x q) form a well-conditioned
+ * block (the paper's Sec. 3.7 heuristic, greedy pivoting as fallback). */
+int hodge_pick_pins(hodge_ctx *c, const double *K, int n, int q, int *idx,
+    double *cond);
+
+/* Fill the report fields of s from its parts. */
+int hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, hodge_split *s);
+
+/* ker L_{k,r} by the eigen route, its dimension found by the gap. */
+int hodge_kernel_basis(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int k, double **K, int *dim);
+
 
 /* A key with its payload, sorted by key (radix sort, stable). */
 typedef struct {

@@ -314,7 +314,9 @@ EOF
 	fails_cleanly 2 hodge-field -k 1x -i "$T/one" x y z
 	fails_cleanly 2 hodge-field -n '' -i "$T/one" x y z
 	fails_cleanly 2 hodge-field -n 'a b' -i "$T/one" x y z
-	fails_cleanly 2 hodge-field -q -i "$T/one" x y z
+	fails_cleanly 2 hodge-field -Z -i "$T/one" x y z
+	# a usage error is one line that says what and points at -h
+	assert_equal "$stderr" "hodge-field: unknown option -Z; try 'hodge-field -h'"
 	# options come first: a later -n is an expression (4 of them here)
 	fails_cleanly 2 hodge-field -i "$T/one" x y z -N
 	# a first expression starting with - needs --

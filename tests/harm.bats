@@ -15,7 +15,7 @@ harmcheck() {
 		hodge-ops -q "$MESHES/$f" > "$T/ops"
 		hodge-harm -q -i "$T/ops" 0t 0n 1t 1n 2t 2n 3t 3n > "$T/e" ||
 			fail "$f: eigen route failed"
-		hodge-harm -q -r free -i "$T/ops" 0t 0n 1t 1n 2t 2n 3t 3n > "$T/f" ||
+		hodge-harm -q -a free -i "$T/ops" 0t 0n 1t 1n 2t 2n 3t 3n > "$T/f" ||
 			fail "$f: free route failed"
 		run harmcheck "$T/e" "$T/f"
 		[ "$status" -eq 0 ] || fail "$f: $output"
@@ -40,7 +40,7 @@ H2n_rows	4790x1"
 	hodge-get -i "$T/ops" betti | tail -n 4 | tr '\n' ' ' | grep -q '^1 2 0 0 '
 	fails_cleanly 3 hodge-harm -i "$T/ops" 1t
 	[[ "$stderr" == *"1 near-zero eigenvalues"*"Betti number says 2"* ]] || fail "$stderr"
-	fails_cleanly 3 hodge-harm -r free -i "$T/ops" 1t
+	fails_cleanly 3 hodge-harm -a free -i "$T/ops" 1t
 	[[ "$stderr" == *"expected 2"* ]] || fail "$stderr"
 }
 
@@ -61,7 +61,7 @@ H2n_rows	4790x1"
 	# exact: 2 2 2 3 3 3 5 5 5 5 5 5 (curl: 2 x3, 3 x2, 5 x6; grad: 3)
 	# tolerance 6%: the diagonal unsigned star is 3-5% low on these meshes
 	# (measured at 1.7K, 13K, 105K tets; see hodge-harm.1, ACCURACY)
-	hodge-ops -q "$MESHES/cube-pi-2.msh" | hodge-harm -q -N -s 12 1n > "$T/s"
+	hodge-ops -q "$MESHES/cube-pi-2.msh" | hodge-harm -q -N -S 12 1n > "$T/s"
 	run bash -c "hodge-get -i '$T/s' spec1n_values | grep -v '^%' | tail -n +2"
 	echo "$output" | awk 'BEGIN { split("2 2 2 3 3 3 5 5 5 5 5 5", x) }
 		{ r = ($1 - x[NR]) / x[NR]; if (r < 0) r = -r; if (r > 0.06) bad = 1 }
@@ -71,9 +71,11 @@ H2n_rows	4790x1"
 @test "hodge-harm: usage errors exit 2 with empty stdout" {
 	hodge-ops -q "$MESHES/ball.msh" > "$T/ops"
 	fails_cleanly 2 hodge-harm -i "$T/ops" 4t
-	fails_cleanly 2 hodge-harm -i "$T/ops" -r nosuch
-	fails_cleanly 2 hodge-harm -i "$T/ops" -s 0
-	fails_cleanly 2 hodge-harm -i "$T/ops" -r free -s 3
+	fails_cleanly 2 hodge-harm -i "$T/ops" -a nosuch
+	fails_cleanly 2 hodge-harm -i "$T/ops" -S 0
+	fails_cleanly 2 hodge-harm -i "$T/ops" -a free -S 3
+	fails_cleanly 2 hodge-harm -i "$T/ops" --route
+	assert_equal "$stderr" "hodge-harm: --route wants an argument (route); try 'hodge-harm -h'"
 	run hodge-harm -h
 	assert_success
 	assert_output --partial "usage: hodge-harm"

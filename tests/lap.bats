@@ -54,7 +54,7 @@ entries() { # object of a stream file -> its data lines
 }
 
 @test "hodge-lap: L_{k,A} on a tagged region matches scipy; a wrong region does not" {
-	hodge-ops -q "$MESHES/tee.msh" | hodge-lap -A 2,3 0A 1A 2A 3A > "$T/s"
+	hodge-ops -q "$MESHES/tee.msh" | hodge-lap -b n=2,3 0A 1A 2A 3A > "$T/s"
 	run lapcheck "$T/s" 2,3
 	assert_success
 	assert_output "4"
@@ -73,10 +73,26 @@ entries() { # object of a stream file -> its data lines
 		echo "%hodge name=openings $id rows=faces cols=mask"
 		hodge-get -i "$T/ops" face_tag | grep -v '^%' |
 			awk 'NR == 1 { print; next } { print ($1 == 2 || $1 == 3) }'
+		# the same region as labels: 2 (N) on A, 1 (T) on the rest
+		echo '%%MatrixMarket matrix array integer general'
+		echo "%hodge name=regions $id rows=faces cols=region"
+		hodge-get -i "$T/ops" face_tag | grep -v '^%' |
+			awk 'NR == 1 { print; next } { print ($1 == 0 ? 0 : $1 == 2 || $1 == 3 ? 2 : 1) }'
 	} > "$T/lab"
-	hodge-lap -N -a openings -i "$T/lab" 1A | hodge-get L1A | grep -v '^%' > "$T/a"
-	hodge-lap -N -A 2,3 -i "$T/ops" 1A | hodge-get L1A | grep -v '^%' > "$T/b"
+	hodge-lap -N -B regions -i "$T/lab" 1A | hodge-get L1A | grep -v '^%' > "$T/a"
+	hodge-lap -N -b n=2,3 -i "$T/ops" 1A | hodge-get L1A | grep -v '^%' > "$T/b"
 	cmp "$T/a" "$T/b"
+	# the old spellings: -a with 0/1 flags, -A with tags, each with a warning
+	run --separate-stderr bash -c "hodge-lap -N -a openings -i '$T/lab' 1A | hodge-get L1A | grep -v '^%'"
+	assert_success
+	cmp - "$T/a" <<< "$output"
+	[[ "$stderr" == *"hodge-lap: warning: -a is an old spelling"* ]]
+	run --separate-stderr bash -c "hodge-lap -N -A 2,3 -i '$T/ops' 1A | hodge-get L1A | grep -v '^%'"
+	cmp - "$T/a" <<< "$output"
+	[[ "$stderr" == *"hodge-lap: warning: -A is an old spelling"* ]]
+	# -q silences the warning
+	run --separate-stderr hodge-lap -q -N -A 2,3 -i "$T/ops" 1A
+	assert_equal "$stderr" ""
 }
 
 @test "hodge-lap: passes its input through unless -N" {
@@ -92,9 +108,11 @@ entries() { # object of a stream file -> its data lines
 	fails_cleanly 2 hodge-lap -i "$T/ops"
 	fails_cleanly 2 hodge-lap -i "$T/ops" 4t
 	fails_cleanly 2 hodge-lap -i "$T/ops" 1A
-	fails_cleanly 2 hodge-lap -i "$T/ops" -A 2 1t
-	fails_cleanly 2 hodge-lap -i "$T/ops" -A x 1A
-	fails_cleanly 1 hodge-lap -i "$T/ops" -A 9 1A
+	fails_cleanly 2 hodge-lap -i "$T/ops" -b n=2 1t
+	fails_cleanly 2 hodge-lap -i "$T/ops" -b n=x 1A
+	fails_cleanly 2 hodge-lap -i "$T/ops" -b u=2 1A
+	fails_cleanly 2 hodge-lap -i "$T/ops" -b 2 1A
+	fails_cleanly 1 hodge-lap -i "$T/ops" -b n=9 1A
 	[[ "$stderr" == *"no boundary face has tag 9"* ]]
 	# a stream without the operators
 	hodge-get -i "$T/ops" betti > "$T/b"

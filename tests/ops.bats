@@ -187,7 +187,7 @@ betti_of() { # stream -> "b0 b1 b2 b3" from the betti object
 @test "hodge-ops: usage errors exit 2 with empty stdout; -h prints usage" {
 	fails_cleanly 2 hodge-ops -x
 	fails_cleanly 2 hodge-ops -s nosuchstar "$MESHES/ball.msh"
-	fails_cleanly 2 hodge-ops -F nosuchformat "$MESHES/ball.msh"
+	fails_cleanly 2 hodge-ops -M nosuchformat "$MESHES/ball.msh"
 	fails_cleanly 2 hodge-ops "$MESHES/ball.msh" "$MESHES/ball.msh"
 	run hodge-ops -h
 	assert_success

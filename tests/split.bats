@@ -173,7 +173,7 @@ eta"
 		IFS=: read -r m open want <<< "$c"
 		hodge-ops -q "$MESHES/$m" > "$T/ops"
 		field random "$T/ops" "$T/V.mtx" 2 1
-		hodge-split -N -F "$T/V.mtx" -t 1 -u "$open" -r "$T/rep" -i "$T/ops" > "$T/out"
+		hodge-split -N -F "$T/V.mtx" -b t=1 -b u="$open" -r "$T/rep" -i "$T/ops" > "$T/out"
 		grep -q "^dims h_t 0 h_n $want " "$T/rep" || fail "$m: $(cat "$T/rep")"
 		cat "$T/ops" "$T/out" > "$T/all"
 		run splitcheck parts "$T/all" "$T/V.mtx"
@@ -186,7 +186,7 @@ eta"
 @test "hodge-split: mixed conditions with everything unconstrained are the standard split" {
 	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
 	field random "$T/ops" "$T/V.mtx" 1 2
-	hodge-split -q -N -F "$T/V.mtx" -u rest -i "$T/ops" > "$T/a"
+	hodge-split -q -N -F "$T/V.mtx" -b u=rest -i "$T/ops" > "$T/a"
 	hodge-split -q -N -F "$T/V.mtx" -i "$T/ops" > "$T/b"
 	splitcheck same "$T/a" "$T/b"
 }
@@ -194,12 +194,12 @@ eta"
 @test "hodge-split: mixed regions must cover the boundary once" {
 	hodge-ops -q "$MESHES/tube.msh" > "$T/ops"
 	field random "$T/ops" "$T/V.mtx" 1 1
-	fails_cleanly 1 hodge-split -F "$T/V.mtx" -u 2,3 -i "$T/ops"
+	fails_cleanly 1 hodge-split -F "$T/V.mtx" -b u=2,3 -i "$T/ops"
 	[[ "$stderr" == *"is in no region"* ]] || fail "$stderr"
-	fails_cleanly 1 hodge-split -F "$T/V.mtx" -u 2,9 -t rest -i "$T/ops"
+	fails_cleanly 1 hodge-split -F "$T/V.mtx" -b u=2,9 -b t=rest -i "$T/ops"
 	[[ "$stderr" == *"no boundary face has tag 9"* ]] || fail "$stderr"
-	fails_cleanly 2 hodge-split -F "$T/V.mtx" -u 2 -t 2,rest -i "$T/ops"
-	fails_cleanly 2 hodge-split -F "$T/V.mtx" -u rest -t rest -i "$T/ops"
+	fails_cleanly 2 hodge-split -F "$T/V.mtx" -b u=2 -b t=2,rest -i "$T/ops"
+	fails_cleanly 2 hodge-split -F "$T/V.mtx" -b u=rest -b t=rest -i "$T/ops"
 }
 
 @test "hodge-solve -e -p -w t: the potentials of eta, of the harmonic parts, and Newtonian" {
@@ -263,11 +263,20 @@ scipy.io.mmwrite('$T/V.mtx', V)"
 		hodge-get -i "$T/ops" face_tag | grep -v '^%' |
 			awk 'NR == 1 { print; next } { print ($1 == 0 ? 0 : $1 == 1 ? 1 : 3) }'
 	} > "$T/lab"
-	hodge-split -q -N -F "$T/V.mtx" -b bc -i "$T/lab" > "$T/a"
-	hodge-split -q -N -F "$T/V.mtx" -t 1 -u 2,3 -i "$T/ops" > "$T/b"
+	hodge-split -q -N -F "$T/V.mtx" -B bc -i "$T/lab" > "$T/a"
+	hodge-split -q -N -F "$T/V.mtx" -b t=1 -b u=2,3 -i "$T/ops" > "$T/b"
 	splitcheck same "$T/a" "$T/b"
+	# the old spellings still work, with one warning each
+	run --separate-stderr hodge-split -N -F "$T/V.mtx" -t 1 -u 2,3 -r "$T/rep" -i "$T/ops"
+	assert_success
+	cmp - "$T/b" <<< "$output"
+	assert_equal "$(printf '%s\n' "$stderr" | grep -c 'warning: -[tu] is an old spelling')" 2
+	run --separate-stderr hodge-split -q -N -F "$T/V.mtx" -b bc -i "$T/lab"
+	cmp - "$T/a" <<< "$output"
+	assert_equal "$stderr" ""
 	# a face with a bad region
 	sed '$s/.*/7/' "$T/lab" > "$T/bad"
-	fails_cleanly 1 hodge-split -F "$T/V.mtx" -b bc -i "$T/bad"
-	fails_cleanly 2 hodge-split -F "$T/V.mtx" -b bc -u 2 -i "$T/lab"
+	fails_cleanly 1 hodge-split -F "$T/V.mtx" -B bc -i "$T/bad"
+	fails_cleanly 2 hodge-split -F "$T/V.mtx" -B bc -b u=2 -i "$T/lab"
+	fails_cleanly 2 hodge-split -F "$T/V.mtx" -b x=2 -i "$T/lab"
 }

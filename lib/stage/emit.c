@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "hodge_stage.h"
 #include "impl.h"
 
 static const char *const setname[4] = {"vertices", "edges", "faces", "tets"};

@@ -19,13 +19,7 @@
 
 #include <arpack.h>
 
-#include "hodge.h"
-
-/* LAPACK, with the hidden lengths of the character arguments. */
-void dsygv_(const int *itype, const char *jobz, const char *uplo,
-    const int *n, double *a, const int *lda, double *b, const int *ldb,
-    double *w, double *work, const int *lwork, int *info, size_t ljobz,
-    size_t luplo);
+#include "impl.h"
 
 /* ARPACK keeps its iteration state in SAVE variables: one run at a time
  * per process. */

@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
+#include "impl.h"
 
 void
 hodge_restrict_free(hodge_restrict *r)

@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
+#include "impl.h"
 
 /* Modified Gram-Schmidt in the w-inner product, twice for stability. */
 int

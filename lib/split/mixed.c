@@ -16,7 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
+#include "impl.h"
 
 /* Near-zero eigenvalues, relative to the largest computed. */
 #define ZERO_TOL 1e-8

@@ -27,7 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
+#include "impl.h"
 
 enum {
 	OP_NUM, OP_X, OP_Y, OP_Z,

@@ -1,13 +1,14 @@
 /*
- * sparse.c - compressed sparse row matrices: conversion from stream
- * objects, transpose, selection of rows and columns, and the weighted
- * products B^T W B that make up every Laplacian.
+ * sparse.c - compressed sparse row matrices: assembly from triplets,
+ * transpose, selection of rows and columns, products with blocks of
+ * columns, and the weighted products B^T W B that make up every
+ * Laplacian.
  */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
+#include "impl.h"
 
 void
 hodge_csr_free(hodge_csr *a)
@@ -75,16 +76,6 @@ hodge_csr_from_triplets(hodge_ctx *c, hodge_csr *a, int nrows, int ncols,
 			}
 	}
 	return 0;
-}
-
-int
-hodge_csr_from_obj(hodge_ctx *c, hodge_csr *a, const hodge_obj *o)
-{
-	if (o->layout != HODGE_MM_COORD || o->symmetry != HODGE_MM_GENERAL)
-		return hodge_fail(c, HODGE_EDATA, "object '%s' (line %ld): "
-		    "expected a general coordinate matrix", o->name, o->line);
-	return hodge_csr_from_triplets(c, a, (int)o->nrows, (int)o->ncols,
-	    o->nnz, o->i, o->j, o->v);
 }
 
 int
@@ -269,29 +260,34 @@ hodge_csr_scale_cols(hodge_csr *a, const double *s)
 		a->x[k] *= s[a->j[k]];
 }
 
-/* A CSR matrix as a coordinate object (the lower triangle is assumed
- * when symmetric); name and metadata are left to the caller. */
-int
-hodge_obj_from_csr(hodge_ctx *c, const hodge_csr *a, hodge_mm_symmetry sym,
-    hodge_obj *o)
+/* y = A x for m columns (A CSR, x ncols x m, y nrows x m). */
+void
+hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y)
 {
-	long k;
-	int r;
+	int j, r;
 
-	hodge_obj_init(o);
-	o->layout = HODGE_MM_COORD;
-	o->field = HODGE_MM_REAL;
-	o->symmetry = sym;
-	o->nrows = a->nrows;
-	o->ncols = a->ncols;
-	o->nnz = a->p[a->nrows];
-	if (hodge_obj_alloc(c, o) < 0)
-		return -1;
-	for (r = 0; r < a->nrows; r++)
-		for (k = a->p[r]; k < a->p[r + 1]; k++) {
-			o->i[k] = r;
-			o->j[k] = a->j[k];
-			o->v[k] = a->x[k];
+	for (j = 0; j < m; j++)
+#pragma omp parallel for schedule(static)
+		for (r = 0; r < A->nrows; r++) {
+			double s = 0;
+			long q;
+			for (q = A->p[r]; q < A->p[r + 1]; q++)
+				s += A->x[q] * x[(size_t)j * A->ncols + A->j[q]];
+			y[(size_t)j * A->nrows + r] = s;
 		}
-	return 0;
+}
+
+/* y = A^T x for m columns. */
+void
+hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y)
+{
+	int j, r;
+	long q;
+
+	memset(y, 0, (size_t)A->ncols * m * sizeof *y);
+	for (j = 0; j < m; j++)
+		for (r = 0; r < A->nrows; r++)
+			for (q = A->p[r]; q < A->p[r + 1]; q++)
+				y[(size_t)j * A->ncols + A->j[q]] += A->x[q] *
+				    x[(size_t)j * A->nrows + r];
 }

@@ -6,7 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
+#include "impl.h"
+#include "hodge_stage.h"
 
 int
 hodge_field_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
@@ -192,118 +193,39 @@ hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 	return rc;
 }
 
-/*
- * The potentials of Sec. 3.8 and 5.2 that go through one more Laplacian
- * with a known kernel.  For a k-form x (n_k x m):
- *   scalar (k = 1): L0t e = D0^T S1 x               (x = D0 e)
- *   scalar (k = 2): L3n e = S3 D2int P2 x           (x = delta e inside)
- *   vector (k = 1): L2n e = S2int D1int P1 x        (x = delta e inside)
- *   vector (k = 2): L1t e = D1^T S2 x               (x = D1 e)
- *   newton t: L_{k,t} w = S_k x            (a tangential k-form)
- *   newton n: L_{k,n} w = P_k S_k x        (a normal k-form)
- * in the form convention: the paper's Sec. 5.2 speaks of vector fields,
- * and a tangential vector field is a tangential 1-form but a normal
- * 2-form.
- * The right-hand side is projected off the kernel (for the Newtonian
- * potential that removes the harmonic part, as Sec. 5.2 asks).
- * out gets r->n[d] x m values, r the restriction of its rows.
- */
+/* The basis a potential_extra system needs, from the stream if there,
+ * for the vector Laplacians (the scalar kernels are constants). */
 int
-hodge_potential_extra(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
+hodge_stage_extra(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
     hodge_extra which, const double *x, int m, double **out, int *d,
     hodge_bc *bc)
 {
-	const hodge_csr *D;
-	hodge_restrict r;
-	hodge_csr L;
-	double *K = NULL, *w = NULL, *full = NULL, cond;
+	double *K = NULL;
 	const char *from;
-	int nk = op->n[k], q, i, j, n, rc = -1, dd;
+	int dd, q = 0, rc;
 	hodge_bc b;
 
-	memset(&L, 0, sizeof L);
-	*out = NULL;
-	switch (which) {
-	case HODGE_EXTRA_SCALAR:
-		dd = k == 1 ? 0 : 3;
-		b = k == 1 ? HODGE_BC_TANGENTIAL : HODGE_BC_NORMAL;
-		break;
-	case HODGE_EXTRA_VECTOR:
-		dd = k == 1 ? 2 : 1;
-		b = k == 1 ? HODGE_BC_NORMAL : HODGE_BC_TANGENTIAL;
-		break;
-	case HODGE_EXTRA_NEWTON_T:
-		dd = k;
-		b = HODGE_BC_TANGENTIAL;
-		break;
-	default:
-		dd = k;
-		b = HODGE_BC_NORMAL;
-		break;
-	}
-	*d = dd;
-	*bc = b;
-	if (hodge_restrict_make(c, op, b, NULL, &r) < 0)
+	hodge_extra_system(k, which, &dd, &b);
+	if (dd != 0 && dd != 3 &&
+	    hodge_harm_get(c, s, op, dd, b, &K, &q, &from) < 0)
 		return -1;
-	n = r.n[dd];
-	full = hodge_calloc(c, (size_t)op->n[dd] * m + (size_t)nk * m + 1,
-	    sizeof *full);
-	*out = hodge_malloc(c, (size_t)n * m + 1, sizeof **out);
-	if (!full || !*out)
-		goto fail;
-	if (dd == k) {
-		/* Newtonian: S_k x on the kept rows */
-		for (j = 0; j < m; j++)
-			for (i = 0; i < n; i++)
-				(*out)[(size_t)j * n + i] = op->S[k][r.idx[k][i]] *
-				    x[(size_t)j * nk + r.idx[k][i]];
-	} else {
-		double *y = full + (size_t)op->n[dd] * m;
-		int up = dd > k;	/* D_k x, or D_{k-1}^T S_k x */
-
-		D = up ? &op->D[k] : &op->D[k - 1];
-		/* the interior restriction of x where the system is normal */
-		for (j = 0; j < m; j++)
-			for (i = 0; i < nk; i++)
-				y[(size_t)j * nk + i] = (b == HODGE_BC_NORMAL &&
-				    op->bnd[k][i]) ? 0 : x[(size_t)j * nk + i] *
-				    (up ? 1 : op->S[k][i]);
-		if (up)
-			hodge_csr_mul(D, y, m, full);
-		else
-			hodge_csr_tmul(D, y, m, full);
-		for (j = 0; j < m; j++)
-			for (i = 0; i < n; i++)
-				(*out)[(size_t)j * n + i] =
-				    full[(size_t)j * op->n[dd] + r.idx[dd][i]] *
-				    (up ? op->S[dd][r.idx[dd][i]] : 1);
-	}
-	if (!(w = hodge_malloc(c, n + 1, sizeof *w)))
-		goto fail;
-	for (i = 0; i < n; i++)
-		w[i] = op->S[dd][r.idx[dd][i]];
-	if (dd == 0 || dd == 3) {
-		hodge_harm_info info;
-		if (hodge_harm_basis(c, op, dd, b, HODGE_HARM_FREE, &info,
-		    &K) < 0)
-			goto fail;
-		q = info.dim;
-		hodge_harm_info_free(&info);
-	} else if (hodge_harm_get(c, s, op, dd, b, &K, &q, &from) < 0)
-		goto fail;
-	if (hodge_laplacian(c, op, &r, dd, &L) < 0 ||
-	    hodge_solve_kernel(c, &L, K, q, w, *out, m, &cond) < 0)
-		goto fail;
-	rc = 0;
-fail:
-	if (rc < 0) {
-		free(*out);
-		*out = NULL;
-	}
-	hodge_restrict_free(&r);
-	hodge_csr_free(&L);
+	rc = hodge_potential_extra(c, op, k, which, x, m, K, q, out, d, bc);
 	free(K);
-	free(w);
-	free(full);
+	return rc;
+}
+
+int
+hodge_stage_newton(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
+    int normal, const double *V, int m, hodge_split *sp)
+{
+	double *H = NULL;
+	const char *from;
+	int q, rc;
+
+	if (hodge_harm_get(c, s, op, k, normal ? HODGE_BC_NORMAL :
+	    HODGE_BC_TANGENTIAL, &H, &q, &from) < 0)
+		return -1;
+	rc = hodge_split_newton(c, op, k, normal, V, m, H, q, sp);
+	free(H);
 	return rc;
 }

@@ -7,25 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
-
-void
-hodge_ops_free(hodge_ops *op)
-{
-	int d;
-
-	for (d = 0; d < 3; d++)
-		hodge_csr_free(&op->D[d]);
-	for (d = 0; d < 4; d++) {
-		free(op->S[d]);
-		free(op->bnd[d]);
-	}
-	free(op->ftag);
-	free(op->vcomp);
-	free(op->fbcomp);
-	free(op->orient);
-	memset(op, 0, sizeof *op);
-}
+#include "impl.h"
+#include "hodge_stage.h"
 
 /* An n x 1 integer array object with values in [lo, hi]. */
 static int
@@ -173,22 +156,4 @@ fail:
 	free(bt);
 	hodge_ops_free(op);
 	return -1;
-}
-
-/* The first entry of S_d that is not positive with a finite inverse
- * (the stages divide by star entries), or -1 if there is none. */
-long
-hodge_ops_nonpos(const hodge_ops *op, int d, long *count)
-{
-	long i, first = -1, n = 0;
-
-	for (i = 0; i < op->n[d]; i++)
-		if (!(op->S[d][i] > 0) || !isfinite(1 / op->S[d][i])) {
-			if (first < 0)
-				first = i;
-			n++;
-		}
-	if (count)
-		*count = n;
-	return first;
 }

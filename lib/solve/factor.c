@@ -13,7 +13,7 @@
 
 #include <cholmod.h>
 
-#include "hodge.h"
+#include "impl.h"
 
 struct hodge_factor {
 	cholmod_common cm;      /* one per factor: settings and workspace */

@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
+#include "impl.h"
 
 const char *const hodge_part_name[HODGE_NPARTS] = {
 	"d_alpha", "delta_beta", "h_t", "h_n", "eta"
@@ -264,15 +264,14 @@ out:
  * normal input).
  */
 int
-hodge_split_newton(hodge_ctx *c, hodge_set *set, const hodge_ops *op, int k,
-    int normal, const double *V, int m, hodge_split *s)
+hodge_split_newton(hodge_ctx *c, const hodge_ops *op, int k, int normal,
+    const double *V, int m, const double *H, int q, hodge_split *s)
 {
 	hodge_restrict r;
 	hodge_csr Dm, Dk;
-	double *w = NULL, *t1 = NULL, *t2 = NULL, *H = NULL;
-	int d, q, i, j, a, n = op->n[k], rc = -1, nbig;
+	double *w = NULL, *t1 = NULL, *t2 = NULL, *own = NULL;
+	int d, i, j, a, n = op->n[k], rc = -1, nbig;
 	hodge_bc bc;
-	const char *from;
 
 	memset(s, 0, sizeof *s);
 	memset(&Dm, 0, sizeof Dm);
@@ -280,12 +279,26 @@ hodge_split_newton(hodge_ctx *c, hodge_set *set, const hodge_ops *op, int k,
 	s->k = k;
 	s->n = n;
 	s->m = m;
-	if (hodge_potential_extra(c, set, op, k, normal ?
-	    HODGE_EXTRA_NEWTON_N : HODGE_EXTRA_NEWTON_T, V, m, &w, &d,
-	    &bc) < 0)
+	if (!H) {
+		hodge_harm_info info;
+
+		if (hodge_harm_basis(c, op, k, normal ? HODGE_BC_NORMAL :
+		    HODGE_BC_TANGENTIAL, HODGE_HARM_FREE, &info, &own) < 0)
+			return -1;
+		q = info.dim;
+		hodge_harm_info_free(&info);
+		H = own;
+	}
+	/* the Newtonian system is L_{k,bc} itself: its kernel is H */
+	if (hodge_potential_extra(c, op, k, normal ?
+	    HODGE_EXTRA_NEWTON_N : HODGE_EXTRA_NEWTON_T, V, m, H, q, &w, &d,
+	    &bc) < 0) {
+		free(own);
 		return -1;
+	}
 	if (hodge_restrict_make(c, op, bc, NULL, &r) < 0) {
 		free(w);
+		free(own);
 		return -1;
 	}
 	for (i = 0; i < HODGE_NPARTS; i++)
@@ -331,8 +344,6 @@ hodge_split_newton(hodge_ctx *c, hodge_set *set, const hodge_ops *op, int k,
 			s->part[1][(size_t)j * n + r.idx[k][i]] =
 			    t2[(size_t)j * r.n[k] + i] / op->S[k][r.idx[k][i]];
 	/* the harmonic part, projected on the kept rows */
-	if (hodge_harm_get(c, set, op, k, bc, &H, &q, &from) < 0)
-		goto out;
 	for (j = 0; j < m; j++)
 		for (a = 0; a < q; a++) {
 			const double *h = H + (size_t)a * r.n[k];
@@ -358,7 +369,7 @@ out:
 	free(w);
 	free(t1);
 	free(t2);
-	free(H);
+	free(own);
 	if (rc < 0)
 		hodge_split_free(s);
 	return rc;

@@ -10,11 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
-
-void dgesvd_(const char *jobu, const char *jobvt, const int *m, const int *n,
-    double *a, const int *lda, double *s, double *u, const int *ldu,
-    double *vt, const int *ldvt, double *work, const int *lwork, int *info);
+#include "impl.h"
 
 /* Singular values of the q x q block K[idx, :] (K is n x q). */
 static int
@@ -28,7 +24,7 @@ block_svd(const double *K, int n, int q, const int *idx, double *sv)
 		for (i = 0; i < q; i++)
 			a[j * q + i] = K[(size_t)j * n + idx[i]];
 	dgesvd_("N", "N", &q, &q, a, &q, sv, &dummy, &one, &dummy, &one, work,
-	    &lwork, &info);
+	    &lwork, &info, 1, 1);
 	return info;
 }
 
@@ -233,38 +229,6 @@ out:
 	free(Br);
 	free(coef);
 	return rc;
-}
-
-/* y = A x for m columns (A CSR, x ncols x m, y nrows x m). */
-void
-hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y)
-{
-	int j, r;
-
-	for (j = 0; j < m; j++)
-#pragma omp parallel for schedule(static)
-		for (r = 0; r < A->nrows; r++) {
-			double s = 0;
-			long q;
-			for (q = A->p[r]; q < A->p[r + 1]; q++)
-				s += A->x[q] * x[(size_t)j * A->ncols + A->j[q]];
-			y[(size_t)j * A->nrows + r] = s;
-		}
-}
-
-/* y = A^T x for m columns. */
-void
-hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y)
-{
-	int j, r;
-	long q;
-
-	memset(y, 0, (size_t)A->ncols * m * sizeof *y);
-	for (j = 0; j < m; j++)
-		for (r = 0; r < A->nrows; r++)
-			for (q = A->p[r]; q < A->p[r + 1]; q++)
-				y[(size_t)j * A->ncols + A->j[q]] += A->x[q] *
-				    x[(size_t)j * A->nrows + r];
 }
 
 void

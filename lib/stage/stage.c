@@ -7,7 +7,7 @@
 #include <errno.h>
 #include <string.h>
 
-#include "hodge.h"
+#include "hodge_stage.h"
 
 int
 hodge_stage_read(hodge_ctx *c, const char *path, hodge_set *s)

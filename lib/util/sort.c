@@ -1,4 +1,4 @@
-/* sort.c - radix sort of 64-bit keys, disjoint sets. */
+/* sort.c - radix sort of 64-bit keys. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -47,26 +47,4 @@ hodge_sort_kv(hodge_ctx *c, hodge_kv *a, size_t n, uint64_t maxkey)
 	free(tmp);
 	free(cnt);
 	return 0;
-}
-
-int
-hodge_uf_find(int *parent, int x)
-{
-	while (parent[x] != x) {
-		parent[x] = parent[parent[x]];
-		x = parent[x];
-	}
-	return x;
-}
-
-void
-hodge_uf_union(int *parent, int a, int b)
-{
-	a = hodge_uf_find(parent, a);
-	b = hodge_uf_find(parent, b);
-	/* the smaller root wins, so labels follow the first simplex */
-	if (a < b)
-		parent[b] = a;
-	else if (b < a)
-		parent[a] = b;
 }

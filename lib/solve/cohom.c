@@ -20,12 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
-
-/* LAPACK least squares (Fortran, with gfortran's hidden string length). */
-void dgels_(const char *trans, const int *m, const int *n, const int *nrhs,
-    double *a, const int *lda, double *b, const int *ldb, double *work,
-    const int *lwork, int *info, size_t ltrans);
+#include "impl.h"
 
 int
 hodge_spanning_forest(hodge_ctx *c, int nnodes, int nedges, const int *ends,

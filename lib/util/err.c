@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "hodge.h"
+#include "impl.h"
 
 void
 hodge_ctx_init(hodge_ctx *c, const char *prog)

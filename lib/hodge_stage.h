@@ -1,0 +1,277 @@
+/*
+ * hodge_stage.h - the stream and the stages of libhodge: Matrix Market
+ * objects with their metadata, the strict reader and the exact writer,
+ * sets of objects, and what the commands share around the numerical
+ * core of hodge.h (which never sees a stream).
+ */
+#ifndef HODGE_STAGE_H
+#define HODGE_STAGE_H
+
+#include "hodge.h"
+
+/* ---- objects and the stream (stream/) -------------------------------- */
+
+typedef enum { HODGE_MM_COORD, HODGE_MM_ARRAY } hodge_mm_layout;
+typedef enum { HODGE_MM_REAL, HODGE_MM_INTEGER } hodge_mm_field;
+typedef enum { HODGE_MM_GENERAL, HODGE_MM_SYMMETRIC } hodge_mm_symmetry;
+
+/*
+ * One named object of the stream.  Coordinate objects hold nnz triplets
+ * (0-based i[], j[], values v[]); symmetric ones hold the lower triangle
+ * only.  Array objects hold nrows*ncols values, column-major, in v[].
+ * Integer objects keep their values in v[] as doubles (exact below 2^53).
+ * The metadata lines are "%hodge key=value ..." comments after the
+ * Matrix Market banner, which scipy and Octave skip.
+ */
+typedef struct hodge_obj {
+	char name[HODGE_NAMELEN];  /* name=  e.g. D1, S2, vertices */
+	char mesh[17];             /* mesh=  16 hex digits, "" if absent */
+	char rows[HODGE_NAMELEN];  /* rows=  index set of the rows, e.g. edges */
+	char cols[HODGE_NAMELEN];  /* cols=  index set of the columns */
+	char kind[HODGE_NAMELEN];  /* kind=  e.g. the star kind, "" if none */
+	hodge_mm_layout layout;
+	hodge_mm_field field;
+	hodge_mm_symmetry symmetry;
+	long nrows, ncols, nnz;    /* nnz = nrows*ncols for arrays */
+	int *i, *j;                /* coordinate only */
+	double *v;
+	long line;                 /* line of the banner in its input */
+} hodge_obj;
+
+void hodge_obj_init(hodge_obj *o);
+void hodge_obj_free(hodge_obj *o);
+/* Allocate i/j/v for the object's layout and sizes (already set). */
+int hodge_obj_alloc(hodge_ctx *c, hodge_obj *o);
+
+/* 0 if every value of o is finite; else -1 with HODGE_ENUM recorded,
+ * naming the object and the first bad entry's row and column. */
+int hodge_obj_check(hodge_ctx *c, const hodge_obj *o);
+
+/* Write one object.  Doubles are printed in the shortest form that reads
+ * back bit-exact.  Returns 0, or -1 with HODGE_EIO recorded (or
+ * HODGE_ENUM, before anything is written, for a non-finite value). */
+int hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o);
+
+/* Buffered, strict reader of a stream of objects. */
+typedef struct hodge_reader hodge_reader;
+hodge_reader *hodge_reader_open(hodge_ctx *c, FILE *f, const char *name);
+/* 1: an object was read into o; 0: clean end of input; -1: error
+ * (message names the file, the line and the object). */
+int hodge_reader_next(hodge_reader *r, hodge_obj *o);
+void hodge_reader_close(hodge_reader *r);
+
+/* A set of objects read from one or more inputs, all of one mesh. */
+typedef struct hodge_set {
+	int n, cap;
+	hodge_obj *obj;
+	char mesh[17];
+} hodge_set;
+
+void hodge_set_init(hodge_set *s);
+void hodge_set_free(hodge_set *s);
+/* Read a whole stream into s; objects of another mesh are an error. */
+int hodge_set_read(hodge_ctx *c, hodge_set *s, FILE *f, const char *name);
+/* Take ownership of o (o is reset).  Same-name objects replace. */
+int hodge_set_add(hodge_ctx *c, hodge_set *s, hodge_obj *o);
+hodge_obj *hodge_set_find(hodge_set *s, const char *name);
+/* Find or fail with a message naming the missing object. */
+hodge_obj *hodge_set_need(hodge_ctx *c, hodge_set *s, const char *name,
+    const char *from);
+/* Check that o is of the set's mesh (the first object with a mesh id
+ * fixes it, in s->mesh); the message names file and o's banner line.
+ * For stages that read a stream object by object. */
+int hodge_set_check(hodge_ctx *c, hodge_set *s, const hodge_obj *o,
+    const char *file);
+
+/* Objects of the complex and the stars, as emitted by hodge-ops
+ * (stage/emit.c). */
+int hodge_emit_complex(hodge_ctx *c, FILE *f, const hodge_complex *k,
+    const hodge_mesh *m, const hodge_star *s);
+
+/* ---- objects <-> sparse matrices (stage/convert.c) ------------------- */
+int hodge_csr_from_obj(hodge_ctx *c, hodge_csr *a, const hodge_obj *o);
+/* A CSR matrix as a coordinate object (lower triangle if symmetric). */
+int hodge_obj_from_csr(hodge_ctx *c, const hodge_csr *a,
+    hodge_mm_symmetry sym, hodge_obj *o);
+
+/* ---- operators of a stream (stage/ops.c) ----------------------------- */
+/* D_k, S_k, boundary masks, tags and topology taken from a set and
+ * checked against each other (sizes, diagonality, Betti numbers). */
+int hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from,
+    hodge_ops *op);
+
+/* ---- what a stage takes from its input (stage/input.c) --------------- */
+
+/*
+ * The field: object name of the set, or the only object of file (a
+ * plain .mtx as scipy writes it) when file is not NULL.  Its degree
+ * comes from its rows (edges: 1, faces: 2) unless k > 0 is given.
+ * V is a copy (n_k x m, column-major).
+ */
+int hodge_field_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
+    const char *name, const char *file, int *k, double **V, int *m);
+/*
+ * The basis of ker L_{k,bc}: object H<k><t|n> of the set if present
+ * (checked: size, mesh), else computed by the eigen-free route.  *from
+ * says which ("stream" or "computed").
+ */
+int hodge_harm_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
+    hodge_bc bc, double **H, int *dim, const char **from);
+/* "name:hash of the values", the kind= that ties potentials to a field */
+void hodge_field_tag(const char *name, const double *V, size_t n, char *out,
+    size_t len);
+
+/* alpha and beta of V: the stream's (objects alpha, beta with the kind
+ * tag) when they match, else solved. */
+int hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
+    int k, const double *V, int m, const char *tag, hodge_potentials *p,
+    const char **from);
+/* hodge_potential_extra and hodge_split_newton with the bases of the
+ * stream where it has them (else computed by the eigen-free route). */
+int hodge_stage_extra(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
+    hodge_extra which, const double *x, int m, double **out, int *d,
+    hodge_bc *bc);
+int hodge_stage_newton(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
+    int k, int normal, const double *V, int m, hodge_split *sp);
+
+/* ---- stages (stage/stage.c) ------------------------------------------ */
+
+/* Read a whole stream from path (NULL or "-": stdin) into s. */
+int hodge_stage_read(hodge_ctx *c, const char *path, hodge_set *s);
+/* Write in (unless only_new), then out, then close stdout, checked. */
+int hodge_stage_write(hodge_ctx *c, const hodge_set *in,
+    const hodge_set *out, int only_new);
+/* fflush, ferror and fclose of stdout: a full disk is an error. */
+int hodge_close_stdout(hodge_ctx *c);
+
+/* ---- the command line (stage/opts.c) ------------------------------ */
+
+/*
+ * One option of a command: key is the short letter (>= 256 for a long
+ * option only), name the long option without "--" (or NULL), arg the
+ * argument's name in the help (NULL: no argument).  old, when set, marks
+ * an old spelling kept for one release: its text says what to use now.
+ * The meaning of every letter is the same in every command (hodge.7).
+ */
+typedef struct hodge_opt {
+	int key;
+	const char *name;
+	const char *arg;
+	const char *help;
+	const char *old;
+} hodge_opt;
+
+#define HODGE_CLI_MAXOPERAND 256
+#define HODGE_CLI_MAXOLD 8
+
+/*
+ * A command line being parsed.  The command fills prog, synopsis,
+ * about (help text between the usage line and the options, or NULL),
+ * opts (ended by a zero key), the operand bounds, and stop_at_operand
+ * (options must come first: hodge-field's expressions may start with
+ * '-').  -q, -h and -V are every command's and handled here.
+ */
+typedef struct hodge_cli {
+	const char *prog, *synopsis, *about;
+	const hodge_opt *opts;
+	int min_operand, max_operand; /* max -1: no bound */
+	const char *need;             /* message when operands are missing */
+	int stop_at_operand;
+	/* results */
+	int quiet;
+	int status;                   /* exit status once next/end fail */
+	int noperand;
+	const char *operand[HODGE_CLI_MAXOPERAND];
+	/* internal */
+	int started, nold;
+	const hodge_opt *old[HODGE_CLI_MAXOLD];
+} hodge_cli;
+
+/* The next option of the command's own: its key, 0 at the end (the
+ * operands are then in cl->operand), or -1 to exit with cl->status
+ * (help or version printed: 0; a usage error printed: 2). */
+int hodge_cli_next(hodge_cli *cl, int argc, char **argv, const char **arg);
+/* After the last option: check the operand count, warn of old
+ * spellings (unless -q).  0, or -1 to exit with cl->status. */
+int hodge_cli_end(hodge_cli *cl);
+/* "prog: message; try 'prog -h'" on stderr; returns HODGE_EUSAGE. */
+int hodge_cli_usage(const hodge_cli *cl, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+int hodge_cli_help(const hodge_cli *cl);
+/* A strict integer in [lo, hi], or -1 after a usage message. */
+int hodge_cli_int(const hodge_cli *cl, const char *opt, const char *arg,
+    long lo, long hi, long *v);
+/* The index of arg among words, or -1 after a usage message. */
+int hodge_cli_word(const hodge_cli *cl, const char *opt, const char *arg,
+    const char *const *words, int n);
+
+/* A Laplacian "kX" (k = 0..3, X one of the letters bcs): the index of
+ * X in bcs, k in *k; or -1 after a usage message. */
+int hodge_cli_laplacian(const hodge_cli *cl, const char *spec,
+    const char *bcs, int *k);
+
+/* The options of the stages, one spelling for all (table entries). */
+#define HODGE_OPT_INPUT {'i', "input", "file", \
+	"read the stream from file (default: stdin)"}
+#define HODGE_OPT_NEW {'N', "new-only", NULL, \
+	"write only the new objects, not the input"}
+#define HODGE_OPT_FIELD {'f', "field", "name", \
+	"the field: this object of the stream (default V)"}
+#define HODGE_OPT_FIELD_FILE {'F', "field-file", "file", \
+	"the field from a Matrix Market file (e.g. scipy's)"}
+#define HODGE_OPT_DEGREE {'k', "degree", "1|2", \
+	"the degree of the field, when its rows do not tell"}
+
+/* What those options set. */
+typedef struct hodge_common {
+	const char *input;   /* -i; NULL: stdin */
+	int only_new;        /* -N */
+	const char *field;   /* -f */
+	const char *file;    /* -F */
+	int k;               /* -k; 0: from the rows */
+} hodge_common;
+
+/* Take option ch if it is one of those: 1 taken, 0 not one of them,
+ * -1 after a usage message. */
+int hodge_cli_common(const hodge_cli *cl, int ch, const char *arg,
+    hodge_common *co);
+
+/* The Laplacians or spaces a command is asked for, in order, each once. */
+#define HODGE_MAXSPEC 16
+typedef struct hodge_specs {
+	int n;
+	int k[HODGE_MAXSPEC];
+	hodge_bc bc[HODGE_MAXSPEC];
+} hodge_specs;
+/* Add (k, bc) unless there; -1 when full. */
+int hodge_specs_add(hodge_specs *sp, int k, hodge_bc bc);
+
+/* ---- boundary regions (stage/region.c) ---------------------------- */
+
+/* Regions of mixed conditions, in the form convention (hodge.7). */
+enum { HODGE_REGION_T = 0, HODGE_REGION_N, HODGE_REGION_U };
+
+/*
+ * The regions given on a command line: -b t=TAGS, -b n=TAGS, -b u=TAGS
+ * (tags comma-separated, or 'rest'), or -B OBJECT, an array with 1 (T),
+ * 2 (N) or 3 (U) on every boundary face and 0 inside.
+ */
+typedef struct hodge_regions {
+	const char *tags[3];   /* per region, as given ("1,2" or "rest") */
+	const char *object;    /* -B */
+	int flags_object;      /* -B object is 0/1 flags of N (old -a) */
+} hodge_regions;
+
+/* Take one -b argument ("t=1,2"); -1 after a usage message. */
+int hodge_regions_add(const hodge_cli *cl, hodge_regions *r,
+    const char *spec);
+int hodge_regions_any(const hodge_regions *r);
+/* The region of every face (reg[f], HODGE_REGION_*; 255 inside):
+ * every boundary face in exactly one region.  Faces that no list names
+ * go to the 'rest' region, else to dflt (-1: that is an error). */
+int hodge_regions_faces(hodge_ctx *c, const hodge_regions *r, hodge_set *s,
+    const hodge_ops *op, int dflt, unsigned char *reg);
+/* "T 1,2, N 3, U -" or "from OBJECT", for reports. */
+void hodge_regions_describe(const hodge_regions *r, char *buf, size_t n);
+
+#endif
