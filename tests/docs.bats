@@ -58,6 +58,36 @@ $(basename "$p"): mandoc: $out"
 	[ -z "$bad" ] || fail "$bad"
 }
 
+# Rendered as ASCII (LC_ALL=C: awk counts bytes), which is never narrower
+# than UTF-8 ("<=" for the one-column sign).  Both renderers: groff lays
+# out .Bl -column from its width strings, mandoc from the cells.
+@test "docs: every page renders within 80 columns with mandoc and groff" {
+	command -v groff > /dev/null || fail "groff is not installed"
+	command -v mandoc > /dev/null || fail "mandoc is not installed"
+	bad= n=0
+	for p in $(pages); do
+		n=$((n + 1))
+		for r in mandoc groff; do
+			if [ $r = mandoc ]; then
+				out=$(mandoc -Tascii -Owidth=80 "$p" 2>&1) ||
+					fail "$(basename "$p"): mandoc: status $?"
+			else
+				out=$(groff -mdoc -Tascii -rLL=80n -P-c -P-b -P-u \
+				    "$p" 2>&1) ||
+					fail "$(basename "$p"): groff: status $?"
+			fi
+			long=$(printf '%s\n' "$out" | sed 's/.\x08//g' |
+			    awk -v p="$(basename "$p")" -v r=$r 'length($0) > 80 {
+				printf "%s: %s: output line %d has %d columns: %s\n",
+				    p, r, NR, length($0), $0 }')
+			[ -z "$long" ] || bad="$bad
+$long"
+		done
+	done
+	[ "$n" -ge 6 ] || fail "only $n pages"
+	[ -z "$bad" ] || fail "$bad"
+}
+
 mancheck() {
 	"$PYTHON" "$TESTS/lib/check_man.py" "$@"
 }
