@@ -2,8 +2,12 @@
  * complex.c - the simplicial complex of a tet mesh: edges and faces with
  * their orientation, boundary flags, components, Betti numbers.
  *
- * Simplices are oriented by sorted vertex indices (paper-notes), so
- * D1 D0 = 0 and D2 D1 = 0 hold exactly by construction.
+ * Simplices are oriented by sorted vertex indices: edge (i,j), i < j, runs
+ * from i to j, and face (i,j,k), i < j < k, has the normal
+ * (x_j - x_i) x (x_k - x_i).  D_k is then the signed incidence of the
+ * paper's Sec. 3.2 (tet (i,j,k,l) -> +(j,k,l) -(i,k,l) +(i,j,l) -(i,j,k),
+ * and likewise for faces and edges), so D1 D0 = 0 and D2 D1 = 0 hold
+ * exactly by construction.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -480,7 +484,11 @@ hodge_complex_build(hodge_ctx *c, const hodge_mesh *m, hodge_complex *k)
 	tedge = NULL;
 
 	k->euler = (long)k->n[0] - k->n[1] + k->n[2] - k->n[3];
-	/* paper-notes: beta2 = b - c, beta1 = beta0 + beta2 - chi, beta3 = 0 */
+	/*
+	 * beta0 = c; beta2 = b - c (Sec. 3.5: the boundary components minus
+	 * one, per connected component); beta3 = 0 (Sec. 3.6); beta1 from the
+	 * Euler-Poincare formula of Sec. 3.9, chi = beta0 - beta1 + beta2.
+	 */
 	k->betti[0] = k->ncomp;
 	k->betti[2] = k->nbcomp - k->ncomp;
 	k->betti[1] = (int)(k->betti[0] + k->betti[2] - k->euler);

@@ -1,6 +1,7 @@
 /*
- * lap.c - the Laplacians of the paper, Sec. 3.4-3.6 and 5.3 (with the
- * errata of paper-notes: the middle factor is an inverse star):
+ * lap.c - the Laplacians of the paper, Sec. 3.4-3.6 and 5.3 (erratum of
+ * Sec. 3.6: in L_{3,n} and the general L_{k,n} the middle factor is an
+ * inverse star, S_{k-1,int}^{-1}, where the text prints a transpose):
  *
  *   L_{k,X} = D_{k,X}^T S_{k+1,X} D_{k,X}
  *           + S_{k,X} D_{k-1,X} S_{k-1,X}^{-1} D_{k-1,X}^T S_{k,X}

@@ -11,8 +11,10 @@
  *   dual face of e, in T:        sum over the two f of T at e of h_ef h_fT / 2
  *   dual cell of v, in T:        sum over e at v of |e|/6 * (dual face piece)
  * Truncation at the boundary is automatic: a boundary simplex only gets
- * the pieces of its own tets.  Summed with signs these give the exact
- * identities of paper-notes; summed without sign, a positive star.
+ * the pieces of its own tets.  Summed with signs these give exact
+ * identities on any mesh: sum S0 = volume, sum_e S1 |e|^2 = 3 volume,
+ * sum_f S2 |f|^2 = 3 volume, sum 1/S3 = volume (tests/lib/check_ops.py);
+ * summed without sign, a positive star.
  */
 #include <math.h>
 #include <stdlib.h>
