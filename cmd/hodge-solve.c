@@ -10,11 +10,7 @@
 static const char *prog = "hodge-solve";
 
 struct opts {
-	const char *input;   /* -i */
-	const char *field;   /* -f */
-	const char *file;    /* -F */
-	int k;               /* -k */
-	int only_new;        /* -N */
+	hodge_common co;     /* -i -N -f -F -k */
 	int quiet;           /* -q */
 	int eta;             /* -e: potentials of eta */
 	int harm;            /* -p: potentials of h_t and h_n */
@@ -40,13 +36,13 @@ parse(int argc, char **argv, struct opts *o)
 {
 	hodge_cli cl = {prog, "[-epNq] [-w t|n] [-f name | -F file] [-k 1|2] "
 	    "[-i file]", NULL, table, 0, 0, NULL, 0};
-	hodge_common co = {NULL, 0, "V", NULL, 0};
 	const char *arg;
 	int ch, r;
 
 	memset(o, 0, sizeof *o);
+	o->co.field = "V";
 	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
-		if ((r = hodge_cli_common(&cl, ch, arg, &co)) < 0)
+		if ((r = hodge_cli_common(&cl, ch, arg, &o->co)) < 0)
 			return HODGE_EUSAGE;
 		switch (r ? 0 : ch) {
 		case 'e':
@@ -65,11 +61,6 @@ parse(int argc, char **argv, struct opts *o)
 	}
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
-	o->input = co.input;
-	o->field = co.field;
-	o->file = co.file;
-	o->k = co.k;
-	o->only_new = co.only_new;
 	o->quiet = cl.quiet;
 	return -1;
 }
@@ -196,10 +187,10 @@ main(int argc, char **argv)
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;
 	hodge_set_init(&out);
-	k = o.k;
-	if (hodge_stage_read(&c, o.input, &in) < 0 ||
-	    hodge_ops_load(&c, &in, o.input ? o.input : "<stdin>", &op) < 0 ||
-	    hodge_field_get(&c, &in, &op, o.field, o.file, &k, &V, &m) < 0)
+	k = o.co.k;
+	if (hodge_stage_read(&c, o.co.input, &in) < 0 ||
+	    hodge_ops_load(&c, &in, o.co.input ? o.co.input : "<stdin>", &op) < 0 ||
+	    hodge_field_get(&c, &in, &op, o.co.field, o.co.file, &k, &V, &m) < 0)
 		return hodge_report(&c);
 	for (i = k - 1; i <= k + 1; i++)
 		if (hodge_ops_nonpos(&op, i, NULL) >= 0) {
@@ -208,14 +199,14 @@ main(int argc, char **argv)
 			    "(make the stream with hodge-ops -s auto)", i);
 			return hodge_report(&c);
 		}
-	hodge_field_tag(o.file ? o.file : o.field, V, (size_t)op.n[k] * m,
+	hodge_field_tag(o.co.file ? o.co.file : o.co.field, V, (size_t)op.n[k] * m,
 	    tag, sizeof tag);
 	if (hodge_potentials_get(&c, &in, &op, k, V, m, tag, &pot, &from) < 0)
 		return hodge_report(&c);
 	if (!o.quiet)
 		hodge_warn(&c, "%d-form %s, %d column%s: alpha on %d interior "
 		    "%s, beta on %d %s (%s); kernel block condition %.3g", k,
-		    o.file ? o.file : o.field, m, m == 1 ? "" : "s", pot.na,
+		    o.co.file ? o.co.file : o.co.field, m, m == 1 ? "" : "s", pot.na,
 		    set[k - 1], pot.nb, set[k + 1], from, pot.cond);
 	snprintf(rname, sizeof rname, "%s:interior", set[k - 1]);
 	n = pot.na;
@@ -234,7 +225,7 @@ main(int argc, char **argv)
 	if ((o.eta || o.harm || o.newton) &&
 	    extras(&c, &o, &in, &out, &op, k, V, m, &pot, tag) < 0)
 		return hodge_report(&c);
-	if (hodge_stage_write(&c, &in, &out, o.only_new) < 0)
+	if (hodge_stage_write(&c, &in, &out, o.co.only_new) < 0)
 		return hodge_report(&c);
 	free(V);
 	free(rows);

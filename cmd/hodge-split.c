@@ -17,13 +17,9 @@ static const char *const modename[] = {
 };
 
 struct opts {
-	const char *input;   /* -i */
-	const char *field;   /* -f: object name */
-	const char *file;    /* -F: field from a .mtx file */
+	hodge_common co;     /* -i -N -f -F -k */
 	const char *report;  /* -r: report file */
-	int k;               /* -k */
 	enum mode mode;      /* -m */
-	int only_new;        /* -N */
 	int quiet;           /* -q */
 	hodge_regions reg;   /* -b, -B: mixed conditions */
 };
@@ -56,15 +52,15 @@ parse(int argc, char **argv, struct opts *o)
 	hodge_cli cl = {prog, "[-Nq] [-f name | -F file] [-k 1|2] [-m mode] "
 	    "[-r report]\n       [-b X=tags ... | -B object] [-i file]", NULL,
 	    table, 0, 0, NULL, 0};
-	hodge_common co = {NULL, 0, "V", NULL, 0};
 	const char *arg;
 	int ch, r;
 	static hodge_opt oldb = {'b', NULL, "name", "", "-b NAME (an object) "
 	    "is -B NAME now; -b takes X=tags"};
 
 	memset(o, 0, sizeof *o);
+	o->co.field = "V";
 	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
-		if ((r = hodge_cli_common(&cl, ch, arg, &co)) < 0)
+		if ((r = hodge_cli_common(&cl, ch, arg, &o->co)) < 0)
 			return HODGE_EUSAGE;
 		switch (r ? 0 : ch) {
 		case 't':
@@ -100,16 +96,11 @@ parse(int argc, char **argv, struct opts *o)
 	}
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
-	o->input = co.input;
-	o->field = co.field;
-	o->file = co.file;
-	o->k = co.k;
-	o->only_new = co.only_new;
 	o->quiet = cl.quiet;
 	if (o->reg.object && (o->reg.tags[0] || o->reg.tags[1] ||
 	    o->reg.tags[2]))
 		return hodge_cli_usage(&cl, "-B and -b exclude each other");
-	if (o->file && !o->input && strcmp(o->file, "-") == 0)
+	if (o->co.file && !o->co.input && strcmp(o->co.file, "-") == 0)
 		return hodge_cli_usage(&cl, "the stream and the field cannot "
 		    "both be stdin");
 	return -1;
@@ -167,7 +158,7 @@ report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
 	int j, a, b, k = s->k;
 
 	fprintf(f, "%sfield %s: %d-form on %d %s, %d column%s; mode %s\n",
-	    pre, o->file ? o->file : o->field, k, s->n, set[k], s->m,
+	    pre, o->co.file ? o->co.file : o->co.field, k, s->n, set[k], s->m,
 	    s->m == 1 ? "" : "s", modename[o->mode]);
 	/* Table 1 of the paper: the dimension of each part's space */
 	if (hodge_regions_any(&o->reg)) {
@@ -247,10 +238,10 @@ main(int argc, char **argv)
 		return hodge_report(&c);
 	}
 	hodge_set_init(&out);
-	k = o.k;
-	if (hodge_stage_read(&c, o.input, &in) < 0 ||
-	    hodge_ops_load(&c, &in, o.input ? o.input : "<stdin>", &op) < 0 ||
-	    hodge_field_get(&c, &in, &op, o.field, o.file, &k, &V, &m) < 0)
+	k = o.co.k;
+	if (hodge_stage_read(&c, o.co.input, &in) < 0 ||
+	    hodge_ops_load(&c, &in, o.co.input ? o.co.input : "<stdin>", &op) < 0 ||
+	    hodge_field_get(&c, &in, &op, o.co.field, o.co.file, &k, &V, &m) < 0)
 		return hodge_report(&c);
 	for (i = k - 1; i <= k + 1; i++)
 		if (hodge_ops_nonpos(&op, i, NULL) >= 0) {
@@ -259,7 +250,7 @@ main(int argc, char **argv)
 			    "(make the stream with hodge-ops -s auto)", i);
 			return hodge_report(&c);
 		}
-	hodge_field_tag(o.file ? o.file : o.field, V, (size_t)op.n[k] * m,
+	hodge_field_tag(o.co.file ? o.co.file : o.co.field, V, (size_t)op.n[k] * m,
 	    tag, sizeof tag);
 	memset(&pot, 0, sizeof pot);
 	if (o.mode == TANG || o.mode == NORM) {
@@ -349,7 +340,7 @@ main(int argc, char **argv)
 		if (hodge_set_add(&c, &out, &ob) < 0)
 			return hodge_report(&c);
 	}
-	if (hodge_stage_write(&c, &in, &out, o.only_new) < 0)
+	if (hodge_stage_write(&c, &in, &out, o.co.only_new) < 0)
 		return hodge_report(&c);
 	if (rep) {
 		report(rep, "", &o, &op, &sp, qt, qn, hfrom, pfrom, pot.cond, pn);
