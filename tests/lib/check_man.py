@@ -73,18 +73,24 @@ def options(mandir, cmddir):
         usage = subprocess.run([cmd, "-h"],
                                capture_output=True, text=True).stdout
         # -x and [-xyz] in the -h text, and -h itself
+        # and the long options, --name
         use = {"h"}
         for m in re.finditer(r"(?:^|[][ |])-([A-Za-z]+)", usage, re.M):
             use |= set(m.group(1))
-        # every Fl of the .It lines (".It Fl t Ar tags , Fl n Ar tags")
+        use |= set("--" + m for m in re.findall(r"--([a-z][a-z-]*)", usage))
+        # every Fl of the .It lines (".It Fl t Ar tags , Fl n Ar tags"),
+        # and Fl Fl name for --name
         doc = set()
         for ln in lines(p):
             if ln.startswith(".It Fl "):
+                doc |= set("--" + m for m in
+                           re.findall(r"Fl Fl ([a-z][a-z-]*)", ln))
+                ln = re.sub(r"Fl Fl [a-z][a-z-]*", "", ln)
                 doc |= set(re.findall(r"(?:^\.It|[ ,]) *Fl ([A-Za-z])", ln))
         if use != doc:
-            bad.append("%s: -h has -%s, %s.1 OPTIONS -%s" %
-                       (cmd, "".join(sorted(use)), cmd,
-                        "".join(sorted(doc))))
+            bad.append("%s: only in -h: %s; only in %s.1 OPTIONS: %s" %
+                       (cmd, " ".join(sorted(use - doc)), cmd,
+                        " ".join(sorted(doc - use))))
     return bad
 
 
