@@ -11,14 +11,6 @@
 
 static const char *prog = "hodge-field";
 
-struct opts {
-	hodge_common co;     /* -i, -N, -k */
-	const char *name;    /* -n: name of the new object */
-	const char *expr[HODGE_CLI_MAXOPERAND]; /* vx vy vz ... */
-	int nexpr;
-	int quiet;
-};
-
 static const hodge_opt table[] = {
 	{'k', "degree", "1|2", "1: a 1-form, line integrals along the edges "
 	    "(default); 2: a 2-form, fluxes through the faces"},
@@ -29,7 +21,7 @@ static const hodge_opt table[] = {
 };
 
 static int
-parse(int argc, char **argv, struct opts *o)
+parse(int argc, char **argv, hodge_field_args *o)
 {
 	/* options first: "y -x 0" are three expressions, not an option */
 	hodge_cli cl = {prog, "[-Nq] [-k 1|2] [-n name] [-i file] vx vy vz "
@@ -69,172 +61,13 @@ parse(int argc, char **argv, struct opts *o)
 	return -1;
 }
 
-/*
- * The k-simplices of the stream (object edges or faces) as 0-based
- * vertex indices, ascending in each row as hodge-ops writes them: the
- * orientation the field is sampled with.
- */
-static int *
-simplices(hodge_ctx *c, hodge_set *set, const char *name, int nc, long nv,
-    const char *from, int *ns)
-{
-	hodge_obj *o = hodge_set_need(c, set, name, from);
-	long n, i;
-	int j, *s;
-
-	if (!o)
-		return NULL;
-	if (o->layout != HODGE_MM_ARRAY || o->ncols != nc) {
-		hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld): "
-		    "expected an array of n x %d vertex numbers, got %s %ld x "
-		    "%ld", from, name, o->line, nc, o->layout ==
-		    HODGE_MM_ARRAY ? "an array" : "a coordinate matrix",
-		    o->nrows, o->ncols);
-		return NULL;
-	}
-	n = o->nrows;
-	if (!(s = hodge_malloc(c, (size_t)n * nc + 1, sizeof *s)))
-		return NULL;
-	for (i = 0; i < n; i++)
-		for (j = 0; j < nc; j++) {
-			double v = o->v[j * n + i];
-			if (v != (long)v || v < 1 || v > nv) {
-				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
-				    "(line %ld): row %ld has vertex %g, "
-				    "expected 1..%ld", from, name, o->line,
-				    i + 1, v, nv);
-				free(s);
-				return NULL;
-			}
-			s[nc * i + j] = (int)v - 1;
-			if (j > 0 && s[nc * i + j] <= s[nc * i + j - 1]) {
-				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
-				    "(line %ld): row %ld: vertices %d %d are "
-				    "not ascending", from, name, o->line, i + 1,
-				    s[nc * i + j - 1] + 1, s[nc * i + j] + 1);
-				free(s);
-				return NULL;
-			}
-		}
-	*ns = (int)n;
-	return s;
-}
-
-/* The vertices object (V x 3, column-major) as 3 coordinates a point. */
-static double *
-coordinates(hodge_ctx *c, hodge_set *set, const char *from, long *nv)
-{
-	hodge_obj *o = hodge_set_need(c, set, "vertices", from);
-	double *xyz;
-	long i;
-	int j;
-
-	if (!o)
-		return NULL;
-	if (o->layout != HODGE_MM_ARRAY || o->ncols != 3) {
-		hodge_fail(c, HODGE_EDATA, "%s: object 'vertices' (line %ld): "
-		    "expected an array of n x 3 coordinates", from, o->line);
-		return NULL;
-	}
-	if (!(xyz = hodge_malloc(c, 3 * (size_t)o->nrows + 1, sizeof *xyz)))
-		return NULL;
-	for (j = 0; j < 3; j++)
-		for (i = 0; i < o->nrows; i++)
-			xyz[3 * i + j] = o->v[j * o->nrows + i];
-	*nv = o->nrows;
-	return xyz;
-}
-
 int
 main(int argc, char **argv)
 {
-	static const char *const setname[3] = {"", "edges", "faces"};
-	struct opts o;
-	hodge_ctx c;
-	hodge_set set;
-	hodge_expr **ex;
-	hodge_obj obj, *old;
-	const char *from;
-	FILE *in = stdin;
-	double *xyz;
-	int *simp, ns, i, nfield;
-	long nv;
+	hodge_field_args o;
+	int rc;
 
-	if ((i = parse(argc, argv, &o)) >= 0)
-		return i;
-	hodge_ctx_init(&c, prog);
-	c.quiet = o.quiet;
-	nfield = o.nexpr / 3;
-	/* every expression is checked before any input is read */
-	if (!(ex = hodge_calloc(&c, (size_t)o.nexpr, sizeof *ex)))
-		return hodge_report(&c);
-	for (i = 0; i < o.nexpr; i++) {
-		char label[32];
-
-		snprintf(label, sizeof label, "expression %d", i + 1);
-		if (hodge_expr_parse(&c, o.expr[i], label, &ex[i]) < 0)
-			return hodge_report(&c);
-	}
-	from = o.co.input ? o.co.input : "<stdin>";
-	if (o.co.input && !(in = fopen(o.co.input, "r"))) {
-		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.co.input,
-		    strerror(errno));
-		return hodge_report(&c);
-	}
-	hodge_set_init(&set);
-	if (hodge_set_read(&c, &set, in, from) < 0 ||
-	    !(xyz = coordinates(&c, &set, from, &nv)) ||
-	    !(simp = simplices(&c, &set, setname[o.co.k], o.co.k + 1, nv, from,
-	    &ns)))
-		return hodge_report(&c);
-	/* a field replaces an older field of its name, nothing else */
-	old = hodge_set_find(&set, o.name);
-	if (!o.co.only_new && old && strcmp(old->kind, "1-form") != 0 &&
-	    strcmp(old->kind, "2-form") != 0) {
-		hodge_fail(&c, HODGE_EDATA, "%s: the new object would replace "
-		    "object '%s' (line %ld), which is not a field; choose "
-		    "another name with -n", from, o.name, old->line);
-		return hodge_report(&c);
-	}
-
-	hodge_obj_init(&obj);
-	snprintf(obj.name, sizeof obj.name, "%s", o.name);
-	snprintf(obj.mesh, sizeof obj.mesh, "%s", set.mesh);
-	snprintf(obj.rows, sizeof obj.rows, "%s", setname[o.co.k]);
-	snprintf(obj.cols, sizeof obj.cols, "fields");
-	snprintf(obj.kind, sizeof obj.kind, "%d-form", o.co.k);
-	obj.layout = HODGE_MM_ARRAY;
-	obj.field = HODGE_MM_REAL;
-	obj.nrows = ns;
-	obj.ncols = nfield;
-	obj.nnz = (long)ns * nfield;
-	if (hodge_obj_alloc(&c, &obj) < 0)
-		return hodge_report(&c);
-	for (i = 0; i < nfield; i++) {
-		char what[32];
-
-		snprintf(what, sizeof what, "field %d", i + 1);
-		if (hodge_field_sample(&c, o.co.k, xyz, ns, simp, ex + 3 * i, what,
-		    obj.v + (size_t)ns * i) < 0)
-			return hodge_report(&c);
-	}
-
-	if (hodge_obj_check(&c, &obj) < 0)
-		return hodge_report(&c);
-	for (i = 0; !o.co.only_new && i < set.n; i++)
-		if (&set.obj[i] != old &&
-		    hodge_obj_write(&c, stdout, &set.obj[i]) < 0)
-			return hodge_report(&c);
-	if (hodge_obj_write(&c, stdout, &obj) < 0)
-		return hodge_report(&c);
-	if (hodge_close_stdout(&c) < 0)
-		return hodge_report(&c);
-	for (i = 0; i < o.nexpr; i++)
-		hodge_expr_free(ex[i]);
-	free(ex);
-	free(xyz);
-	free(simp);
-	hodge_obj_free(&obj);
-	hodge_set_free(&set);
-	return 0;
+	if ((rc = parse(argc, argv, &o)) >= 0)
+		return rc;
+	return hodge_run_field(prog, &o);
 }

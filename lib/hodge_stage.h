@@ -274,4 +274,59 @@ int hodge_regions_faces(hodge_ctx *c, const hodge_regions *r, hodge_set *s,
 /* "T 1,2, N 3, U -" or "from OBJECT", for reports. */
 void hodge_regions_describe(const hodge_regions *r, char *buf, size_t n);
 
+/* ---- the commands' work (stage/run_*.c) --------------------------- */
+
+/*
+ * What each command does once its command line is parsed (cmd/ holds
+ * only the option tables and the parsing into these structs).  Each
+ * returns the exit status; prog names the command in messages.
+ */
+
+typedef struct hodge_ops_args {
+	const char *mesh;        /* NULL: stdin */
+	hodge_mesh_format format;
+	hodge_star_kind star;
+	int indefinite;          /* -I: let a non-positive star through */
+	int quiet;
+} hodge_ops_args;
+int hodge_run_ops(const char *prog, const hodge_ops_args *a);
+
+typedef struct hodge_lap_args {
+	const char *input;      /* -i, NULL: stdin */
+	int only_new;           /* -N: do not pass the input through */
+	hodge_regions reg;      /* -b n=TAGS, -B OBJECT: region A */
+	hodge_specs sp;         /* the Laplacians asked for */
+	int quiet;
+} hodge_lap_args;
+int hodge_run_lap(const char *prog, const hodge_lap_args *a);
+
+typedef struct hodge_harm_args {
+	const char *input;         /* -i, NULL: stdin */
+	int only_new;              /* -N */
+	hodge_harm_route route;    /* -a */
+	long spectrum;             /* -S N: the N lowest eigenpairs instead */
+	int quiet;                 /* -q */
+	hodge_specs sp;
+} hodge_harm_args;
+int hodge_run_harm(const char *prog, const hodge_harm_args *a);
+
+typedef struct hodge_field_args {
+	hodge_common co;     /* -i, -N, -k */
+	const char *name;    /* -n: name of the new object */
+	const char *expr[HODGE_CLI_MAXOPERAND]; /* vx vy vz ... */
+	int nexpr;
+	int quiet;
+} hodge_field_args;
+int hodge_run_field(const char *prog, const hodge_field_args *a);
+
+typedef struct hodge_get_args {
+	int list;          /* -l */
+	const char *dir;   /* -d dir */
+	const char *input; /* -i file, NULL or "-" for stdin */
+	const char *names[HODGE_CLI_MAXOPERAND]; /* the objects asked for */
+	int nnames;
+	int quiet;
+} hodge_get_args;
+int hodge_run_get(const char *prog, const hodge_get_args *a);
+
 #endif

@@ -1,0 +1,246 @@
+/*
+ * run_harm.c - the work of hodge-harm, on its parsed arguments.
+ */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "hodge_stage.h"
+
+static const char *prog;
+
+/* New objects, written only once all are computed: a failing run
+ * leaves stdout empty. */
+static hodge_set out;
+
+static const char *const setname[4] = {"vertices", "edges", "faces", "tets"};
+
+static double
+now(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+/* The stars a Laplacian of degree k uses must be positive. */
+static int
+check_stars(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
+    const char *from)
+{
+	int d;
+
+	for (d = k > 0 ? k - 1 : 0; d <= k + 1 && d < 4; d++) {
+		long n, first = hodge_ops_nonpos(op, d, &n);
+		if (first >= 0)
+			return hodge_fail(c, HODGE_ENUM, "%s: S%d (%s) has %ld "
+			    "non-positive entries (first: %s %ld, %g): L%d%c "
+			    "would be indefinite and its kernel meaningless; "
+			    "make the stream with hodge-ops -s auto", from, d,
+			    op->kind[d][0] ? op->kind[d] : "no kind", n,
+			    setname[d], first + 1, op->S[d][first], k,
+			    bc == HODGE_BC_TANGENTIAL ? 't' : 'n');
+	}
+	return 0;
+}
+
+/* Write an n x m dense object and, for restricted rows, the row map. */
+static int
+emit(hodge_ctx *c, const hodge_ops *op, const char *name, int k,
+    hodge_bc bc, int n, int m, const double *X, const char *kind,
+    const char *cols)
+{
+	hodge_obj o;
+	hodge_restrict r;
+	int rc, i;
+
+	hodge_obj_init(&o);
+	snprintf(o.name, sizeof o.name, "%s", name);
+	snprintf(o.mesh, sizeof o.mesh, "%s", op->mesh);
+	if (bc == HODGE_BC_TANGENTIAL)
+		snprintf(o.rows, sizeof o.rows, "%s", setname[k]);
+	else
+		snprintf(o.rows, sizeof o.rows, "%s:interior", setname[k]);
+	snprintf(o.cols, sizeof o.cols, "%s", cols);
+	snprintf(o.kind, sizeof o.kind, "%s", kind);
+	o.layout = HODGE_MM_ARRAY;
+	o.field = HODGE_MM_REAL;
+	o.nrows = n;
+	o.ncols = m;
+	o.nnz = (long)n * m;
+	if (hodge_obj_alloc(c, &o) < 0)
+		return -1;
+	memcpy(o.v, X, (size_t)n * m * sizeof *X);
+	if (hodge_set_add(c, &out, &o) < 0)
+		return -1;
+	if (bc == HODGE_BC_TANGENTIAL)
+		return 0;
+	if (hodge_restrict_make(c, op, bc, NULL, &r) < 0)
+		return -1;
+	hodge_obj_init(&o);
+	snprintf(o.name, sizeof o.name, "%s_rows", name);
+	snprintf(o.mesh, sizeof o.mesh, "%s", op->mesh);
+	snprintf(o.rows, sizeof o.rows, "%s:interior", setname[k]);
+	snprintf(o.cols, sizeof o.cols, "%s", setname[k]);
+	o.layout = HODGE_MM_ARRAY;
+	o.field = HODGE_MM_INTEGER;
+	o.nrows = o.nnz = r.n[k];
+	o.ncols = 1;
+	if (hodge_obj_alloc(c, &o) == 0) {
+		for (i = 0; i < r.n[k]; i++)
+			o.v[i] = r.idx[k][i] + 1;
+		rc = hodge_set_add(c, &out, &o);
+	} else
+		rc = -1;
+	hodge_restrict_free(&r);
+	return rc;
+}
+
+static void
+report_vals(hodge_ctx *c, const char *what, const hodge_harm_info *in,
+    double secs)
+{
+	char buf[512];
+	size_t n = 0;
+	int i;
+
+	for (i = 0; i < in->nev && n < sizeof buf; i++)
+		n += snprintf(buf + n, sizeof buf - n, "%s%.3g",
+		    i == 0 ? "" : i == in->nzero ? " | " : " ", in->vals[i]);
+	if (in->nzero > 0)
+		hodge_warn(c, "%s: dim %d, %d rows, eigen: %s; gap %.3g, %.2f s",
+		    what, in->dim, in->n, buf, in->gap, secs);
+	else
+		hodge_warn(c, "%s: dim %d, %d rows, eigen: %s; %.2f s", what,
+		    in->dim, in->n, buf, secs);
+}
+
+/* -s N: the N lowest eigenpairs of L_{k,bc} against S_k. */
+static int
+spectrum(hodge_ctx *c, const hodge_harm_args *o, const hodge_ops *op, int k,
+    hodge_bc bc)
+{
+	char bcl = bc == HODGE_BC_TANGENTIAL ? 't' : 'n', name[32];
+	hodge_restrict r;
+	hodge_csr L;
+	double *w = NULL, *vals = NULL, *vecs = NULL, trl = 0, trs = 0, t0;
+	int n, nev, i, rc = -1;
+	long q;
+
+	memset(&L, 0, sizeof L);
+	if (hodge_restrict_make(c, op, bc, NULL, &r) < 0)
+		return -1;
+	n = r.n[k];
+	nev = o->spectrum < n ? (int)o->spectrum : n;
+	t0 = now();
+	w = hodge_malloc(c, n + 1, sizeof *w);
+	vals = hodge_malloc(c, nev + 1, sizeof *vals);
+	vecs = hodge_malloc(c, (size_t)n * nev + 1, sizeof *vecs);
+	if (!w || !vals || !vecs || hodge_laplacian(c, op, &r, k, &L) < 0)
+		goto done;
+	for (i = 0; i < n; i++) {
+		w[i] = op->S[k][r.idx[k][i]];
+		trs += w[i];
+		for (q = L.p[i]; q < L.p[i + 1]; q++)
+			if (L.j[q] == i)
+				trl += L.x[q];
+	}
+	if (hodge_eig_near(c, &L, w, nev, -1e-6 * (trs > 0 ? trl / trs : 1),
+	    vals, vecs) < 0)
+		goto done;
+	if (!o->quiet) {
+		hodge_harm_info in = {n, 0, nev, 0, vals, 0, 0};
+		snprintf(name, sizeof name, "L%d%c spectrum", k, bcl);
+		report_vals(c, name, &in, now() - t0);
+	}
+	snprintf(name, sizeof name, "spec%d%c_values", k, bcl);
+	{
+		hodge_obj ov;
+		hodge_obj_init(&ov);
+		snprintf(ov.name, sizeof ov.name, "%s", name);
+		snprintf(ov.mesh, sizeof ov.mesh, "%s", op->mesh);
+		snprintf(ov.rows, sizeof ov.rows, "eigenpairs");
+		snprintf(ov.cols, sizeof ov.cols, "lambda");
+		ov.layout = HODGE_MM_ARRAY;
+		ov.field = HODGE_MM_REAL;
+		ov.nrows = ov.nnz = nev;
+		ov.ncols = 1;
+		if (hodge_obj_alloc(c, &ov) < 0)
+			goto done;
+		memcpy(ov.v, vals, nev * sizeof *vals);
+		if (hodge_set_add(c, &out, &ov) < 0)
+			goto done;
+	}
+	snprintf(name, sizeof name, "spec%d%c_vectors", k, bcl);
+	rc = emit(c, op, name, k, bc, n, nev, vecs, "", "eigenpairs");
+done:
+	hodge_restrict_free(&r);
+	hodge_csr_free(&L);
+	free(w);
+	free(vals);
+	free(vecs);
+	return rc;
+}
+
+int
+hodge_run_harm(const char *progname, const hodge_harm_args *args)
+{
+	hodge_harm_args o = *args;
+	hodge_ctx c;
+	hodge_set set;
+	hodge_ops op;
+	const char *from;
+	int i;
+
+	prog = progname;
+	hodge_ctx_init(&c, prog);
+	c.quiet = o.quiet;
+	from = o.input ? o.input : "<stdin>";
+	if (hodge_stage_read(&c, o.input, &set) < 0 ||
+	    hodge_ops_load(&c, &set, from, &op) < 0)
+		return hodge_report(&c);
+	for (i = 0; i < o.sp.n; i++)
+		if (check_stars(&c, &op, o.sp.k[i], o.sp.bc[i], from) < 0)
+			return hodge_report(&c);
+	hodge_set_init(&out);
+	for (i = 0; i < o.sp.n; i++) {
+		char bcl = o.sp.bc[i] == HODGE_BC_TANGENTIAL ? 't' : 'n';
+		char name[16];
+		hodge_harm_info info;
+		double *H, t0 = now();
+
+		if (o.spectrum) {
+			if (spectrum(&c, &o, &op, o.sp.k[i], o.sp.bc[i]) < 0)
+				return hodge_report(&c);
+			continue;
+		}
+		snprintf(name, sizeof name, "H%d%c", o.sp.k[i], bcl);
+		if (hodge_harm_basis(&c, &op, o.sp.k[i], o.sp.bc[i], o.route, &info,
+		    &H) < 0)
+			return hodge_report(&c);
+		if (!o.quiet) {
+			if (info.nev)
+				report_vals(&c, name, &info, now() - t0);
+			else
+				hodge_warn(&c, "%s: dim %d, %d rows, %s; %.2f s",
+				    name, info.dim, info.n, o.sp.k[i] == 0 ||
+				    o.sp.k[i] == 3 ? "constants per component" :
+				    "eigen-free", now() - t0);
+		}
+		if (emit(&c, &op, name, o.sp.k[i], o.sp.bc[i], info.n, info.dim, H,
+		    o.sp.k[i] == 0 || o.sp.k[i] == 3 ? "constants" :
+		    o.route == HODGE_HARM_FREE ? "free" : "eigen",
+		    "harmonic") < 0)
+			return hodge_report(&c);
+		free(H);
+		hodge_harm_info_free(&info);
+	}
+	if (hodge_stage_write(&c, &set, &out, o.only_new) < 0)
+		return hodge_report(&c);
+	hodge_ops_free(&op);
+	hodge_set_free(&set);
+	hodge_set_free(&out);
+	return 0;
+}

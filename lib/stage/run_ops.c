@@ -1,0 +1,80 @@
+/*
+ * run_ops.c - the work of hodge-ops, on its parsed arguments.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "hodge_stage.h"
+
+static const char *prog;
+
+static void
+summary(hodge_ctx *c, const hodge_ops_args *o, const hodge_mesh *m,
+    const hodge_complex *k, const hodge_star *s)
+{
+	char why[256] = "";
+	size_t n = 0;
+	int d;
+
+	hodge_warn(c, "%s: %s mesh, %d vertices, %d edges, %d faces, "
+	    "%d tets", m->name, hodge_mesh_format_name(m->format), k->n[0],
+	    k->n[1], k->n[2], k->n[3]);
+	hodge_warn(c, "boundary: %d vertices, %d edges, %d faces in %d "
+	    "components", k->nb[0], k->nb[1], k->nb[2], k->nbcomp);
+	hodge_warn(c, "topology: %d components, Euler characteristic %ld, "
+	    "Betti numbers %d %d %d %d", k->ncomp, k->euler, k->betti[0],
+	    k->betti[1], k->betti[2], k->betti[3]);
+	for (d = 0; d < 4; d++)
+		if (s->nonpos_circum[d] && n < sizeof why)
+			n += snprintf(why + n, sizeof why - n, "%s S%d: %d of %d",
+			    n ? "," : "", d, s->nonpos_circum[d], k->n[d]);
+	if (n == 0)
+		hodge_warn(c, "star: %s%s (the signed circumcentric star is "
+		    "positive)", hodge_star_name(s->kind[0]),
+		    o->star == HODGE_STAR_AUTO ? ", chosen by auto" : "");
+	else if (s->kind[0] == HODGE_STAR_CIRCUM)
+		hodge_warn(c, "star: circumcentric, NOT positive (allowed by "
+		    "-I); non-positive entries:%s", why);
+	else
+		hodge_warn(c, "star: %s%s; the signed circumcentric star has "
+		    "non-positive entries:%s", hodge_star_name(s->kind[0]),
+		    o->star == HODGE_STAR_AUTO ? ", chosen by auto" : "", why);
+}
+
+int
+hodge_run_ops(const char *progname, const hodge_ops_args *args)
+{
+	hodge_ops_args o = *args;
+	hodge_ctx c;
+	hodge_mesh m;
+	hodge_complex k;
+	hodge_star s;
+	int d;
+
+	prog = progname;
+	hodge_ctx_init(&c, prog);
+	c.quiet = o.quiet;	/* from the first message on */
+	memset(&m, 0, sizeof m);
+	if (hodge_mesh_read(&c, o.mesh, o.format, &m) < 0 ||
+	    hodge_complex_build(&c, &m, &k) < 0 ||
+	    hodge_star_build(&c, &k, o.star, &s) < 0)
+		return hodge_report(&c);
+	for (d = 0; d < 4; d++)
+		if (s.nonpos[d] && !o.indefinite) {
+			hodge_fail(&c, HODGE_ENUM, "%s: the %s star S%d has %d "
+			    "of %d entries non-positive: the Laplacians would "
+			    "be indefinite (use -s auto, or -I to write it "
+			    "anyway)", m.name, hodge_star_name(s.kind[d]), d,
+			    s.nonpos[d], k.n[d]);
+			return hodge_report(&c);
+		}
+	summary(&c, &o, &m, &k, &s);
+	if (hodge_emit_complex(&c, stdout, &k, &m, &s) < 0)
+		return hodge_report(&c);
+	if (hodge_close_stdout(&c) < 0)
+		return hodge_report(&c);
+	hodge_star_free(&s);
+	hodge_complex_free(&k);
+	hodge_mesh_free(&m);
+	return 0;
+}
