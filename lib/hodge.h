@@ -591,4 +591,31 @@ int hodge_stage_write(hodge_ctx *c, const hodge_set *in,
 /* fflush, ferror and fclose of stdout: a full disk is an error. */
 int hodge_close_stdout(hodge_ctx *c);
 
+/* ==== Whitney reconstruction (whitney.c) ============================
+ * Added with hodge-vtk (branch vtk); arrays only, no stream.
+ * tet: nt rows of 4 ascending 0-based vertex indices (the sorted tets of
+ * hodge_complex); xyz: 3 coordinates a vertex. */
+
+/* ts[6t+l] (k = 1: edges, local 01 02 03 12 13 23) or ts[4t+l] (k = 2:
+ * faces opposite local vertex 0..3): the row of each of the tet's
+ * k-simplices in simp, ns rows of k+1 ascending vertex indices in any
+ * order.  A simplex not found, or found twice, is HODGE_EDATA. */
+int hodge_whitney_index(hodge_ctx *c, int k, int nt, const int *tet, int ns,
+    const int *simp, int *ts);
+/* vol[t] = signed volume of tet t in its vertex order; zero is
+ * HODGE_EDATA. */
+int hodge_whitney_volumes(hodge_ctx *c, const double *xyz, int nt,
+    const int *tet, double *vol);
+/* The Whitney k-form of the cochain w at each tet's barycenter:
+ * k = 1, 2: 3 values a tet (the vector proxy; ts from
+ * hodge_whitney_index); k = 3: w[t] / vol[t], the density; k = 0: the
+ * mean of the 4 vertex values.  Exact for constant fields. */
+void hodge_whitney_bary(int k, const double *xyz, int nt, const int *tet,
+    const int *ts, const double *vol, const double *w, double *out);
+/* out (nv x ncomp) = at each vertex, the |vol|-weighted mean of the
+ * values (nt x ncomp) of the tets around it; 0 where no tet. */
+int hodge_whitney_vertex_avg(hodge_ctx *c, int nv, int nt, const int *tet,
+    const double *vol, int ncomp, const double *cell, double *out);
+/* ==== end of Whitney reconstruction ================================= */
+
 #endif
