@@ -329,4 +329,13 @@ typedef struct hodge_get_args {
 } hodge_get_args;
 int hodge_run_get(const char *prog, const hodge_get_args *a);
 
+typedef struct hodge_vtk_args {
+	const char *input;  /* -i, NULL: stdin */
+	const char *output; /* -o, NULL: stdout */
+	int quiet;          /* -q */
+	const char *names[HODGE_CLI_MAXOPERAND]; /* none: the defaults */
+	int nnames;
+} hodge_vtk_args;
+int hodge_run_vtk(const char *prog, const hodge_vtk_args *a);
+
 #endif
