@@ -12,6 +12,12 @@
       the field lies in part NAME: every other part is below 1e-9 of it
   check_split.py same STREAM1 STREAM2
       the parts of both streams agree to 1e-10 (relative)
+  check_split.py scipy STREAM FIELD [TOL]
+      an independent decomposition of FIELD (an object of STREAM, or a
+      .mtx file) with scipy: the singular potential systems as bordered
+      systems (sparse LU, refined), the harmonic bases by shift-invert
+      eigsh; every part of STREAM agrees to TOL (default 1e-11) of |V|
+      in S_k; prints the largest difference
 """
 import sys
 
@@ -107,7 +113,96 @@ def same(p1, p2):
             die("%s differs by %g" % (n, abs(x - y).max() / scale))
 
 
+def bordered(L, b, q, seed=1):
+    """The solution of the singular L x = b (b compatible) up to the
+    kernel: [L U; U^T 0], U random (q columns), LU plus refinement."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as sla
+    n = L.shape[0]
+    if q == 0:
+        A = L.tocsc()
+    else:
+        U = np.random.default_rng(seed).standard_normal((n, q))
+        A = sp.bmat([[L, sp.csr_matrix(U)], [sp.csr_matrix(U.T), None]]).tocsc()
+    lu = sla.splu(A)
+    rhs = np.concatenate([b, np.zeros(q)])
+    x = lu.solve(rhs)
+    for _ in range(3):
+        x = x + lu.solve(rhs - A @ x)
+    return x[:n]
+
+
+def kernel(L, w, q):
+    """An S-orthonormal basis of ker L (q vectors), shift-invert eigsh."""
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as sla
+    if q == 0:
+        return np.zeros((L.shape[0], 0))
+    M = sp.diags(w)
+    shift = -1e-8 * abs(L.diagonal()).max() / w.max()
+    _, H = sla.eigsh(L.tocsc(), k=q, M=M, sigma=shift, which="LM")
+    # two passes of Gram-Schmidt in S
+    for _ in range(2):
+        for a in range(q):
+            for b in range(a):
+                H[:, a] -= (H[:, b] @ (w * H[:, a])) * H[:, b]
+            H[:, a] /= np.sqrt(H[:, a] @ (w * H[:, a]))
+    return H
+
+
+def scipy_split(path, field, tol="1e-11"):
+    import dec
+    o = hodgeio.load(path)
+    if field.endswith(".mtx"):
+        V = np.asarray(scipy.io.mmread(field), float)
+    else:
+        V = np.asarray(o[field][1], float)
+    if V.ndim == 1:
+        V = V[:, None]
+    op = dec.Ops(o)
+    D, S, bnd = op.D, op.S, op.bnd
+    k = 1 if V.shape[0] == op.n[1] else 2
+    b0, b1, b2, _ = o["betti"][1].ravel().astype(int)
+    w = S[k]
+    inner = ~bnd[k]
+    # alpha on the interior (k-1)-simplices: L_{k-1,n} alpha = D^T P S V
+    La, ka = op.lap(k - 1, "n")
+    Db = D[k - 1][:, ka]
+    qa = 0 if k == 1 else b2
+    # beta on all (k+1)-simplices: L_{k+1,t} beta = S D_k V
+    Lb, kb = op.lap(k + 1, "t")
+    qb = b2 if k == 1 else 0
+    Lt, _ = op.lap(k, "t")
+    Ht = kernel(Lt, w, b1 if k == 1 else b2)
+    Ln, kn = op.lap(k, "n")
+    Hn = kernel(Ln, w[kn], b2 if k == 1 else b1)
+    worst, per = 0, dict.fromkeys(PARTS, 0.0)
+    for j in range(V.shape[1]):
+        v = V[:, j]
+        alpha = bordered(La, Db.T @ (w * v * inner), qa)
+        beta = bordered(Lb, S[k + 1] * (D[k] @ v), qb)
+        P = {"d_alpha": Db @ alpha,
+             "delta_beta": (D[k].T @ (S[k + 1] * beta)) / w,
+             "h_t": Ht @ (Ht.T @ (w * v))}
+        hn = np.zeros_like(v)
+        hn[kn] = Hn @ (Hn.T @ (w[kn] * v[kn]))
+        P["h_n"] = hn
+        P["eta"] = v - sum(P.values())
+        nv = np.sqrt(v @ (w * v))
+        for name in PARTS:
+            d = np.asarray(o[name][1], float)[:, j] - P[name]
+            e = np.sqrt(d @ (w * d)) / nv
+            worst = max(worst, e)
+            per[name] = max(per[name], e)
+            if e > float(tol):
+                die("column %d: %s differs from scipy's by %.3g of |V|"
+                    % (j + 1, name, e))
+    print("%.3g (%s)" % (worst, " ".join("%s %.2g" % (n, per[n])
+                                          for n in PARTS)))
+
+
 cmd = sys.argv[1]
 {"parts": lambda: parts(*sys.argv[2:]), "ranks": lambda: ranks(*sys.argv[2:]),
  "table1": lambda: table1(*sys.argv[2:]),
- "slot": lambda: slot(*sys.argv[2:]), "same": lambda: same(*sys.argv[2:])}[cmd]()
+ "slot": lambda: slot(*sys.argv[2:]), "same": lambda: same(*sys.argv[2:]),
+ "scipy": lambda: scipy_split(*sys.argv[2:])}[cmd]()
