@@ -239,11 +239,19 @@ main(int argc, char **argv)
 	    tag, sizeof tag);
 	if (hodge_potentials_get(&c, &in, &op, k, V, m, tag, &pot, &from) < 0)
 		return hodge_report(&c);
-	if (!o.quiet)
+	if (!o.quiet) {
+		double r[2] = {0, 0};
+		int a, j;
+		for (j = 0; j < m; j++)
+			for (a = 0; a < 2; a++)
+				if (pot.resid[a * m + j] > r[a])
+					r[a] = pot.resid[a * m + j];
 		hodge_warn(&c, "%d-form %s, %d column%s: alpha on %d interior "
-		    "%s, beta on %d %s (%s); kernel block condition %.3g", k,
-		    o.file ? o.file : o.field, m, m == 1 ? "" : "s", pot.na,
-		    set[k - 1], pot.nb, set[k + 1], from, pot.cond);
+		    "%s, beta on %d %s (%s); residual alpha %.3g beta %.3g, "
+		    "refinement steps %d %d", k, o.file ? o.file : o.field, m,
+		    m == 1 ? "" : "s", pot.na, set[k - 1], pot.nb, set[k + 1],
+		    from, r[0], r[1], pot.steps[0], pot.steps[1]);
+	}
 	snprintf(rname, sizeof rname, "%s:interior", set[k - 1]);
 	n = pot.na;
 	if (!(rows = hodge_malloc(&c, n + 1, sizeof *rows)))

@@ -268,7 +268,7 @@ regions(hodge_ctx *c, const struct opts *o, hodge_set *set,
 static void
 report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
     const hodge_split *s, int qt, int qn, const char *hfrom,
-    const char *pfrom, double cond, const char *const *pn)
+    const char *pfrom, const hodge_potentials *pot, const char *const *pn)
 {
 	static const char *const set[3] = {"", "edges", "faces"};
 	int j, a, b, k = s->k;
@@ -296,8 +296,15 @@ report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
 		    op->nb[2] - op->betti[2] - op->betti[0]);
 	fprintf(f, "%sbases H%dt %d H%dn %d (%s); potentials %s", pre, k, qt,
 	    k, qn, hfrom, pfrom);
-	if (strcmp(pfrom, "computed") == 0)
-		fprintf(f, "; kernel block condition %.3g", cond);
+	if (pot->resid) {
+		double r[2] = {0, 0};
+		for (j = 0; j < pot->m; j++)
+			for (a = 0; a < 2; a++)
+				if (pot->resid[a * pot->m + j] > r[a])
+					r[a] = pot->resid[a * pot->m + j];
+		fprintf(f, "; residual alpha %.3g beta %.3g; refinement steps "
+		    "%d %d", r[0], r[1], pot->steps[0], pot->steps[1]);
+	}
 	fputc('\n', f);
 	for (j = 0; j < s->m; j++) {
 		double worst = 0;
@@ -401,7 +408,13 @@ main(int argc, char **argv)
 		free(uf);
 		qt = mix.qt;
 		qn = mix.qn_kept;
-		pot.cond = mix.cond;
+		/* the worst of each system: one column */
+		if (!(pot.resid = hodge_malloc(&c, 2, sizeof *pot.resid)))
+			return hodge_report(&c);
+		memcpy(pot.resid, mix.resid, sizeof mix.resid);
+		pot.m = 1;
+		pot.steps[0] = mix.steps[0];
+		pot.steps[1] = mix.steps[1];
 		pfrom = "computed";
 		snprintf(hfrom, sizeof hfrom, "mixed: dim ker L%dN %d, "
 		    "ker L%dNU %d, max |<h_t,h_n>| before orthogonalizing %.3g",
@@ -459,7 +472,7 @@ main(int argc, char **argv)
 	if (hodge_stage_write(&c, &in, &out, o.only_new) < 0)
 		return hodge_report(&c);
 	if (rep) {
-		report(rep, "", &o, &op, &sp, qt, qn, hfrom, pfrom, pot.cond, pn);
+		report(rep, "", &o, &op, &sp, qt, qn, hfrom, pfrom, &pot, pn);
 		if (ferror(rep) || fclose(rep) == EOF) {
 			hodge_fail(&c, HODGE_EIO, "write error on %s",
 			    o.report);
@@ -469,7 +482,7 @@ main(int argc, char **argv)
 		char pre[32];
 		snprintf(pre, sizeof pre, "%s: ", prog);
 		report(stderr, pre, &o, &op, &sp, qt, qn, hfrom, pfrom,
-		    pot.cond, pn);
+		    &pot, pn);
 	}
 	free(V);
 	free(Ht);

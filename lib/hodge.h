@@ -429,13 +429,19 @@ int hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m,
 /* ---- potentials (solve.c) ----------------------------------------- */
 
 /* Pick q of n unknowns whose rows of K (n x q) form a well-conditioned
- * block (the paper's Sec. 3.7 heuristic, greedy pivoting as fallback). */
+ * block: greedy pivoting on the entries of K (largest first). */
 int hodge_pick_pins(hodge_ctx *c, const double *K, int n, int q, int *idx,
     double *cond);
 /* Solve L X = B (m columns, in place) for L with kernel span(K), K
- * orthonormal in diag(w); X comes out w-orthogonal to K. */
+ * orthonormal in diag(w) (q = 0: L definite, K and w may be NULL); B
+ * is projected off the kernel and X comes out w-orthogonal to K, refined
+ * on the residual of the singular system.  resid (m values, or NULL):
+ * |B - L X| / |B| per column; *steps (or NULL): refinement solves done. */
+int hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
+    int q, const double *w, double *B, int m, double *resid, int *steps);
+/* The same, *resid the worst relative residual of the columns. */
 int hodge_solve_kernel(hodge_ctx *c, const hodge_csr *L, const double *K,
-    int q, const double *w, double *B, int m, double *cond);
+    int q, const double *w, double *B, int m, double *resid);
 /* y = A x and y = A^T x, m columns, column-major. */
 void hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y);
 void hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y);
@@ -447,13 +453,18 @@ typedef struct hodge_potentials {
 	int na, nb;        /* rows of alpha and beta */
 	double *alpha;     /* na x m */
 	double *beta;      /* nb x m */
-	double cond;       /* condition of the pinned kernel block */
+	double *resid;     /* 2 x m: |b - L x| / |b| of alpha's system per
+	                    * column, then beta's */
+	int steps[2];      /* refinement solves of alpha's and beta's */
 } hodge_potentials;
 
 /* Hker: H2t (faces x q) for k = 1, H1n (interior edges x q) for k = 2. */
 int hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, const double *Hker, int q, hodge_potentials *p);
 void hodge_potentials_free(hodge_potentials *p);
+/* p->resid of given potentials (from a stream), both systems rebuilt. */
+int hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, hodge_potentials *p);
 
 /* ---- the five parts (split.c) ------------------------------------- */
 
@@ -468,7 +479,8 @@ typedef struct hodge_split {
 	double *inner;                /* m x 5 x 5: normalized S_k products */
 	double *eta_curl, *eta_div;   /* m: |D_k eta| / |D_k V|, and the
 	                               * interior codifferential likewise */
-	double *resid;                /* m: |V - sum of parts| / |V| in S_k */
+	double *resid;                /* m: the worst relative residual of
+	                               * the potentials' systems (0 if none) */
 } hodge_split;
 
 /* Ht: H_{k,t} (n_k x qt); Hn: H_{k,n} (interior x qn). */
@@ -563,7 +575,8 @@ typedef struct hodge_mixed_info {
 	int qt, qn;          /* dim ker L_{k,N}, dim ker L_{k,N+U} */
 	int qn_kept;         /* h_n fields left outside span(H_t) */
 	double tn_inner;     /* largest |<h_t, h_n>| of the two bases */
-	double cond;         /* worst kernel block condition */
+	double resid[2];     /* worst relative residual, alpha's and beta's */
+	int steps[2];        /* refinement solves of alpha's and beta's */
 } hodge_mixed_info;
 
 /* ker L_{k,r} by the eigen route, its dimension found by the gap. */

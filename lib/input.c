@@ -180,6 +180,11 @@ hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 		memcpy(p->alpha, a->v, (size_t)na * m * sizeof *p->alpha);
 		memcpy(p->beta, b->v, (size_t)p->nb * m * sizeof *p->beta);
 		*from = "stream";
+		/* how well they solve their systems, for the report */
+		if (hodge_potentials_resid(c, op, k, V, m, p) < 0) {
+			hodge_potentials_free(p);
+			return -1;
+		}
 		return 0;
 	}
 	/* the singular one of the two systems: L2t (k = 1), L1n (k = 2) */
@@ -216,7 +221,7 @@ hodge_potential_extra(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 	const hodge_csr *D;
 	hodge_restrict r;
 	hodge_csr L;
-	double *K = NULL, *w = NULL, *full = NULL, cond;
+	double *K = NULL, *w = NULL, *full = NULL, resid;
 	const char *from;
 	int nk = op->n[k], q, i, j, n, rc = -1, dd;
 	hodge_bc b;
@@ -292,7 +297,7 @@ hodge_potential_extra(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 	} else if (hodge_harm_get(c, s, op, dd, b, &K, &q, &from) < 0)
 		goto fail;
 	if (hodge_laplacian(c, op, &r, dd, &L) < 0 ||
-	    hodge_solve_kernel(c, &L, K, q, w, *out, m, &cond) < 0)
+	    hodge_solve_kernel(c, &L, K, q, w, *out, m, &resid) < 0)
 		goto fail;
 	rc = 0;
 fail:

@@ -133,23 +133,26 @@ gather(const hodge_restrict *r, int d, int nfull, const double *y, int m,
 			    y[(size_t)j * nfull + r->idx[d][i]];
 }
 
-/* Solve L_{d,r} x = b (b gathered, m columns), its kernel found first. */
+/* Solve L_{d,r} x = b (b gathered, m columns), its kernel found first;
+ * the relative residual of each column in resid (m), the refinement
+ * solves in *steps. */
 static int
 solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int d,
-    double *b, int m, int *qout, double *cond)
+    double *b, int m, int *qout, double *resid, int *steps)
 {
 	hodge_csr L;
 	double *K = NULL, *w = NULL;
 	int q, rc = -1;
 
 	memset(&L, 0, sizeof L);
-	*cond = 1;
+	memset(resid, 0, m * sizeof *resid);
+	*steps = 0;
 	if (r->n[d] == 0)
 		return 0;
 	if (hodge_kernel_basis(c, op, r, d, &K, &q) < 0 ||
 	    !(w = hodge_star_kept(c, op, r, d, 0)) ||
 	    hodge_laplacian(c, op, r, d, &L) < 0 ||
-	    hodge_solve_kernel(c, &L, K, q, w, b, m, cond) < 0)
+	    hodge_solve_refined(c, &L, K, q, w, b, m, resid, steps) < 0)
 		goto out;
 	*qout = q;
 	rc = 0;
@@ -168,8 +171,8 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	hodge_restrict ra, rb;
 	unsigned char *nu = NULL;
 	double *full = NULL, *t1 = NULL, *x = NULL, *Ht = NULL, *Hn = NULL;
+	double *res = NULL;
 	const double *w;
-	double cond;
 	int n = op->n[k], nbig, j, i, a, b, qt = 0, qn = 0, rc = -1;
 
 	memset(s, 0, sizeof *s);
@@ -197,7 +200,8 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	full = hodge_malloc(c, (size_t)nbig * m + 1, sizeof *full);
 	t1 = hodge_malloc(c, (size_t)nbig * m + 1, sizeof *t1);
 	x = hodge_malloc(c, (size_t)nbig * m + 1, sizeof *x);
-	if (!full || !t1 || !x)
+	res = hodge_malloc(c, 2 * (size_t)m + 1, sizeof *res);
+	if (!full || !t1 || !x || !res)
 		goto out;
 
 	/* alpha: L_{k-1,N+U} alpha = D^T P_{k,N+U} S_k V, gathered */
@@ -207,9 +211,9 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			    op->S[k][i] * V[(size_t)j * n + i] : 0;
 	hodge_csr_tmul(&op->D[k - 1], t1, m, full);
 	gather(&ra, k - 1, op->n[k - 1], full, m, x);
-	if (solve(c, op, &ra, k - 1, x, m, &info->qalpha, &cond) < 0)
+	if (solve(c, op, &ra, k - 1, x, m, &info->qalpha, res,
+	    &info->steps[0]) < 0)
 		goto out;
-	info->cond = cond;
 	scatter(&ra, k - 1, op->n[k - 1], x, m, full);
 	hodge_csr_mul(&op->D[k - 1], full, m, s->part[0]);
 
@@ -224,10 +228,9 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		for (i = 0; i < rb.n[k + 1]; i++)
 			x[(size_t)j * rb.n[k + 1] + i] *=
 			    op->S[k + 1][rb.idx[k + 1][i]];
-	if (solve(c, op, &rb, k + 1, x, m, &info->qbeta, &cond) < 0)
+	if (solve(c, op, &rb, k + 1, x, m, &info->qbeta, res + m,
+	    &info->steps[1]) < 0)
 		goto out;
-	if (cond > info->cond)
-		info->cond = cond;
 	/* delta beta = S_k^{-1} P_{k,N}^T D_{k,N}^T S_{k+1,N} beta */
 	for (j = 0; j < m; j++)
 		for (i = 0; i < rb.n[k + 1]; i++)
@@ -326,7 +329,14 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		}
 	}
 	rc = hodge_split_measure(c, op, k, V, m, s);
+	for (j = 0; rc == 0 && j < m; j++) {
+		for (a = 0; a < 2; a++)
+			if (res[(size_t)a * m + j] > info->resid[a])
+				info->resid[a] = res[(size_t)a * m + j];
+		s->resid[j] = res[j] > res[m + j] ? res[j] : res[m + j];
+	}
 out:
+	free(res);
 	hodge_restrict_free(&ra);
 	hodge_restrict_free(&rb);
 	free(nu);

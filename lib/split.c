@@ -133,6 +133,10 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 
 	if (hodge_split_measure(c, op, k, V, m, s) < 0)
 		goto out;
+	/* the residual of the report: that of the potentials' systems */
+	for (j = 0; p->resid && j < m; j++)
+		s->resid[j] = p->resid[j] > p->resid[m + j] ? p->resid[j] :
+		    p->resid[m + j];
 	rc = 0;
 out:
 	hodge_restrict_free(&rn);
@@ -145,9 +149,12 @@ out:
 }
 
 /*
- * The report of a split: energies, normalized inner products, the
- * reconstruction residual, and how closed and coclosed (at the interior)
- * eta is.  Separate from the parts, so every variant reports alike.
+ * The report of a split: energies, normalized inner products, and how
+ * closed and coclosed (at the interior) eta is.  Separate from the
+ * parts, so every variant reports alike.  s->resid is left 0: the sum of
+ * the parts is V by construction (eta is the rest), the figure that
+ * means something is the residual of the potentials' systems, which the
+ * caller has.
  */
 int
 hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
@@ -170,14 +177,7 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 	/* report: energies and normalized inner products per column */
 	for (j = 0; j < m; j++) {
 		const double *v = V + (size_t)j * n;
-		double e = wdot(v, v, w, n), r = 0;
-		for (i = 0; i < n; i++) {
-			double d = v[i];
-			for (a = 0; a < HODGE_NPARTS; a++)
-				d -= s->part[a][(size_t)j * n + i];
-			r += d * w[i] * d;
-		}
-		s->resid[j] = e > 0 ? sqrt(r / e) : sqrt(r);
+		double e = wdot(v, v, w, n);
 		for (a = 0; a < HODGE_NPARTS; a++) {
 			const double *pa = s->part[a] + (size_t)j * n;
 			double na = sqrt(wdot(pa, pa, w, n));
