@@ -88,25 +88,39 @@ hodge_pick_pins(hodge_ctx *c, const double *K, int n, int q, int *idx,
 	return 0;
 }
 
-/* y = L x for m columns, L symmetric given by its lower triangle (CSR). */
-static void
-symv(const hodge_csr *L, const double *x, int m, double *y)
+/*
+ * y = b - L x for m columns (b NULL: y = L x), L symmetric given by its
+ * lower triangle (CSR), accumulated in long double: the residual of
+ * refinement in extended precision makes the solution accurate to
+ * about eps whatever the condition of L (below 1/eps), not to
+ * cond(L) eps (Wilkinson's mixed-precision refinement).
+ */
+static int
+symv(hodge_ctx *c, const hodge_csr *L, const double *x, const double *b,
+    int m, double *y)
 {
 	int n = L->nrows, j, r;
 	long t;
+	long double *acc = hodge_malloc(c, (size_t)n + 1, sizeof *acc);
 
-	memset(y, 0, (size_t)n * m * sizeof *y);
+	if (!acc)
+		return -1;
 	for (j = 0; j < m; j++) {
 		const double *xj = x + (size_t)j * n;
-		double *yj = y + (size_t)j * n;
+		for (r = 0; r < n; r++)
+			acc[r] = b ? -(long double)b[(size_t)j * n + r] : 0;
 		for (r = 0; r < n; r++)
 			for (t = L->p[r]; t < L->p[r + 1]; t++) {
 				int cc = L->j[t];
-				yj[r] += L->x[t] * xj[cc];
+				acc[r] += (long double)L->x[t] * xj[cc];
 				if (cc != r)
-					yj[cc] += L->x[t] * xj[r];
+					acc[cc] += (long double)L->x[t] * xj[r];
 			}
+		for (r = 0; r < n; r++)
+			y[(size_t)j * n + r] = (double)(b ? -acc[r] : acc[r]);
 	}
+	free(acc);
+	return 0;
 }
 
 /* X <- X - W K K^T X (left = 1: Euclidean-orthogonal to K) or
@@ -241,9 +255,8 @@ hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
 				z = (size_t)j * n + i;
 				B[z] = X[z] + R[z];
 			}
-		symv(L, B, m, R);
-		for (z = 0; z < nm; z++)
-			R[z] = B0[z] - R[z];
+		if (symv(c, L, B, B0, m, R) < 0)
+			goto out;
 		kproject(Kc, n, q, w, R, m, 1);
 		for (more = 0, j = 0; j < m; j++) {
 			double r = norm2(R + (size_t)j * n, n);
@@ -487,7 +500,7 @@ hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
 {
 	hodge_csr L;
 	double *rhs = NULL, *y = NULL;
-	int which, rows, i, j;
+	int which, rows, j;
 
 	free(p->resid);
 	p->steps[0] = p->steps[1] = 0;
@@ -509,13 +522,14 @@ hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
 			free(rhs);
 			return -1;
 		}
-		if (rows > 0)
-			symv(&L, x, m, y);
+		if (rows > 0 && symv(c, &L, x, rhs, m, y) < 0) {
+			hodge_csr_free(&L);
+			free(rhs);
+			free(y);
+			return -1;
+		}
 		for (j = 0; j < m; j++) {
 			double nb = norm2(rhs + (size_t)j * rows, rows), nr;
-			for (i = 0; i < rows; i++)
-				y[(size_t)j * rows + i] -=
-				    rhs[(size_t)j * rows + i];
 			nr = norm2(y + (size_t)j * rows, rows);
 			p->resid[(size_t)which * m + j] = nb > 0 ? nr / nb : nr;
 		}

@@ -271,3 +271,24 @@ scipy.io.mmwrite('$T/V.mtx', V)"
 	fails_cleanly 1 hodge-split -F "$T/V.mtx" -b bc -i "$T/bad"
 	fails_cleanly 2 hodge-split -F "$T/V.mtx" -b bc -u 2 -i "$T/lab"
 }
+
+@test "hodge-split: round-off exactness of the singular potential solves (torus with a cavity, 11K tets)" {
+	# pinning one random unknown of L2t (1-forms) and L1n (2-forms)
+	# lost 5 to 8 digits here: eta_curl 3e-5, eta_div 2e-9 (issue 7)
+	for s in barycentric auto; do
+		hodge-ops -q -s "$s" "$MESHES/torus-cavity-11k.msh" > "$T/ops"
+		for k in 1 2; do
+			hodge-field -k "$k" 'sin(3*x)*y+z' 'cos(2*y)*x' \
+			    'x*y*z+exp(z)' < "$T/ops" > "$T/in"
+			hodge-split -r "$T/rep" < "$T/in" > "$T/out.$s.$k"
+			awk '$3 == "max_inner" && ($4 > 1e-12 || $6 > 1e-12 ||
+			    $8 > 1e-10 || $10 > 1e-10) { bad = 1 }
+			    /refinement steps/ && !/residual alpha [0-9.e-]+ beta [0-9.e-]+; refinement steps [0-9]+ [0-9]+$/ { bad = 1 }
+			    END { exit bad }' "$T/rep" ||
+			    fail "$s $k-form: $(cat "$T/rep")"
+		done
+	done
+	# an independent scipy decomposition agrees to 1e-11 of |V|
+	run splitcheck scipy "$T/out.barycentric.2" V 1e-11
+	[ "$status" -eq 0 ] || fail "$output"
+}

@@ -14,9 +14,9 @@
       the parts of both streams agree to 1e-10 (relative)
   check_split.py scipy STREAM FIELD [TOL]
       an independent decomposition of FIELD (an object of STREAM, or a
-      .mtx file) with scipy: the singular potential systems as bordered
-      systems (sparse LU, refined), the harmonic bases by shift-invert
-      eigsh; every part of STREAM agrees to TOL (default 1e-11) of |V|
+      .mtx file) with scipy: the singular potential systems bordered by
+      their kernel (sparse LU, refined with residuals in long double),
+      the harmonic bases by shift-invert eigsh; every part of STREAM agrees to TOL (default 1e-11) of |V|
       in S_k; prints the largest difference
 """
 import sys
@@ -113,23 +113,32 @@ def same(p1, p2):
             die("%s differs by %g" % (n, abs(x - y).max() / scale))
 
 
-def bordered(L, b, q, seed=1):
-    """The solution of the singular L x = b (b compatible) up to the
-    kernel: [L U; U^T 0], U random (q columns), LU plus refinement."""
+def bordered(L, b, w, q):
+    """The solution of the singular L x = b - W K lambda, K^T W x = 0 (b
+    projected off ker L): [L WK; K^T W 0], K from scipy's eigsh, sparse
+    LU plus refinement."""
     import scipy.sparse as sp
     import scipy.sparse.linalg as sla
     n = L.shape[0]
     if q == 0:
         A = L.tocsc()
     else:
-        U = np.random.default_rng(seed).standard_normal((n, q))
+        U = w[:, None] * kernel(L, w, q)
         A = sp.bmat([[L, sp.csr_matrix(U)], [sp.csr_matrix(U.T), None]]).tocsc()
     lu = sla.splu(A)
-    rhs = np.concatenate([b, np.zeros(q)])
-    x = lu.solve(rhs)
-    for _ in range(3):
-        x = x + lu.solve(rhs - A @ x)
-    return x[:n]
+    rhs = np.concatenate([b, np.zeros(q)]).astype(np.longdouble)
+    x = lu.solve(rhs.astype(float)).astype(np.longdouble)
+    # refinement with the residual in extended precision: the solution
+    # to about eps, whatever the condition of L (below 1/eps)
+    R = A.tocsr()
+    R.sort_indices()
+    data = R.data.astype(np.longdouble)
+    rows = np.repeat(np.arange(R.shape[0]), np.diff(R.indptr))
+    for _ in range(4):
+        Ax = np.zeros(R.shape[0], np.longdouble)
+        np.add.at(Ax, rows, data * x[R.indices])
+        x = x + lu.solve((rhs - Ax).astype(float))
+    return np.asarray(x[:n], float)
 
 
 def kernel(L, w, q):
@@ -179,8 +188,8 @@ def scipy_split(path, field, tol="1e-11"):
     worst, per = 0, dict.fromkeys(PARTS, 0.0)
     for j in range(V.shape[1]):
         v = V[:, j]
-        alpha = bordered(La, Db.T @ (w * v * inner), qa)
-        beta = bordered(Lb, S[k + 1] * (D[k] @ v), qb)
+        alpha = bordered(La, Db.T @ (w * v * inner), S[k - 1][ka], qa)
+        beta = bordered(Lb, S[k + 1] * (D[k] @ v), S[k + 1][kb], qb)
         P = {"d_alpha": Db @ alpha,
              "delta_beta": (D[k].T @ (S[k + 1] * beta)) / w,
              "h_t": Ht @ (Ht.T @ (w * v))}
