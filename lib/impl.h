@@ -73,7 +73,7 @@ int hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
     const unsigned char *fixed, int expect, double *Z);
 
 /* Pick q of n unknowns whose rows of K (n x q) form a well-conditioned
- * block (the paper's Sec. 3.7 heuristic, greedy pivoting as fallback). */
+ * block: greedy pivoting on the entries of K (largest first). */
 int hodge_pick_pins(hodge_ctx *c, const double *K, int n, int q, int *idx,
     double *cond);
 

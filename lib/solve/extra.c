@@ -56,7 +56,7 @@ hodge_potential_extra(hodge_ctx *c, const hodge_ops *op, int k,
 	const hodge_csr *D;
 	hodge_restrict r;
 	hodge_csr L;
-	double *K = NULL, *w = NULL, *full = NULL, cond;
+	double *K = NULL, *w = NULL, *full = NULL, resid;
 	int nk = op->n[k], q, i, j, n, rc = -1, dd;
 	hodge_bc b;
 
@@ -115,7 +115,7 @@ hodge_potential_extra(hodge_ctx *c, const hodge_ops *op, int k,
 		q = qin;
 	if (hodge_laplacian(c, op, &r, dd, &L) < 0 ||
 	    hodge_solve_kernel(c, &L, Kin ? Kin : K, q, w, *out, m,
-	    &cond) < 0)
+	    &resid) < 0)
 		goto fail;
 	rc = 0;
 fail:

@@ -181,6 +181,11 @@ hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 		memcpy(p->alpha, a->v, (size_t)na * m * sizeof *p->alpha);
 		memcpy(p->beta, b->v, (size_t)p->nb * m * sizeof *p->beta);
 		*from = "stream";
+		/* how well they solve their systems, for the report */
+		if (hodge_potentials_resid(c, op, k, V, m, p) < 0) {
+			hodge_potentials_free(p);
+			return -1;
+		}
 		return 0;
 	}
 	/* the singular one of the two systems: L2t (k = 1), L1n (k = 2) */
