@@ -2,27 +2,11 @@
  * hodge-split - the five L2-orthogonal parts of a 1- or 2-form, or their
  * Helmholtz and Friedrichs groupings, with a report.
  */
-#include <errno.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "hodge_stage.h"
 
 static const char *prog = "hodge-split";
-
-enum mode { FIVE, GRAD, CURL, FRIED_T, FRIED_N, TANG, NORM };
-static const char *const modename[] = {
-	"five", "helmholtz-grad", "helmholtz-curl", "friedrichs-t",
-	"friedrichs-n", "tangential", "normal"
-};
-
-struct opts {
-	hodge_common co;     /* -i -N -f -F -k */
-	const char *report;  /* -r: report file */
-	enum mode mode;      /* -m */
-	int quiet;           /* -q */
-	hodge_regions reg;   /* -b, -B: mixed conditions */
-};
 
 static const hodge_opt table[] = {
 	HODGE_OPT_FIELD,
@@ -46,7 +30,7 @@ static const hodge_opt table[] = {
 };
 
 static int
-parse(int argc, char **argv, struct opts *o)
+parse(int argc, char **argv, hodge_split_args *o)
 {
 	static const char old[] = "tnu";
 	hodge_cli cl = {prog, "[-Nq] [-f name | -F file] [-k 1|2] [-m mode] "
@@ -84,10 +68,10 @@ parse(int argc, char **argv, struct opts *o)
 			o->reg.object = arg;
 			break;
 		case 'm':
-			if ((r = hodge_cli_word(&cl, "-m", arg, modename,
-			    sizeof modename / sizeof *modename)) < 0)
+			if ((r = hodge_cli_word(&cl, "-m", arg,
+			    hodge_split_mode_name, HODGE_NMODES)) < 0)
 				return HODGE_EUSAGE;
-			o->mode = (enum mode)r;
+			o->mode = (hodge_split_mode)r;
 			break;
 		case 'r':
 			o->report = arg;
@@ -106,275 +90,13 @@ parse(int argc, char **argv, struct opts *o)
 	return -1;
 }
 
-/* The output objects of a mode: sums of the five parts. */
-static int
-group(const struct opts *o, int k, const char **names, unsigned *masks)
-{
-	switch (o->mode) {
-	case TANG:
-	case NORM:
-		/* d delta w is a gradient for 1-forms, a curl for 2-forms */
-		names[0] = k == 1 ? "grad" : "curl", masks[0] = 1;
-		names[1] = k == 1 ? "curl" : "grad", masks[1] = 2;
-		names[2] = o->mode == TANG ? "h_t" : "h_n";
-		masks[2] = 4;
-		names[3] = "rest", masks[3] = 16;
-		return 4;
-	case GRAD:	/* eta with the gradients: the curl part is tangential */
-		names[0] = "grad", masks[0] = 1 | 8 | 16;
-		names[1] = "curl", masks[1] = 2 | 4;
-		return 2;
-	case CURL:	/* eta with the curls: the gradient part is normal */
-		names[0] = "grad", masks[0] = 1 | 8;
-		names[1] = "curl", masks[1] = 2 | 4 | 16;
-		return 2;
-	case FRIED_T:	/* harmonic and coexact: h_t + eta */
-		names[0] = "d_alpha", masks[0] = 1;
-		names[1] = "delta_beta", masks[1] = 2;
-		names[2] = "h_t_eta", masks[2] = 4 | 16;
-		names[3] = "h_n", masks[3] = 8;
-		return 4;
-	case FRIED_N:	/* harmonic and exact: h_n + eta */
-		names[0] = "d_alpha", masks[0] = 1;
-		names[1] = "delta_beta", masks[1] = 2;
-		names[2] = "h_t", masks[2] = 4;
-		names[3] = "h_n_eta", masks[3] = 8 | 16;
-		return 4;
-	default:
-		for (int i = 0; i < HODGE_NPARTS; i++) {
-			names[i] = hodge_part_name[i];
-			masks[i] = 1u << i;
-		}
-		return HODGE_NPARTS;
-	}
-}
-
-static void
-report(FILE *f, const char *pre, const struct opts *o, const hodge_ops *op,
-    const hodge_split *s, int qt, int qn, const char *hfrom,
-    const char *pfrom, const hodge_potentials *pot, const char *const *pn)
-{
-	static const char *const set[3] = {"", "edges", "faces"};
-	int j, a, b, k = s->k;
-
-	fprintf(f, "%sfield %s: %d-form on %d %s, %d column%s; mode %s\n",
-	    pre, o->co.file ? o->co.file : o->co.field, k, s->n, set[k], s->m,
-	    s->m == 1 ? "" : "s", modename[o->mode]);
-	/* Table 1 of the paper: the dimension of each part's space */
-	if (hodge_regions_any(&o->reg)) {
-		char d[256];
-
-		hodge_regions_describe(&o->reg, d, sizeof d);
-		fprintf(f, "%sdims h_t %d h_n %d (mixed conditions %s)\n", pre,
-		    qt, qn, d);
-	}
-	else if (k == 1)
-		fprintf(f, "%sdims d_alpha %d delta_beta %d h_t %d h_n %d "
-		    "eta %d\n", pre, op->n[0] - op->nb[0],
-		    op->n[2] - op->n[3] - op->betti[2], qt, qn,
-		    op->nb[0] - op->betti[2] - op->betti[0]);
-	else
-		fprintf(f, "%sdims d_alpha %d delta_beta %d h_t %d h_n %d "
-		    "eta %d\n", pre, op->n[1] - op->nb[1] - op->n[0] +
-		    op->nb[0] - op->betti[2], op->n[3], qt, qn,
-		    op->nb[2] - op->betti[2] - op->betti[0]);
-	fprintf(f, "%sbases H%dt %d H%dn %d (%s); potentials %s", pre, k, qt,
-	    k, qn, hfrom, pfrom);
-	if (pot->resid) {
-		double r[2] = {0, 0};
-		for (j = 0; j < pot->m; j++)
-			for (a = 0; a < 2; a++)
-				if (pot->resid[a * pot->m + j] > r[a])
-					r[a] = pot->resid[a * pot->m + j];
-		fprintf(f, "; residual alpha %.3g beta %.3g; refinement steps "
-		    "%d %d", r[0], r[1], pot->steps[0], pot->steps[1]);
-	}
-	fputc('\n', f);
-	for (j = 0; j < s->m; j++) {
-		double worst = 0;
-		fprintf(f, "%scolumn %d energy", pre, j + 1);
-		for (a = 0; a < HODGE_NPARTS; a++)
-			fprintf(f, " %s %.6g", pn[a],
-			    s->energy[j * HODGE_NPARTS + a]);
-		fprintf(f, "\n%scolumn %d inner", pre, j + 1);
-		for (a = 0; a < HODGE_NPARTS; a++)
-			for (b = a + 1; b < HODGE_NPARTS; b++) {
-				double x = s->inner[(j * HODGE_NPARTS + a) *
-				    HODGE_NPARTS + b];
-				fprintf(f, " %s,%s %.3g", pn[a],
-				    pn[b], x);
-				if (x < 0)
-					x = -x;
-				if (x > worst)
-					worst = x;
-			}
-		fprintf(f, "\n%scolumn %d max_inner %.3g residual %.3g "
-		    "eta_curl %.3g eta_div %.3g\n", pre, j + 1, worst,
-		    s->resid[j], s->eta_curl[j], s->eta_div[j]);
-	}
-}
-
 int
 main(int argc, char **argv)
 {
-	static const char *const set[3] = {"", "edges", "faces"};
-	struct opts o;
-	hodge_ctx c;
-	hodge_set in, out;
-	hodge_ops op;
-	hodge_potentials pot;
-	hodge_split sp;
-	double *V = NULL, *Ht = NULL, *Hn = NULL;
-	int k, m, qt, qn, i, j, ng;
-	const char *hf1, *hf2, *pfrom, *names[HODGE_NPARTS];
-	const char *pn[HODGE_NPARTS];
-	unsigned masks[HODGE_NPARTS];
-	char tag[HODGE_NAMELEN], hfrom[160];
-	hodge_mixed_info mix;
-	FILE *rep = NULL;
+	hodge_split_args o;
+	int rc;
 
-	if ((i = parse(argc, argv, &o)) >= 0)
-		return i;
-	hodge_ctx_init(&c, prog);
-	c.quiet = o.quiet;
-	/* opened first: a report that cannot be written stops the run
-	 * before anything reaches stdout */
-	if (o.report && !(rep = fopen(o.report, "w"))) {
-		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.report,
-		    strerror(errno));
-		return hodge_report(&c);
-	}
-	hodge_set_init(&out);
-	k = o.co.k;
-	if (hodge_stage_read(&c, o.co.input, &in) < 0 ||
-	    hodge_ops_load(&c, &in, o.co.input ? o.co.input : "<stdin>", &op) < 0 ||
-	    hodge_field_get(&c, &in, &op, o.co.field, o.co.file, &k, &V, &m) < 0)
-		return hodge_report(&c);
-	for (i = k - 1; i <= k + 1; i++)
-		if (hodge_ops_nonpos(&op, i, NULL) >= 0) {
-			hodge_fail(&c, HODGE_ENUM, "S%d has non-positive "
-			    "entries: the decomposition needs positive stars "
-			    "(make the stream with hodge-ops -s auto)", i);
-			return hodge_report(&c);
-		}
-	hodge_field_tag(o.co.file ? o.co.file : o.co.field, V, (size_t)op.n[k] * m,
-	    tag, sizeof tag);
-	memset(&pot, 0, sizeof pot);
-	if (o.mode == TANG || o.mode == NORM) {
-		/* form convention: a tangential k-form keeps all rows, a
-		 * normal one its interior rows */
-		int nrm = o.mode == NORM;
-		if (hodge_regions_any(&o.reg)) {
-			hodge_fail(&c, HODGE_EUSAGE, "-m %s and mixed "
-			    "conditions exclude each other", modename[o.mode]);
-			return hodge_report(&c);
-		}
-		if (hodge_stage_newton(&c, &in, &op, k, nrm, V, m, &sp) < 0)
-			return hodge_report(&c);
-		qt = qn = 0;
-		pfrom = "Newtonian";
-		snprintf(hfrom, sizeof hfrom, "-");
-	} else if (hodge_regions_any(&o.reg)) {
-		unsigned char *reg = hodge_malloc(&c, op.n[2], 1);
-		unsigned char *nf = hodge_calloc(&c, op.n[2], 1);
-		unsigned char *uf = hodge_calloc(&c, op.n[2], 1);
-		if (!reg || !nf || !uf || hodge_regions_faces(&c, &o.reg, &in,
-		    &op, -1, reg) < 0)
-			return hodge_report(&c);
-		for (i = 0; i < op.n[2]; i++) {
-			nf[i] = op.bnd[2][i] && reg[i] == HODGE_REGION_N;
-			uf[i] = op.bnd[2][i] && reg[i] == HODGE_REGION_U;
-		}
-		if (hodge_split_mixed(&c, &op, k, V, m, nf, uf, &sp, &mix) < 0)
-			return hodge_report(&c);
-		free(reg);
-		free(nf);
-		free(uf);
-		qt = mix.qt;
-		qn = mix.qn_kept;
-		/* the worst of each system: one column */
-		if (!(pot.resid = hodge_malloc(&c, 2, sizeof *pot.resid)))
-			return hodge_report(&c);
-		memcpy(pot.resid, mix.resid, sizeof mix.resid);
-		pot.m = 1;
-		pot.steps[0] = mix.steps[0];
-		pot.steps[1] = mix.steps[1];
-		pfrom = "computed";
-		snprintf(hfrom, sizeof hfrom, "mixed: dim ker L%dN %d, "
-		    "ker L%dNU %d, max |<h_t,h_n>| before orthogonalizing %.3g",
-		    k, mix.qt, k, mix.qn, mix.tn_inner);
-	} else {
-		if (hodge_harm_get(&c, &in, &op, k, HODGE_BC_TANGENTIAL, &Ht,
-		    &qt, &hf1) < 0 ||
-		    hodge_harm_get(&c, &in, &op, k, HODGE_BC_NORMAL, &Hn, &qn,
-		    &hf2) < 0 ||
-		    hodge_potentials_get(&c, &in, &op, k, V, m, tag, &pot,
-		    &pfrom) < 0 ||
-		    hodge_split_parts(&c, &op, k, V, m, &pot, Ht, qt, Hn, qn,
-		    &sp) < 0)
-			return hodge_report(&c);
-		snprintf(hfrom, sizeof hfrom, "%s%s%s", hf1,
-		    strcmp(hf1, hf2) ? "/" : "", strcmp(hf1, hf2) ? hf2 : "");
-	}
-
-	ng = group(&o, k, names, masks);
-	/* the report names the five slots as this mode fills them */
-	if (o.mode == TANG || o.mode == NORM) {
-		pn[0] = names[0];
-		pn[1] = names[1];
-		pn[2] = names[2];
-		pn[3] = "unused";
-		pn[4] = "rest";
-	} else
-		for (i = 0; i < HODGE_NPARTS; i++)
-			pn[i] = hodge_part_name[i];
-	for (i = 0; i < ng; i++) {
-		hodge_obj ob;
-		int p;
-
-		hodge_obj_init(&ob);
-		snprintf(ob.name, sizeof ob.name, "%s", names[i]);
-		snprintf(ob.mesh, sizeof ob.mesh, "%s", op.mesh);
-		snprintf(ob.rows, sizeof ob.rows, "%s", set[k]);
-		snprintf(ob.cols, sizeof ob.cols, "fields");
-		snprintf(ob.kind, sizeof ob.kind, "%s", tag);
-		ob.layout = HODGE_MM_ARRAY;
-		ob.field = HODGE_MM_REAL;
-		ob.nrows = op.n[k];
-		ob.ncols = m;
-		ob.nnz = (long)op.n[k] * m;
-		if (hodge_obj_alloc(&c, &ob) < 0)
-			return hodge_report(&c);
-		memset(ob.v, 0, (size_t)ob.nnz * sizeof *ob.v);
-		for (p = 0; p < HODGE_NPARTS; p++)
-			if (masks[i] & 1u << p)
-				for (j = 0; j < ob.nnz; j++)
-					ob.v[j] += sp.part[p][j];
-		if (hodge_set_add(&c, &out, &ob) < 0)
-			return hodge_report(&c);
-	}
-	if (hodge_stage_write(&c, &in, &out, o.co.only_new) < 0)
-		return hodge_report(&c);
-	if (rep) {
-		report(rep, "", &o, &op, &sp, qt, qn, hfrom, pfrom, &pot, pn);
-		if (ferror(rep) || fclose(rep) == EOF) {
-			hodge_fail(&c, HODGE_EIO, "write error on %s",
-			    o.report);
-			return hodge_report(&c);
-		}
-	} else if (!o.quiet) {
-		char pre[32];
-		snprintf(pre, sizeof pre, "%s: ", prog);
-		report(stderr, pre, &o, &op, &sp, qt, qn, hfrom, pfrom,
-		    &pot, pn);
-	}
-	free(V);
-	free(Ht);
-	free(Hn);
-	hodge_split_free(&sp);
-	hodge_potentials_free(&pot);
-	hodge_ops_free(&op);
-	hodge_set_free(&in);
-	hodge_set_free(&out);
-	return 0;
+	if ((rc = parse(argc, argv, &o)) >= 0)
+		return rc;
+	return hodge_run_split(prog, &o);
 }

@@ -338,4 +338,32 @@ typedef struct hodge_vtk_args {
 } hodge_vtk_args;
 int hodge_run_vtk(const char *prog, const hodge_vtk_args *a);
 
+typedef struct hodge_solve_args {
+	hodge_common co;     /* -i -N -f -F -k */
+	int quiet;           /* -q */
+	int eta;             /* -e: potentials of eta */
+	int harm;            /* -p: potentials of h_t and h_n */
+	char newton;         /* -w t|n: Newtonian potential */
+} hodge_solve_args;
+int hodge_run_solve(const char *prog, const hodge_solve_args *a);
+
+
+/* hodge-split -m: what the parts are grouped into. */
+typedef enum {
+	HODGE_MODE_FIVE, HODGE_MODE_GRAD, HODGE_MODE_CURL, HODGE_MODE_FRIED_T,
+	HODGE_MODE_FRIED_N, HODGE_MODE_TANGENTIAL, HODGE_MODE_NORMAL
+} hodge_split_mode;
+#define HODGE_NMODES 7
+/* "five", "helmholtz-grad", ...: the -m words, in that order */
+extern const char *const hodge_split_mode_name[HODGE_NMODES];
+
+typedef struct hodge_split_args {
+	hodge_common co;     /* -i -N -f -F -k */
+	const char *report;  /* -r: report file */
+	hodge_split_mode mode; /* -m */
+	int quiet;           /* -q */
+	hodge_regions reg;   /* -b, -B: mixed conditions */
+} hodge_split_args;
+int hodge_run_split(const char *prog, const hodge_split_args *a);
+
 #endif

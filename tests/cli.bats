@@ -3,7 +3,7 @@
 
 load common
 
-CMDS="hodge-ops hodge-lap hodge-harm hodge-field hodge-solve hodge-split hodge-get"
+CMDS="hodge-ops hodge-lap hodge-harm hodge-field hodge-solve hodge-split hodge-get hodge-vtk"
 
 @test "cli: -h and --help print the same help on stdout, exit 0" {
 	for c in $CMDS; do

@@ -63,8 +63,24 @@ set_star() {
 	awk -v n="$n" 'BEGIN { print "%%MatrixMarket matrix array real general"
 		print n, 1; for (i = 0; i < n; i++) print (i % 2 ? "1.7e308" : "-1.7e308") }' \
 		> "$T/V.mtx"
-	fails_one_line 3 "^hodge-split: object '[a-z_]+': row [0-9]+, column 1 is (nan|infinite); nothing written" \
+	# S1 V overflows: refused (it once gave all-zero potentials, exit 0)
+	fails_one_line 3 "^hodge-split: the right-hand side \(column 1, row [0-9]+\) is not finite" \
 		hodge-split -q -N -F "$T/V.mtx" -i "$T/s"
-	fails_one_line 3 "^hodge-solve: object '[a-z]+': row [0-9]+, column 1 is (nan|infinite); nothing written" \
+	fails_one_line 3 "^hodge-solve: the right-hand side \(column 1, row [0-9]+\) is not finite" \
 		hodge-solve -q -N -F "$T/V.mtx" -i "$T/s"
+}
+
+@test "hardening: a field times 2^996 splits into the parts times 2^996, bit for bit" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/s"
+	hodge-field -N -i "$T/s" 'z*y' 'x*z' 'sin(2*x)' > "$T/v1"
+	awk '/^%/ { print; next } !size { print; size = 1; next }
+		{ printf "%.17g\n", $1 * 2^996 }' "$T/v1" > "$T/v2"
+	hodge-split -N -F "$T/v1" -i "$T/s" > "$T/p1" 2> "$T/r1"
+	hodge-split -N -F "$T/v2" -i "$T/s" > "$T/p2" 2> "$T/r2"
+	# every value of every part, scaled back exactly
+	paste <(grep -v '^%' "$T/p1") <(grep -v '^%' "$T/p2") |
+		awk 'NF == 2 && $1 * 2^996 != $2 { bad++ } END { exit bad > 0 }'
+	# and the report (energies, inner products) is the same, not nan
+	cmp <(sed 's/v[12]//' "$T/r1") <(sed 's/v[12]//' "$T/r2")
+	! grep -q nan "$T/r2"
 }

@@ -8,6 +8,7 @@
  * kernel is largest, and the solution is refined on the residual of the
  * singular system itself.
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -182,6 +183,7 @@ hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
 	double *Br = NULL, *Kc = NULL, *B0 = NULL, *X = NULL, *R = NULL;
 	double *nb = NULL, *best = NULL, *last = NULL, cond;
 	unsigned char *done = NULL;
+	int *ex = NULL;
 	hodge_factor *F = NULL;
 	hodge_csr Lr;
 	size_t nm = (size_t)n * m, z;
@@ -201,8 +203,9 @@ hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
 	best = hodge_malloc(c, m, sizeof *best);
 	last = hodge_malloc(c, m, sizeof *last);
 	done = hodge_calloc(c, m, 1);
+	ex = hodge_calloc(c, m, sizeof *ex);
 	if (!idx || !map || !Kc || !B0 || !X || !R || !nb || !best || !last ||
-	    !done)
+	    !done || !ex)
 		goto out;
 	/* the basis as given may have lost some orthonormality */
 	if (q > 0) {
@@ -210,6 +213,31 @@ hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
 		if (hodge_orthonormalize(c, Kc, n, q, w) < 0 ||
 		    hodge_pick_pins(c, Kc, n, q, idx, &cond) < 0)
 			goto out;
+	}
+	/* Power-of-2 scaling of each column to a largest entry in [1/2, 1):
+	 * exact (the solution scales back bit for bit), and the squares of
+	 * the residual norms never overflow or underflow.  A column that is
+	 * not finite came from an overflow upstream: an error, not zeros. */
+	for (j = 0; j < m; j++) {
+		double amax = 0;
+
+		for (i = 0; i < n; i++) {
+			double v = fabs(B[(size_t)j * n + i]);
+			if (!(v <= DBL_MAX)) {
+				hodge_fail(c, HODGE_ENUM, "the right-hand side "
+				    "(column %d, row %d) is not finite: an "
+				    "overflow in its assembly", j + 1, i + 1);
+				goto out;
+			}
+			if (v > amax)
+				amax = v;
+		}
+		ex[j] = 0;
+		if (amax > 0)
+			frexp(amax, &ex[j]);
+		for (i = 0; i < n; i++)
+			B[(size_t)j * n + i] = ldexp(B[(size_t)j * n + i],
+			    -ex[j]);
 	}
 	memcpy(B0, B, nm * sizeof *B0);
 	kproject(Kc, n, q, w, B0, m, 1);
@@ -275,6 +303,9 @@ hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
 		 * its residual for the next step */
 	}
 	memcpy(B, X, nm * sizeof *B);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < n; i++)
+			B[(size_t)j * n + i] = ldexp(B[(size_t)j * n + i], ex[j]);
 	if (resid)
 		for (j = 0; j < m; j++)
 			resid[j] = nb[j] > 0 ? best[j] / nb[j] : 0;
@@ -293,6 +324,7 @@ out:
 	free(best);
 	free(last);
 	free(done);
+	free(ex);
 	return rc;
 }
 

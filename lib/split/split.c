@@ -52,14 +52,29 @@ project(const double *H, int n, int q, const double *w, const double *x,
 		}
 }
 
-static double
+/* In long double, whose range holds the square of any double: the
+ * report of a field of 1e300 or 1e-300 neither overflows nor vanishes. */
+static long double
 wdot(const double *a, const double *b, const double *w, int n)
 {
-	double s = 0;
+	long double s = 0;
 	int i;
 
 	for (i = 0; i < n; i++)
-		s += a[i] * w[i] * b[i];
+		s += (long double)a[i] * w[i] * b[i];
+	return s;
+}
+
+/* Sum of squares of x (entries with skip[i] set left out). */
+static long double
+sumsq(const double *x, int n, const unsigned char *skip)
+{
+	long double s = 0;
+	int i;
+
+	for (i = 0; i < n; i++)
+		if (!skip || !skip[i])
+			s += (long double)x[i] * x[i];
 	return s;
 }
 
@@ -177,23 +192,23 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 	/* report: energies and normalized inner products per column */
 	for (j = 0; j < m; j++) {
 		const double *v = V + (size_t)j * n;
-		double e = wdot(v, v, w, n);
+		long double e = wdot(v, v, w, n);
 		for (a = 0; a < HODGE_NPARTS; a++) {
 			const double *pa = s->part[a] + (size_t)j * n;
-			double na = sqrt(wdot(pa, pa, w, n));
+			long double na = sqrtl(wdot(pa, pa, w, n));
 			s->energy[j * HODGE_NPARTS + a] = e > 0 ?
-			    na * na / e : 0;
+			    (double)(na * na / e) : 0;
 			/* a part at round-off level has no direction */
 			if (na * na <= 1e-20 * e)
 				na = 0;
 			for (b = 0; b < HODGE_NPARTS; b++) {
 				const double *pb = s->part[b] + (size_t)j * n;
-				double nb = sqrt(wdot(pb, pb, w, n));
+				long double nb = sqrtl(wdot(pb, pb, w, n));
 				if (nb * nb <= 1e-20 * e)
 					nb = 0;
 				s->inner[(j * HODGE_NPARTS + a) * HODGE_NPARTS +
 				    b] = na > 0 && nb > 0 ?
-				    wdot(pa, pb, w, n) / (na * nb) : 0;
+				    (double)(wdot(pa, pb, w, n) / (na * nb)) : 0;
 			}
 		}
 	}
@@ -227,19 +242,26 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 			}
 		hodge_csr_tmul(&op->D[k - 1], tmp, m, ge);
 		for (j = 0; j < m; j++) {
-			double a1 = 0, a2 = 0, b1 = 0, b2 = 0;
-			for (i = 0; i < nk1; i++) {
-				a1 += dv[(size_t)j * nk1 + i] * dv[(size_t)j * nk1 + i];
-				a2 += de[(size_t)j * nk1 + i] * de[(size_t)j * nk1 + i];
+			long double a1, a2, b1, b2, vv = 0, svv = 0, fl;
+
+			for (i = 0; i < n; i++) {
+				long double x = V[(size_t)j * n + i];
+				vv += x * x;
+				svv += x * w[i] * x * w[i];
 			}
-			for (i = 0; i < nkm; i++) {
-				if (op->bnd[k - 1][i])
-					continue;
-				b1 += gv[(size_t)j * nkm + i] * gv[(size_t)j * nkm + i];
-				b2 += ge[(size_t)j * nkm + i] * ge[(size_t)j * nkm + i];
-			}
-			s->eta_curl[j] = a1 > 0 ? sqrt(a2 / a1) : sqrt(a2);
-			s->eta_div[j] = b1 > 0 ? sqrt(b2 / b1) : sqrt(b2);
+			a1 = sumsq(dv + (size_t)j * nk1, nk1, NULL);
+			a2 = sumsq(de + (size_t)j * nk1, nk1, NULL);
+			b1 = sumsq(gv + (size_t)j * nkm, nkm, op->bnd[k - 1]);
+			b2 = sumsq(ge + (size_t)j * nkm, nkm, op->bnd[k - 1]);
+			/* relative to D V, but no less than the round-off of
+			 * V: a field without curl has D V at round-off, and
+			 * the ratio of two round-offs means nothing */
+			fl = 1e-28L * vv;
+			s->eta_curl[j] = (double)sqrtl(a2 / (a1 > fl ? a1 :
+			    fl > 0 ? fl : 1));
+			fl = 1e-28L * svv;
+			s->eta_div[j] = (double)sqrtl(b2 / (b1 > fl ? b1 :
+			    fl > 0 ? fl : 1));
 		}
 		free(dv);
 		free(de);

@@ -1,0 +1,189 @@
+/*
+ * run_solve.c - the work of hodge-solve, on its parsed arguments.
+ */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "hodge_stage.h"
+
+static const char *prog;
+
+static int
+put(hodge_ctx *c, hodge_set *out, const char *name, const char *mesh,
+    const char *rows, const char *tag, const double *x, long n, int m,
+    hodge_mm_field field)
+{
+	hodge_obj o;
+
+	hodge_obj_init(&o);
+	snprintf(o.name, sizeof o.name, "%s", name);
+	snprintf(o.mesh, sizeof o.mesh, "%s", mesh);
+	snprintf(o.rows, sizeof o.rows, "%s", rows);
+	snprintf(o.cols, sizeof o.cols, m == 1 && field == HODGE_MM_INTEGER ?
+	    "index" : "fields");
+	snprintf(o.kind, sizeof o.kind, "%s", tag);
+	o.layout = HODGE_MM_ARRAY;
+	o.field = field;
+	o.nrows = n;
+	o.ncols = m;
+	o.nnz = n * m;
+	if (hodge_obj_alloc(c, &o) < 0)
+		return -1;
+	memcpy(o.v, x, (size_t)n * m * sizeof *x);
+	return hodge_set_add(c, out, &o);
+}
+
+/* One potential of hodge_stage_extra, as an object (+ its rows). */
+static int
+extra(hodge_ctx *c, hodge_set *in, hodge_set *out, const hodge_ops *op,
+    int k, hodge_extra which, const double *x, int m, const char *name,
+    const char *tag)
+{
+	static const char *const set[4] = {"vertices", "edges", "faces",
+	    "tets"};
+	char rows[HODGE_NAMELEN], rname[HODGE_NAMELEN];
+	double *e, *idx;
+	int d, i, n, rc;
+	hodge_bc bc;
+
+	if (hodge_stage_extra(c, in, op, k, which, x, m, &e, &d, &bc) < 0)
+		return -1;
+	n = bc == HODGE_BC_NORMAL ? op->n[d] - op->nb[d] : op->n[d];
+	snprintf(rows, sizeof rows, "%s%s", set[d],
+	    bc == HODGE_BC_NORMAL ? ":interior" : "");
+	rc = put(c, out, name, op->mesh, rows, tag, e, n, m, HODGE_MM_REAL);
+	free(e);
+	if (rc < 0 || bc != HODGE_BC_NORMAL)
+		return rc;
+	if (!(idx = hodge_malloc(c, n + 1, sizeof *idx)))
+		return -1;
+	for (i = 0, n = 0; i < op->n[d]; i++)
+		if (!op->bnd[d][i])
+			idx[n++] = i + 1;
+	snprintf(rname, sizeof rname, "%s_rows", name);
+	rc = put(c, out, rname, op->mesh, rows, "", idx, n, 1,
+	    HODGE_MM_INTEGER);
+	free(idx);
+	return rc;
+}
+
+/* -e, -p, -w: the split first (for eta and the harmonic parts). */
+static int
+extras(hodge_ctx *c, const hodge_solve_args *o, hodge_set *in, hodge_set *out,
+    const hodge_ops *op, int k, const double *V, int m,
+    const hodge_potentials *pot, const char *tag)
+{
+	hodge_split sp;
+	double *Ht = NULL, *Hn = NULL;
+	const char *f1, *f2;
+	int qt, qn, rc = -1;
+
+	memset(&sp, 0, sizeof sp);
+	if ((o->eta || o->harm) &&
+	    (hodge_harm_get(c, in, op, k, HODGE_BC_TANGENTIAL, &Ht, &qt,
+	    &f1) < 0 ||
+	    hodge_harm_get(c, in, op, k, HODGE_BC_NORMAL, &Hn, &qn, &f2) < 0 ||
+	    hodge_split_parts(c, op, k, V, m, pot, Ht, qt, Hn, qn, &sp) < 0))
+		goto out;
+	if (o->eta && (extra(c, in, out, op, k, HODGE_EXTRA_SCALAR,
+	    sp.part[4], m, "e_scalar", tag) < 0 ||
+	    extra(c, in, out, op, k, HODGE_EXTRA_VECTOR, sp.part[4], m,
+	    "e_vector", tag) < 0))
+		goto out;
+	/* the gradient-like harmonic part has a scalar potential, the
+	 * curl-like one a vector potential: h_n, h_t for 1-forms, and the
+	 * other way round for 2-forms (Sec. 3.8) */
+	if (o->harm && (extra(c, in, out, op, k, HODGE_EXTRA_SCALAR,
+	    sp.part[k == 1 ? 3 : 2], m, k == 1 ? "phi_h_n" : "phi_h_t",
+	    tag) < 0 ||
+	    extra(c, in, out, op, k, HODGE_EXTRA_VECTOR, sp.part[k == 1 ? 2 :
+	    3], m, k == 1 ? "psi_h_t" : "psi_h_n", tag) < 0))
+		goto out;
+	if (o->newton && extra(c, in, out, op, k, o->newton == 't' ?
+	    HODGE_EXTRA_NEWTON_T : HODGE_EXTRA_NEWTON_N, V, m, "w", tag) < 0)
+		goto out;
+	rc = 0;
+out:
+	free(Ht);
+	free(Hn);
+	hodge_split_free(&sp);
+	return rc;
+}
+
+int
+hodge_run_solve(const char *progname, const hodge_solve_args *args)
+{
+	static const char *const set[4] = {"vertices", "edges", "faces",
+	    "tets"};
+	hodge_solve_args o = *args;
+	hodge_ctx c;
+	hodge_set in, out;
+	hodge_ops op;
+	hodge_potentials pot;
+	double *V = NULL, *rows = NULL;
+	int k, m, i, n;
+	const char *from;
+	char tag[HODGE_NAMELEN], rname[HODGE_NAMELEN];
+
+	prog = progname;
+	hodge_ctx_init(&c, prog);
+	c.quiet = o.quiet;
+	hodge_set_init(&out);
+	k = o.co.k;
+	if (hodge_stage_read(&c, o.co.input, &in) < 0 ||
+	    hodge_ops_load(&c, &in, o.co.input ? o.co.input : "<stdin>", &op) < 0 ||
+	    hodge_field_get(&c, &in, &op, o.co.field, o.co.file, &k, &V, &m) < 0)
+		return hodge_report(&c);
+	for (i = k - 1; i <= k + 1; i++)
+		if (hodge_ops_nonpos(&op, i, NULL) >= 0) {
+			hodge_fail(&c, HODGE_ENUM, "S%d has non-positive "
+			    "entries: the potentials need positive stars "
+			    "(make the stream with hodge-ops -s auto)", i);
+			return hodge_report(&c);
+		}
+	hodge_field_tag(o.co.file ? o.co.file : o.co.field, V, (size_t)op.n[k] * m,
+	    tag, sizeof tag);
+	if (hodge_potentials_get(&c, &in, &op, k, V, m, tag, &pot, &from) < 0)
+		return hodge_report(&c);
+	if (!o.quiet) {
+		double r[2] = {0, 0};
+		int a, j;
+		for (j = 0; j < m; j++)
+			for (a = 0; a < 2; a++)
+				if (pot.resid[a * m + j] > r[a])
+					r[a] = pot.resid[a * m + j];
+		hodge_warn(&c, "%d-form %s, %d column%s: alpha on %d interior "
+		    "%s, beta on %d %s (%s); residual alpha %.3g beta %.3g, "
+		    "refinement steps %d %d", k,
+		    o.co.file ? o.co.file : o.co.field, m,
+		    m == 1 ? "" : "s", pot.na, set[k - 1], pot.nb, set[k + 1],
+		    from, r[0], r[1], pot.steps[0], pot.steps[1]);
+	}
+	snprintf(rname, sizeof rname, "%s:interior", set[k - 1]);
+	n = pot.na;
+	if (!(rows = hodge_malloc(&c, n + 1, sizeof *rows)))
+		return hodge_report(&c);
+	for (i = 0, n = 0; i < op.n[k - 1]; i++)
+		if (!op.bnd[k - 1][i])
+			rows[n++] = i + 1;
+	if (put(&c, &out, "alpha", op.mesh, rname, tag, pot.alpha, pot.na, m,
+	    HODGE_MM_REAL) < 0 ||
+	    put(&c, &out, "alpha_rows", op.mesh, rname, "", rows, pot.na, 1,
+	    HODGE_MM_INTEGER) < 0 ||
+	    put(&c, &out, "beta", op.mesh, set[k + 1], tag, pot.beta, pot.nb,
+	    m, HODGE_MM_REAL) < 0)
+		return hodge_report(&c);
+	if ((o.eta || o.harm || o.newton) &&
+	    extras(&c, &o, &in, &out, &op, k, V, m, &pot, tag) < 0)
+		return hodge_report(&c);
+	if (hodge_stage_write(&c, &in, &out, o.co.only_new) < 0)
+		return hodge_report(&c);
+	free(V);
+	free(rows);
+	hodge_potentials_free(&pot);
+	hodge_ops_free(&op);
+	hodge_set_free(&in);
+	hodge_set_free(&out);
+	return 0;
+}
