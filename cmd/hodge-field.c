@@ -12,9 +12,13 @@
 static const char *prog = "hodge-field";
 
 static const hodge_opt table[] = {
-	{'k', "degree", "1|2", "1: a 1-form, line integrals along the edges "
-	    "(default); 2: a 2-form, fluxes through the faces"},
+	{'k', "degree", "0..3", "1: a 1-form, line integrals along the edges "
+	    "(default); 2: a 2-form, fluxes through the faces; 0 and 3 from "
+	    "scalar samples"},
 	{'n', "name", "name", "name of the new object (default V)"},
+	{'P', "point-data", "file", "the field from samples at the vertices: "
+	    "a Matrix Market array, 3 columns a vector field (1 a scalar)"},
+	{'C', "cell-data", "file", "the same with samples per tet"},
 	HODGE_OPT_INPUT,
 	HODGE_OPT_NEW,
 	{0}
@@ -25,18 +29,34 @@ parse(int argc, char **argv, hodge_field_args *o)
 {
 	/* options first: "y -x 0" are three expressions, not an option */
 	hodge_cli cl = {prog, "[-Nq] [-k 1|2] [-n name] [-i file] vx vy vz "
-	    "[vx vy vz ...]", "  vx vy vz  one vector field: three "
+	    "[vx vy vz ...]\n       hodge-field [-Nq] [-k 0..3] [-n name] "
+	    "[-i file] -P file | -C file", "  vx vy vz  one vector field: three "
 	    "expressions in x, y, z with numbers,\n            pi, + - * / ^ "
 	    "( ), sin cos tan exp log sqrt abs; put -- before\n            a "
-	    "first expression that starts with -\n", table, 1, -1,
-	    "no field given (want vx vy vz)", 1};
+	    "first expression that starts with -\n", table, 0, -1, NULL, 1};
 	const char *arg, *p;
+	long k;
 	int ch, r;
 
 	memset(o, 0, sizeof *o);
 	o->co.k = 1;
 	o->name = "V";
 	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
+		if (ch == 'k') {
+			/* 0..3 here: samples make scalar forms too */
+			if (hodge_cli_int(&cl, "-k", arg, 0, 3, &k) < 0)
+				return HODGE_EUSAGE;
+			o->co.k = (int)k;
+			continue;
+		}
+		if (ch == 'P' || ch == 'C') {
+			if (o->data)
+				return hodge_cli_usage(&cl, "-P and -C: one file "
+				    "of samples");
+			o->data = arg;
+			o->at = ch == 'P' ? HODGE_AT_VERTICES : HODGE_AT_TETS;
+			continue;
+		}
 		if ((r = hodge_cli_common(&cl, ch, arg, &o->co)) < 0)
 			return HODGE_EUSAGE;
 		if (r == 0 && ch == 'n') {
@@ -54,6 +74,18 @@ parse(int argc, char **argv, hodge_field_args *o)
 	o->quiet = cl.quiet;
 	memcpy(o->expr, cl.operand, sizeof o->expr);
 	o->nexpr = cl.noperand;
+	if (o->data && o->nexpr)
+		return hodge_cli_usage(&cl, "expressions and samples (-P, -C) "
+		    "exclude each other");
+	if (o->data && o->at == HODGE_AT_TETS && o->co.k == 0)
+		return hodge_cli_usage(&cl, "a 0-form lives on vertices: -k 0 "
+		    "wants -P");
+	if (!o->data && o->nexpr == 0)
+		return hodge_cli_usage(&cl, "no field given (want vx vy vz, or "
+		    "-P file or -C file)");
+	if (!o->data && (o->co.k == 0 || o->co.k == 3))
+		return hodge_cli_usage(&cl, "expressions are vector fields: -k "
+		    "1 or 2 (0 and 3 from scalar samples, -P or -C)");
 	if (o->nexpr % 3 != 0)
 		return hodge_cli_usage(&cl, "%d expression%s given: a field is "
 		    "three (vx vy vz), so the count must be a multiple of 3",

@@ -440,6 +440,21 @@ int hodge_field_sample(hodge_ctx *c, int k, const double *xyz, int ns,
     const int *simp, hodge_expr *const v[3], const char *what,
     double *out);
 
+/* Where samples of a field sit. */
+typedef enum { HODGE_AT_VERTICES, HODGE_AT_TETS } hodge_site;
+/*
+ * A field given as data, one field: v holds a vector (k = 1, 2: 3
+ * columns, column-major) or a scalar (k = 0, 3) per vertex (nv rows) or
+ * per tet (nt rows), made into a k-form on the ns k-simplices simp
+ * (k + 1 ascending vertices each; for k = 3 the nt tets, for k = 0 the
+ * nv vertices and simp NULL).  Vertex data are interpolated linearly,
+ * tet data are constant per tet (field/samples.c says how each degree
+ * is integrated).  Exact for linear (vertex) or constant (tet) fields.
+ */
+int hodge_samples_form(hodge_ctx *c, int k, hodge_site at, const double *xyz,
+    int nv, int nt, const int *tet, int ns, const int *simp,
+    const double *v, double *out);
+
 /* ---- Whitney reconstruction (dec/whitney.c) ----------------------- */
 
 /* tet: nt rows of 4 ascending 0-based vertex indices (the sorted tets

@@ -315,6 +315,8 @@ typedef struct hodge_field_args {
 	const char *name;    /* -n: name of the new object */
 	const char *expr[HODGE_CLI_MAXOPERAND]; /* vx vy vz ... */
 	int nexpr;
+	const char *data;    /* -P, -C: samples from this file instead */
+	hodge_site at;       /* -P: per vertex, -C: per tet */
 	int quiet;
 } hodge_field_args;
 int hodge_run_field(const char *prog, const hodge_field_args *a);

@@ -366,3 +366,114 @@ EOF
 	assert_output "V
 B"
 }
+
+# ---- fields from samples (-P point data, -C cell data) ---------------------
+
+# samples FILE.mtx N EXPR...: an N x len(EXPR) array of the expressions
+# at the points of the stream's vertices (or tets' centroids with -c)
+samples() {
+	"$PYTHON" - "$@" <<'PY'
+import sys
+import numpy as np
+import hodgeio
+out, ops, where = sys.argv[1], sys.argv[2], sys.argv[3]
+exprs = sys.argv[4:]
+objs = hodgeio.load(ops)
+xyz = np.asarray(objs["vertices"][1])
+if where == "cells":
+    tet = np.asarray(objs["tets"][1]).astype(int) - 1
+    xyz = xyz[tet].mean(axis=1)
+x, y, z = xyz[:, 0], xyz[:, 1], xyz[:, 2]
+cols = [np.broadcast_to(np.asarray(eval(e), dtype=float), x.shape) for e in exprs]
+with open(out, "w") as f:
+    f.write("%%MatrixMarket matrix array real general\n")
+    f.write("%d %d\n" % (len(x), len(cols)))
+    for c in cols:
+        f.write("".join(repr(float(v)) + "\n" for v in c))
+PY
+}
+
+# maxdiff A B: the largest |a - b| / max |b| of two one-column objects
+maxdiff() {
+	paste <(grep -v '^%' "$1" | tail -n +2) <(grep -v '^%' "$2" | tail -n +2) |
+		awk '{ d = $1 - $2; if (d < 0) d = -d; if (d > m) m = d
+			b = $2 < 0 ? -$2 : $2; if (b > s) s = b }
+			END { printf "%.3g\n", s > 0 ? m / s : m }'
+}
+
+@test "hodge-field -P: linear vertex vectors give the exact 1- and 2-forms" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	samples "$T/P.mtx" "$T/ops" points '1 + 2*x - y + 3*z' '0.5*x + z' '-y + 2 + 0*x'
+	for k in 1 2; do
+		hodge-field -N -k $k -i "$T/ops" -P "$T/P.mtx" | hodge-get V > "$T/a"
+		hodge-field -N -k $k -i "$T/ops" '1 + 2*x - y + 3*z' '0.5*x + z' '-y + 2' |
+			hodge-get V > "$T/b"
+		d=$(maxdiff "$T/a" "$T/b")
+		awk -v d="$d" 'BEGIN { exit !(d < 1e-13) }' || fail "k=$k: $d"
+	done
+}
+
+@test "hodge-field -C: constant cell vectors give the exact forms; -k 3 integrates densities" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/ops"
+	samples "$T/C.mtx" "$T/ops" cells '0.3 + 0*x' '-1.5 + 0*x' '2 + 0*x'
+	for k in 1 2; do
+		hodge-field -N -k $k -i "$T/ops" -C "$T/C.mtx" | hodge-get V > "$T/a"
+		hodge-field -N -k $k -i "$T/ops" 0.3 -1.5 2 | hodge-get V > "$T/b"
+		d=$(maxdiff "$T/a" "$T/b")
+		awk -v d="$d" 'BEGIN { exit !(d < 1e-13) }' || fail "k=$k: $d"
+	done
+	# a density of 1 integrates to the signed volumes: |sum| = sum 1/S3
+	samples "$T/one.mtx" "$T/ops" cells '1 + 0*x'
+	got=$(hodge-field -N -k 3 -i "$T/ops" -C "$T/one.mtx" | grep -v '^%' |
+		tail -n +2 | awk '{ s += ($1 < 0 ? -$1 : $1) } END { printf "%.12g", s }')
+	want=$(hodge-get -i "$T/ops" S3 | grep -v '^%' | tail -n +2 |
+		awk '{ s += 1 / $3 } END { printf "%.12g", s }')
+	assert_equal "$got" "$want"
+	# and a linear vertex scalar (mean of 4 values times volume) is exact
+	samples "$T/s.mtx" "$T/ops" points '1 + 2*x - y'
+	samples "$T/sc.mtx" "$T/ops" cells '1 + 2*x - y'
+	hodge-field -N -k 3 -i "$T/ops" -P "$T/s.mtx" > "$T/a"
+	hodge-field -N -k 3 -i "$T/ops" -C "$T/sc.mtx" > "$T/b"
+	d=$(maxdiff "$T/a" "$T/b")
+	awk -v d="$d" 'BEGIN { exit !(d < 1e-13) }' || fail "k=3: $d"
+	# a 0-form is the vertex values themselves
+	hodge-field -N -k 0 -i "$T/ops" -P "$T/s.mtx" | grep -q 'rows=vertices .*kind=0-form'
+}
+
+@test "hodge-field -P: point data of a .vtu (hodge-vtk, scripts/vtu-data) round trip" {
+	"$PYTHON" -c 'import vtk' 2>/dev/null || skip "python3-vtk9 missing"
+	hodge-ops -q "$MESHES/torus.msh" > "$T/ops"
+	hodge-field -i "$T/ops" 1 -2 0.5 > "$T/s"
+	hodge-vtk -q -i "$T/s" -o "$T/s.vtu" V
+	"$TOP/scripts/vtu-data" -p "$T/s.vtu" V > "$T/P.mtx"
+	"$TOP/scripts/vtu-data" -c "$T/s.vtu" V > "$T/C.mtx"
+	hodge-get -i "$T/s" V > "$T/b"
+	for f in P C; do
+		hodge-field -N -i "$T/ops" -$f "$T/$f.mtx" | hodge-get V > "$T/a"
+		d=$(maxdiff "$T/a" "$T/b")
+		awk -v d="$d" 'BEGIN { exit !(d < 1e-13) }' || fail "-$f: $d"
+	done
+	run --separate-stderr "$TOP/scripts/vtu-data" "$T/s.vtu" nosuch
+	assert_equal "$status" 1
+	assert_equal "$output" ""
+}
+
+@test "hodge-field -P/-C: wrong sample counts and bad combinations fail clearly" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/ops"
+	samples "$T/P.mtx" "$T/ops" points 'x' 'y' 'z'
+	samples "$T/C.mtx" "$T/ops" cells 'x' 'y' 'z'
+	samples "$T/P2.mtx" "$T/ops" points 'x' 'y'
+	fails_cleanly 1 hodge-field -i "$T/ops" -C "$T/P.mtx"
+	assert_stderr_has "wants a dense array of 2193 rows"
+	fails_cleanly 1 hodge-field -i "$T/ops" -P "$T/C.mtx"
+	fails_cleanly 1 hodge-field -i "$T/ops" -P "$T/P2.mtx"
+	assert_stderr_has "3 columns (x y z) a field"
+	fails_cleanly 4 hodge-field -i "$T/ops" -P "$T/nonexistent"
+	fails_cleanly 2 hodge-field -i "$T/ops" -P "$T/P.mtx" x y z
+	fails_cleanly 2 hodge-field -i "$T/ops" -k 0 -C "$T/C.mtx"
+	fails_cleanly 2 hodge-field -i "$T/ops" -k 3 x y z
+	fails_cleanly 2 hodge-field -i "$T/ops" -P "$T/P.mtx" -C "$T/C.mtx"
+	cat "$T/P.mtx" "$T/P.mtx" > "$T/PP.mtx"
+	fails_cleanly 1 hodge-field -i "$T/ops" -P "$T/PP.mtx"
+	assert_stderr_has "more than one object"
+}

@@ -85,10 +85,77 @@ coordinates(hodge_ctx *c, hodge_set *set, const char *from, long *nv)
 	return xyz;
 }
 
+/*
+ * The samples of -P or -C: one Matrix Market array of the stream's mesh,
+ * npt rows (vertices or tets), 3 columns a field for k = 1, 2, one for
+ * k = 0, 3.  *m gets the number of fields.
+ */
+static double *
+read_samples(hodge_ctx *c, const hodge_field_args *o, const char *mesh,
+    long npt, int *m)
+{
+	const char *where = o->at == HODGE_AT_VERTICES ? "vertices" : "tets";
+	int per = o->co.k == 1 || o->co.k == 2 ? 3 : 1, got;
+	FILE *f = strcmp(o->data, "-") ? fopen(o->data, "r") : stdin;
+	hodge_reader *r;
+	hodge_obj s, extra;
+	double *v = NULL;
+
+	hodge_obj_init(&s);
+	hodge_obj_init(&extra);
+	if (!f) {
+		hodge_fail(c, HODGE_EIO, "cannot open %s: %s", o->data,
+		    strerror(errno));
+		return NULL;
+	}
+	if (!(r = hodge_reader_open(c, f, o->data)))
+		goto out;
+	if ((got = hodge_reader_next(r, &s)) == 0)
+		hodge_fail(c, HODGE_EDATA, "%s: no object", o->data);
+	else if (got > 0 && (got = hodge_reader_next(r, &extra)) != 0) {
+		if (got > 0)
+			hodge_fail(c, HODGE_EDATA, "%s: more than one object "
+			    "(the second, '%s', at line %ld)", o->data,
+			    extra.name, extra.line);
+		got = -1;
+	} else if (got == 0)
+		got = 1;
+	hodge_reader_close(r);
+	if (got < 0 || c->status)
+		goto out;
+	if (s.mesh[0] && strcmp(s.mesh, mesh) != 0) {
+		hodge_fail(c, HODGE_EDATA, "%s: the samples belong to mesh %s, "
+		    "the stream to mesh %s", o->data, s.mesh, mesh);
+		goto out;
+	}
+	if (s.layout != HODGE_MM_ARRAY || s.nrows != npt || s.ncols < per ||
+	    s.ncols % per) {
+		hodge_fail(c, HODGE_EDATA, "%s: the samples are %s %ld x %ld; "
+		    "a %d-form from samples per %s wants a dense array of %ld "
+		    "rows (one a %s, in the order of the stream's '%s') and %s",
+		    o->data, s.layout == HODGE_MM_ARRAY ? "an array" :
+		    "a coordinate matrix", s.nrows, s.ncols, o->co.k,
+		    o->at == HODGE_AT_VERTICES ? "vertex" : "tet", npt,
+		    o->at == HODGE_AT_VERTICES ? "vertex" : "tet", where,
+		    per == 3 ? "3 columns (x y z) a field" : "1 column a field");
+		goto out;
+	}
+	*m = (int)(s.ncols / per);
+	if ((v = hodge_malloc(c, (size_t)s.nnz + 1, sizeof *v)))
+		memcpy(v, s.v, (size_t)s.nnz * sizeof *v);
+out:
+	if (f != stdin)
+		fclose(f);
+	hodge_obj_free(&s);
+	hodge_obj_free(&extra);
+	return v;
+}
+
 int
 hodge_run_field(const char *progname, const hodge_field_args *args)
 {
-	static const char *const setname[3] = {"", "edges", "faces"};
+	static const char *const setname[4] = {"vertices", "edges", "faces",
+	    "tets"};
 	hodge_field_args o = *args;
 	hodge_ctx c;
 	hodge_set set;
@@ -96,8 +163,8 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	hodge_obj obj, *old;
 	const char *from;
 	FILE *in = stdin;
-	double *xyz;
-	int *simp, ns, i, nfield;
+	double *xyz, *data = NULL;
+	int *simp = NULL, *tet = NULL, ns, nt = 0, i, nfield;
 	long nv;
 
 	prog = progname;
@@ -122,14 +189,22 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	}
 	hodge_set_init(&set);
 	if (hodge_set_read(&c, &set, in, from) < 0 ||
-	    !(xyz = coordinates(&c, &set, from, &nv)) ||
-	    !(simp = simplices(&c, &set, setname[o.co.k], o.co.k + 1, nv, from,
-	    &ns)))
+	    !(xyz = coordinates(&c, &set, from, &nv)))
+		return hodge_report(&c);
+	ns = (int)nv;
+	if ((o.co.k > 0 && !(simp = simplices(&c, &set, setname[o.co.k],
+	    o.co.k + 1, nv, from, &ns))) || ((o.co.k == 3 || (o.data &&
+	    o.at == HODGE_AT_TETS)) && !(tet = simplices(&c, &set, "tets", 4,
+	    nv, from, &nt))))
+		return hodge_report(&c);
+	if (o.data && !(data = read_samples(&c, &o, set.mesh,
+	    o.at == HODGE_AT_VERTICES ? nv : nt, &nfield)))
 		return hodge_report(&c);
 	/* a field replaces an older field of its name, nothing else */
 	old = hodge_set_find(&set, o.name);
-	if (!o.co.only_new && old && strcmp(old->kind, "1-form") != 0 &&
-	    strcmp(old->kind, "2-form") != 0) {
+	if (!o.co.only_new && old && (strlen(old->kind) != 6 ||
+	    strcmp(old->kind + 1, "-form") != 0 || !strchr("0123",
+	    old->kind[0]))) {
 		hodge_fail(&c, HODGE_EDATA, "%s: the new object would replace "
 		    "object '%s' (line %ld), which is not a field; choose "
 		    "another name with -n", from, o.name, old->line);
@@ -151,10 +226,15 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 		return hodge_report(&c);
 	for (i = 0; i < nfield; i++) {
 		char what[32];
+		long npt = o.at == HODGE_AT_VERTICES ? nv : nt;
+		int per = o.co.k == 1 || o.co.k == 2 ? 3 : 1;
 
 		snprintf(what, sizeof what, "field %d", i + 1);
-		if (hodge_field_sample(&c, o.co.k, xyz, ns, simp, ex + 3 * i, what,
-		    obj.v + (size_t)ns * i) < 0)
+		if (data ? hodge_samples_form(&c, o.co.k, o.at, xyz, (int)nv,
+		    nt, tet, ns, o.co.k == 3 ? tet : simp,
+		    data + (size_t)npt * per * i, obj.v + (size_t)ns * i) < 0 :
+		    hodge_field_sample(&c, o.co.k, xyz, ns, simp, ex + 3 * i,
+		    what, obj.v + (size_t)ns * i) < 0)
 			return hodge_report(&c);
 	}
 
@@ -173,6 +253,8 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	free(ex);
 	free(xyz);
 	free(simp);
+	free(tet);
+	free(data);
 	hodge_obj_free(&obj);
 	hodge_set_free(&set);
 	return 0;

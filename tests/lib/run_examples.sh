@@ -3,7 +3,7 @@
 #
 # Every command of the EXAMPLES of PAGE (see man_examples.py) runs, in
 # order, with bash -e -o pipefail in the scratch directory DIR/work, where
-# tests/ is the source tree's, python3 is $PYTHON (with scipy) and the
+# tests/ and scripts/ are the source tree's, python3 is $PYTHON (with scipy) and the
 # commands are $HODGE_BIN's.  Each must exit 0 with nothing on stderr but
 # the commands' own "hodge-CMD: " lines; output the page shows after a
 # "$ " prompt must be what the command prints, word for word.
@@ -15,6 +15,7 @@ page=$1 d=$2
 name=$(basename "$page")
 mkdir -p "$d/bin" "$d/work" || exit 1
 ln -s "$TESTS" "$d/work/tests"
+ln -s "$TESTS/../scripts" "$d/work/scripts"
 ln -s "$PYTHON" "$d/bin/python3"
 "$PYTHON" "$TESTS/lib/man_examples.py" "$page" "$d/cmds" || {
 	echo "$name: the examples cannot be extracted"
