@@ -164,14 +164,19 @@ typedef enum {
 	HODGE_STAR_AUTO = 0,       /* per dimension, first positive of the chain */
 	HODGE_STAR_CIRCUM,         /* signed circumcentric duals */
 	HODGE_STAR_CIRCUM_UNSIGNED,/* same pieces, summed without sign */
-	HODGE_STAR_BARY            /* barycentric duals */
+	HODGE_STAR_BARY,           /* barycentric duals */
+	HODGE_STAR_GALERKIN        /* Whitney mass matrices (Sec. 5.5) */
 } hodge_star_kind;
+
+struct hodge_csr;
 
 typedef struct hodge_star {
 	double *s[4];              /* diagonal of S0..S3 */
 	hodge_star_kind kind[4];   /* the kind used per dimension */
 	int nonpos[4];             /* non-positive entries of the kind used */
 	int nonpos_circum[4];      /* non-positive entries of the signed star */
+	/* Galerkin: the whole matrices (lower triangles), else NULL */
+	struct hodge_csr *M[4];
 } hodge_star;
 
 int hodge_star_build(hodge_ctx *c, const hodge_complex *k,
@@ -194,6 +199,11 @@ int hodge_csr_alloc(hodge_ctx *c, hodge_csr *a, int nrows, int ncols,
     long nnz);
 void hodge_csr_free(hodge_csr *a);
 int hodge_csr_transpose(hodge_ctx *c, const hodge_csr *a, hodge_csr *t);
+/* The Galerkin star S_d of the paper's Sec. 5.5: the mass matrix of the
+ * Whitney d-forms (lower triangle, symmetric positive definite), by a
+ * quadrature exact for its quadratic integrands (dec/mass.c). */
+int hodge_whitney_mass(hodge_ctx *c, const hodge_complex *k, int d,
+    hodge_csr *M);
 /* y = A x and y = A^T x, m columns, column-major. */
 void hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y);
 void hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y);

@@ -28,13 +28,14 @@ static const int ES[4][4] = {
 static const int TF[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
 
 static const char *const names[] = {
-	"auto", "circumcentric", "circumcentric-unsigned", "barycentric"
+	"auto", "circumcentric", "circumcentric-unsigned", "barycentric",
+	"galerkin"
 };
 
 const char *
 hodge_star_name(hodge_star_kind k)
 {
-	return (unsigned)k < 4 ? names[k] : "?";
+	return (unsigned)k < 5 ? names[k] : "?";
 }
 
 int
@@ -42,7 +43,7 @@ hodge_star_parse(const char *s, hodge_star_kind *k)
 {
 	int i;
 
-	for (i = 0; i < 4; i++)
+	for (i = 0; i < 5; i++)
 		if (strcmp(s, names[i]) == 0) {
 			*k = (hodge_star_kind)i;
 			return 0;
@@ -246,8 +247,12 @@ hodge_star_free(hodge_star *s)
 {
 	int d;
 
-	for (d = 0; d < 4; d++)
+	for (d = 0; d < 4; d++) {
 		free(s->s[d]);
+		if (s->M[d])
+			hodge_csr_free(s->M[d]);
+		free(s->M[d]);
+	}
 	memset(s, 0, sizeof *s);
 }
 
@@ -270,6 +275,24 @@ hodge_star_build(hodge_ctx *c, const hodge_complex *k, hodge_star_kind kind,
 	int i, d, np, circ[4] = {0};
 
 	memset(s, 0, sizeof *s);
+	if (kind == HODGE_STAR_GALERKIN) {
+		for (d = 0; d < 4; d++) {
+			long q, r;
+
+			s->kind[d] = kind;
+			if (!(s->M[d] = hodge_calloc(c, 1, sizeof *s->M[d])) ||
+			    hodge_whitney_mass(c, k, d, s->M[d]) < 0 ||
+			    !(s->s[d] = hodge_calloc(c, k->n[d] + 1,
+			    sizeof *s->s[d])))
+				goto fail;
+			/* the diagonal, for summaries (rows end with it) */
+			for (r = 0; r < k->n[d]; r++)
+				for (q = s->M[d]->p[r]; q < s->M[d]->p[r + 1]; q++)
+					if (s->M[d]->j[q] == r)
+						s->s[d][r] = s->M[d]->x[q];
+		}
+		return 0;
+	}
 	for (i = 0; i < 3; i++) {
 		if (kind != HODGE_STAR_AUTO && kind != chain[i] &&
 		    chain[i] != HODGE_STAR_CIRCUM)

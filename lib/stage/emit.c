@@ -124,6 +124,18 @@ star(hodge_ctx *c, FILE *f, const hodge_complex *k, const hodge_star *s,
 	long i;
 
 	snprintf(name, sizeof name, "S%d", d);
+	if (s->M[d]) {
+		/* a Galerkin star: the whole (lower) matrix */
+		if (hodge_obj_from_csr(c, s->M[d], HODGE_MM_SYMMETRIC, &o) < 0)
+			return -1;
+		snprintf(o.name, sizeof o.name, "%s", name);
+		snprintf(o.mesh, sizeof o.mesh, "%s", k->id);
+		snprintf(o.rows, sizeof o.rows, "%s", setname[d]);
+		snprintf(o.cols, sizeof o.cols, "%s", setname[d]);
+		snprintf(o.kind, sizeof o.kind, "%s",
+		    hodge_star_name(s->kind[d]));
+		return put(c, f, &o);
+	}
 	head(&o, k, name, setname[d], setname[d]);
 	snprintf(o.kind, sizeof o.kind, "%s", hodge_star_name(s->kind[d]));
 	o.layout = HODGE_MM_COORD;

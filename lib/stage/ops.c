@@ -75,7 +75,7 @@ hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 		if (!(o = hodge_set_need(c, s, name, from)))
 			goto fail;
 		if (o->layout != HODGE_MM_COORD || o->nrows != op->n[d] ||
-		    o->ncols != op->n[d] || o->nnz != op->n[d]) {
+		    o->ncols != op->n[d] || o->nnz < op->n[d]) {
 			hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld): "
 			    "expected a diagonal %d x %d matrix", from, name,
 			    o->line, op->n[d], op->n[d]);
@@ -86,12 +86,21 @@ hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 		for (q = 0; q < o->nnz; q++) {
 			if (o->i[q] != o->j[q]) {
 				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
-				    "(line %ld): off-diagonal entry (%d,%d); "
-				    "only diagonal stars are supported", from,
-				    name, o->line, o->i[q] + 1, o->j[q] + 1);
+				    "(line %ld, kind %s): off-diagonal entry "
+				    "(%d,%d); the stages take diagonal stars "
+				    "only (a Galerkin star is for hodge-get and "
+				    "scipy, for now)", from, name, o->line,
+				    o->kind[0] ? o->kind : "none", o->i[q] + 1,
+				    o->j[q] + 1);
 				goto fail;
 			}
 			op->S[d][o->i[q]] = o->v[q];
+		}
+		if (o->nnz != op->n[d]) {
+			hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld): "
+			    "expected a diagonal %d x %d matrix", from, name,
+			    o->line, op->n[d], op->n[d]);
+			goto fail;
 		}
 		snprintf(op->kind[d], sizeof op->kind[d], "%s", o->kind);
 	}

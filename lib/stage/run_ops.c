@@ -24,6 +24,14 @@ summary(hodge_ctx *c, const hodge_ops_args *o, const hodge_mesh *m,
 	hodge_warn(c, "topology: %d components, Euler characteristic %ld, "
 	    "Betti numbers %d %d %d %d", k->ncomp, k->euler, k->betti[0],
 	    k->betti[1], k->betti[2], k->betti[3]);
+	if (s->M[0]) {
+		hodge_warn(c, "star: galerkin, the Whitney mass matrices "
+		    "(sparse SPD; %ld %ld %ld %ld entries in the lower "
+		    "triangles of S0..S3)", s->M[0]->p[k->n[0]],
+		    s->M[1]->p[k->n[1]], s->M[2]->p[k->n[2]],
+		    s->M[3]->p[k->n[3]]);
+		return;
+	}
 	for (d = 0; d < 4; d++)
 		if (s->nonpos_circum[d] && n < sizeof why)
 			n += snprintf(why + n, sizeof why - n, "%s S%d: %d of %d",
