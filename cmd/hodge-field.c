@@ -93,13 +93,4 @@ parse(int argc, char **argv, hodge_field_args *o)
 	return -1;
 }
 
-int
-main(int argc, char **argv)
-{
-	hodge_field_args o;
-	int rc;
-
-	if ((rc = parse(argc, argv, &o)) >= 0)
-		return rc;
-	return hodge_run_field(prog, &o);
-}
+HODGE_MAIN(field)

@@ -18,7 +18,7 @@ static const hodge_opt table[] = {
 };
 
 static int
-parse_opts(int argc, char **argv, hodge_get_args *op)
+parse(int argc, char **argv, hodge_get_args *op)
 {
 	hodge_cli cl = {prog, "[-i file] name ... | -l [-i file] | -d dir "
 	    "[-i file] [name ...]", NULL, table, 0, -1, NULL, 0};
@@ -26,18 +26,18 @@ parse_opts(int argc, char **argv, hodge_get_args *op)
 	int ch, k;
 
 	memset(op, 0, sizeof *op);
-	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0)
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
+		if (hodge_cli_stream(ch, arg, &op->input, NULL))
+			continue;
 		switch (ch) {
 		case 'd':
 			op->dir = arg;
-			break;
-		case 'i':
-			op->input = arg;
 			break;
 		case 'l':
 			op->list = 1;
 			break;
 		}
+	}
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	op->quiet = cl.quiet;
@@ -55,13 +55,4 @@ parse_opts(int argc, char **argv, hodge_get_args *op)
 	return -1;
 }
 
-int
-main(int argc, char **argv)
-{
-	hodge_get_args o;
-	int rc;
-
-	if ((rc = parse_opts(argc, argv, &o)) >= 0)
-		return rc;
-	return hodge_run_get(prog, &o);
-}
+HODGE_MAIN(get)

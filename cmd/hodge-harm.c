@@ -12,8 +12,8 @@
 static const char *prog = "hodge-harm";
 
 static const hodge_opt table[] = {
-	{'i', "input", "file", "read the stream from file (default: stdin)"},
-	{'N', "new-only", NULL, "write only the new objects, not the input"},
+	HODGE_OPT_INPUT,
+	HODGE_OPT_NEW,
 	{'a', "route", "route", "eigen (ARPACK, default) or free (no "
 	    "eigensolve)"},
 	{'S', "spectrum", "N", "write the N lowest eigenpairs of each L_kX "
@@ -36,14 +36,10 @@ parse(int argc, char **argv, hodge_harm_args *o)
 	int ch, i, k, x;
 
 	memset(o, 0, sizeof *o);
-	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0)
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
+		if (hodge_cli_stream(ch, arg, &o->input, &o->only_new))
+			continue;
 		switch (ch) {
-		case 'i':
-			o->input = strcmp(arg, "-") ? arg : NULL;
-			break;
-		case 'N':
-			o->only_new = 1;
-			break;
 		case 'a':
 		case 'r':
 			if ((i = hodge_cli_word(&cl, "-a", arg, routes, 2)) < 0)
@@ -57,6 +53,7 @@ parse(int argc, char **argv, hodge_harm_args *o)
 				return HODGE_EUSAGE;
 			break;
 		}
+	}
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	o->quiet = cl.quiet;
@@ -78,13 +75,4 @@ parse(int argc, char **argv, hodge_harm_args *o)
 	return -1;
 }
 
-int
-main(int argc, char **argv)
-{
-	hodge_harm_args o;
-	int rc;
-
-	if ((rc = parse(argc, argv, &o)) >= 0)
-		return rc;
-	return hodge_run_harm(prog, &o);
-}
+HODGE_MAIN(harm)

@@ -10,8 +10,8 @@
 static const char *prog = "hodge-lap";
 
 static const hodge_opt table[] = {
-	{'i', "input", "file", "read the stream from file (default: stdin)"},
-	{'N', "new-only", NULL, "write only the new objects, not the input"},
+	HODGE_OPT_INPUT,
+	HODGE_OPT_NEW,
 	{'b', "boundary", "n=tags", "region A of the A Laplacians: the "
 	    "boundary faces with these tags (face_tag); the others are T"},
 	{'B', "boundary-object", "object", "region A from an object: 2 (N) on "
@@ -36,7 +36,9 @@ parse(int argc, char **argv, hodge_lap_args *o)
 	int ch, i, k, x, region = 0;
 
 	memset(o, 0, sizeof *o);
-	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0)
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
+		if (hodge_cli_stream(ch, arg, &o->input, &o->only_new))
+			continue;
 		switch (ch) {
 		case 'A':
 			if (o->reg.tags[HODGE_REGION_N])
@@ -59,13 +61,8 @@ parse(int argc, char **argv, hodge_lap_args *o)
 		case 'B':
 			o->reg.object = arg;
 			break;
-		case 'i':
-			o->input = strcmp(arg, "-") ? arg : NULL;
-			break;
-		case 'N':
-			o->only_new = 1;
-			break;
 		}
+	}
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	o->quiet = cl.quiet;
@@ -95,13 +92,4 @@ parse(int argc, char **argv, hodge_lap_args *o)
 	return -1;
 }
 
-int
-main(int argc, char **argv)
-{
-	hodge_lap_args o;
-	int rc;
-
-	if ((rc = parse(argc, argv, &o)) >= 0)
-		return rc;
-	return hodge_run_lap(prog, &o);
-}
+HODGE_MAIN(lap)

@@ -56,13 +56,4 @@ parse(int argc, char **argv, hodge_ops_args *o)
 	return -1;
 }
 
-int
-main(int argc, char **argv)
-{
-	hodge_ops_args o;
-	int rc;
-
-	if ((rc = parse(argc, argv, &o)) >= 0)
-		return rc;
-	return hodge_run_ops(prog, &o);
-}
+HODGE_MAIN(ops)

@@ -55,13 +55,4 @@ parse(int argc, char **argv, hodge_solve_args *o)
 	return -1;
 }
 
-int
-main(int argc, char **argv)
-{
-	hodge_solve_args o;
-	int rc;
-
-	if ((rc = parse(argc, argv, &o)) >= 0)
-		return rc;
-	return hodge_run_solve(prog, &o);
-}
+HODGE_MAIN(solve)

@@ -90,13 +90,4 @@ parse(int argc, char **argv, hodge_split_args *o)
 	return -1;
 }
 
-int
-main(int argc, char **argv)
-{
-	hodge_split_args o;
-	int rc;
-
-	if ((rc = parse(argc, argv, &o)) >= 0)
-		return rc;
-	return hodge_run_split(prog, &o);
-}
+HODGE_MAIN(split)

@@ -36,11 +36,10 @@ parse(int argc, char **argv, hodge_vtk_args *o)
 	int ch, k;
 
 	memset(o, 0, sizeof *o);
-	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0)
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
+		if (hodge_cli_stream(ch, arg, &o->input, NULL))
+			continue;
 		switch (ch) {
-		case 'i':
-			o->input = strcmp(arg, "-") ? arg : NULL;
-			break;
 		case 'o':
 			if (!*arg)
 				return hodge_cli_usage(&cl, "-o wants a file "
@@ -48,6 +47,7 @@ parse(int argc, char **argv, hodge_vtk_args *o)
 			o->output = strcmp(arg, "-") ? arg : NULL;
 			break;
 		}
+	}
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	o->quiet = cl.quiet;
@@ -62,13 +62,4 @@ parse(int argc, char **argv, hodge_vtk_args *o)
 	return -1;
 }
 
-int
-main(int argc, char **argv)
-{
-	hodge_vtk_args o;
-	int rc;
-
-	if ((rc = parse(argc, argv, &o)) >= 0)
-		return rc;
-	return hodge_run_vtk(prog, &o);
-}
+HODGE_MAIN(vtk)

@@ -231,6 +231,9 @@ typedef struct hodge_common {
 	int k;               /* -k; 0: from the rows */
 } hodge_common;
 
+/* -i (and -N, if only_new is not NULL): 1 if ch was one of them. */
+int hodge_cli_stream(int ch, const char *arg, const char **input,
+    int *only_new);
 /* Take option ch if it is one of those: 1 taken, 0 not one of them,
  * -1 after a usage message. */
 int hodge_cli_common(const hodge_cli *cl, int ch, const char *arg,
@@ -275,6 +278,20 @@ int hodge_regions_faces(hodge_ctx *c, const hodge_regions *r, hodge_set *s,
 void hodge_regions_describe(const hodge_regions *r, char *buf, size_t n);
 
 /* ---- the commands' work (stage/run_*.c) --------------------------- */
+
+/*
+ * The main of command NAME: its parse() fills a hodge_NAME_args (or
+ * returns the status to exit with), then hodge_run_NAME does the work.
+ */
+#define HODGE_MAIN(NAME)						\
+int									\
+main(int argc, char **argv)						\
+{									\
+	hodge_##NAME##_args o;						\
+	int rc = parse(argc, argv, &o);					\
+									\
+	return rc >= 0 ? rc : hodge_run_##NAME(prog, &o);		\
+}
 
 /*
  * What each command does once its command line is parsed (cmd/ holds

@@ -329,18 +329,28 @@ hodge_specs_add(hodge_specs *sp, int k, hodge_bc bc)
 }
 
 int
+hodge_cli_stream(int ch, const char *arg, const char **input, int *only_new)
+{
+	if (ch == 'i') {
+		*input = strcmp(arg, "-") ? arg : NULL;
+		return 1;
+	}
+	if (ch == 'N' && only_new) {
+		*only_new = 1;
+		return 1;
+	}
+	return 0;
+}
+
+int
 hodge_cli_common(const hodge_cli *cl, int ch, const char *arg,
     hodge_common *co)
 {
 	long v;
 
+	if (hodge_cli_stream(ch, arg, &co->input, &co->only_new))
+		return 1;
 	switch (ch) {
-	case 'i':
-		co->input = strcmp(arg, "-") ? arg : NULL;
-		return 1;
-	case 'N':
-		co->only_new = 1;
-		return 1;
 	case 'f':
 		co->field = arg;
 		return 1;
