@@ -26,9 +26,19 @@ ARPACK_CFLAGS := $(shell $(PKG_CONFIG) --cflags arpack 2>/dev/null)
 ARPACK_LIBS := $(shell $(PKG_CONFIG) --libs arpack 2>/dev/null || echo -larpack)
 BLAS_LIBS := $(shell $(PKG_CONFIG) --libs lapack blas 2>/dev/null || echo -llapack -lblas)
 
+# make HYPRE=1: the AMG solver (hypre's BoomerAMG-CG, Debian libhypre-dev,
+# which needs Open MPI; hypre ships no .pc file).  Off by default: MPI
+# in a filter program costs a start-up and a dependency.  Switching it
+# needs make clean.
+ifeq ($(HYPRE),1)
+HYPRE_CFLAGS := -DHODGE_HYPRE -I/usr/include/hypre \
+	$(shell $(PKG_CONFIG) --cflags mpi-c 2>/dev/null)
+HYPRE_LIBS := -lHYPRE $(shell $(PKG_CONFIG) --libs mpi-c 2>/dev/null || echo -lmpi)
+endif
+
 ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -fopenmp $(WARN) -Ilib \
-	$(SS_CFLAGS) $(ARPACK_CFLAGS) $(CFLAGS)
-LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(BLAS_LIBS) -fopenmp -lm
+	$(SS_CFLAGS) $(ARPACK_CFLAGS) $(HYPRE_CFLAGS) $(CFLAGS)
+LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(HYPRE_LIBS) $(BLAS_LIBS) -fopenmp -lm
 
 LIBDIRS = util mesh dec solve split field stream stage
 LIBSRC = $(foreach d,$(LIBDIRS),$(wildcard lib/$(d)/*.c))

@@ -52,6 +52,8 @@ parse(int argc, char **argv, hodge_field_args *o)
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	o->quiet = cl.quiet;
+	o->verbose = cl.verbose;
+	o->solver = cl.solver;
 	memcpy(o->expr, cl.operand, sizeof o->expr);
 	o->nexpr = cl.noperand;
 	if (o->nexpr % 3 != 0)

@@ -41,6 +41,8 @@ parse_opts(int argc, char **argv, hodge_get_args *op)
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	op->quiet = cl.quiet;
+	op->verbose = cl.verbose;
+	op->solver = cl.solver;
 	memcpy(op->names, cl.operand, sizeof op->names);
 	op->nnames = cl.noperand;
 	if (op->list && op->dir)

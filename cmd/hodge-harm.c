@@ -60,6 +60,8 @@ parse(int argc, char **argv, hodge_harm_args *o)
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	o->quiet = cl.quiet;
+	o->verbose = cl.verbose;
+	o->solver = cl.solver;
 	for (i = 0; i < cl.noperand; i++) {
 		if ((x = hodge_cli_laplacian(&cl, cl.operand[i], "tn", &k)) < 0)
 			return HODGE_EUSAGE;

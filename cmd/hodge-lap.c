@@ -69,6 +69,8 @@ parse(int argc, char **argv, hodge_lap_args *o)
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	o->quiet = cl.quiet;
+	o->verbose = cl.verbose;
+	o->solver = cl.solver;
 	for (i = 0; i < cl.noperand; i++) {
 		if (strcmp(cl.operand[i], "all") == 0) {
 			for (k = 0; k < 4; k++)

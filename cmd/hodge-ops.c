@@ -53,6 +53,8 @@ parse(int argc, char **argv, hodge_ops_args *o)
 	if (cl.noperand && strcmp(cl.operand[0], "-") != 0)
 		o->mesh = cl.operand[0];
 	o->quiet = cl.quiet;
+	o->verbose = cl.verbose;
+	o->solver = cl.solver;
 	return -1;
 }
 

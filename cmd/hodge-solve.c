@@ -1,5 +1,7 @@
 /*
- * hodge-solve - the potentials alpha and beta of a 1- or 2-form field.
+ * hodge-solve - the potentials of a 1- or 2-form field: by the scalar
+ * route alpha and alpha_t (1-form) or beta and beta_n (2-form), by the
+ * paper's alpha and beta.
  */
 #include <string.h>
 
@@ -8,6 +10,7 @@
 static const char *prog = "hodge-solve";
 
 static const hodge_opt table[] = {
+	HODGE_OPT_ROUTE,
 	{'e', "eta", NULL, "also the scalar and vector potentials of eta"},
 	{'p', "harmonic-potentials", NULL, "also the potentials of h_n "
 	    "(scalar) and h_t (vector)"},
@@ -24,7 +27,7 @@ static const hodge_opt table[] = {
 static int
 parse(int argc, char **argv, hodge_solve_args *o)
 {
-	hodge_cli cl = {prog, "[-epNq] [-w t|n] [-f name | -F file] [-k 1|2] "
+	hodge_cli cl = {prog, "[-epNqv] [-a route] [-w t|n] [-f name | -F file] [-k 1|2] "
 	    "[-i file]", NULL, table, 0, 0, NULL, 0};
 	const char *arg;
 	int ch, r;
@@ -35,6 +38,12 @@ parse(int argc, char **argv, hodge_solve_args *o)
 		if ((r = hodge_cli_common(&cl, ch, arg, &o->co)) < 0)
 			return HODGE_EUSAGE;
 		switch (r ? 0 : ch) {
+		case 'a':
+			if ((r = hodge_cli_word(&cl, "-a", arg,
+			    hodge_route_name, 2)) < 0)
+				return HODGE_EUSAGE;
+			o->route = (hodge_route)r;
+			break;
 		case 'e':
 			o->eta = 1;
 			break;
@@ -52,6 +61,8 @@ parse(int argc, char **argv, hodge_solve_args *o)
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	o->quiet = cl.quiet;
+	o->verbose = cl.verbose;
+	o->solver = cl.solver;
 	return -1;
 }
 

@@ -20,6 +20,7 @@ static const hodge_opt table[] = {
 	    "n (normal) or u (unconstrained); once per region"},
 	{'B', "boundary-object", "object", "the regions from an object: per "
 	    "face 1 = T, 2 = N, 3 = U on boundary faces, 0 inside"},
+	HODGE_OPT_ROUTE,
 	{'r', "report", "file", "write the report to file instead of stderr"},
 	HODGE_OPT_INPUT,
 	HODGE_OPT_NEW,
@@ -33,8 +34,8 @@ static int
 parse(int argc, char **argv, hodge_split_args *o)
 {
 	static const char old[] = "tnu";
-	hodge_cli cl = {prog, "[-Nq] [-f name | -F file] [-k 1|2] [-m mode] "
-	    "[-r report]\n       [-b X=tags ... | -B object] [-i file]", NULL,
+	hodge_cli cl = {prog, "[-Nqv] [-a route] [-f name | -F file] [-k 1|2] "
+	    "[-m mode] [-r report]\n       [-b X=tags ... | -B object] [-i file]", NULL,
 	    table, 0, 0, NULL, 0};
 	const char *arg;
 	int ch, r;
@@ -76,11 +77,19 @@ parse(int argc, char **argv, hodge_split_args *o)
 		case 'r':
 			o->report = arg;
 			break;
+		case 'a':
+			if ((r = hodge_cli_word(&cl, "-a", arg,
+			    hodge_route_name, 2)) < 0)
+				return HODGE_EUSAGE;
+			o->route = (hodge_route)r;
+			break;
 		}
 	}
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	o->quiet = cl.quiet;
+	o->verbose = cl.verbose;
+	o->solver = cl.solver;
 	if (o->reg.object && (o->reg.tags[0] || o->reg.tags[1] ||
 	    o->reg.tags[2]))
 		return hodge_cli_usage(&cl, "-B and -b exclude each other");

@@ -51,6 +51,8 @@ parse(int argc, char **argv, hodge_vtk_args *o)
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	o->quiet = cl.quiet;
+	o->verbose = cl.verbose;
+	o->solver = cl.solver;
 	memcpy(o->names, cl.operand, sizeof o->names);
 	o->nnames = cl.noperand;
 	for (k = 0; k < o->nnames; k++)

@@ -48,6 +48,9 @@ typedef struct hodge_ctx {
 	char msg[1024];   /* the first error's message, without "prog: " */
 	int quiet;        /* suppress warnings and notes */
 	FILE *log;        /* where warnings and notes go (stderr) */
+	int verbose;      /* -v: a line per phase on the log (hodge_phase) */
+	int solver;       /* hodge_solver_method of the scalar solves */
+	double t0;        /* wall clock of the last phase mark */
 } hodge_ctx;
 
 void hodge_ctx_init(hodge_ctx *c, const char *prog);
@@ -59,6 +62,14 @@ void hodge_warn(hodge_ctx *c, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 /* Print the recorded error as "prog: message" on stderr, return status. */
 int hodge_report(const hodge_ctx *c);
+/* -v: "prog: phase NAME 0.12 s, peak 45 MiB" on the log, the wall time
+ * since the previous mark (or hodge_ctx_init), and the process's peak
+ * resident memory; what (a hodge_solver, or NULL) adds what ran. */
+struct hodge_solver;
+void hodge_phase(hodge_ctx *c, const char *name,
+    const struct hodge_solver *what);
+/* Peak resident memory of the process so far, in MiB. */
+double hodge_peak_mib(void);
 /* malloc/calloc/realloc that record HODGE_ENOMEM on failure. */
 void *hodge_malloc(hodge_ctx *c, size_t n, size_t size);
 void *hodge_calloc(hodge_ctx *c, size_t n, size_t size);
@@ -265,6 +276,45 @@ hodge_factor *hodge_factor_chol(hodge_ctx *c, const hodge_csr *A,
 int hodge_factor_solve(hodge_ctx *c, hodge_factor *f, double *B, int ncol);
 void hodge_factor_free(hodge_factor *f);
 
+/* ---- solvers (solve/solver.c, solve/amg.c) ------------------------- */
+
+/*
+ * Set up once from a symmetric semi-definite L (lower CSR; it must
+ * outlive the solver) whose kernel is spanned by K (n x q, orthonormal
+ * in diag(w); q = 0: L definite, K and w may be NULL), then solve any
+ * number of right-hand sides.  q unknowns where the kernel is largest are
+ * pinned; the pinned system goes to the backend c->solver: CHOLMOD
+ * (sparse Cholesky) or AMG (hypre BoomerAMG-CG, make HYPRE=1), auto =
+ * CHOLMOD below HODGE_AMG_FROM unknowns.  Refinement on the residual of
+ * the singular system (long double) brings either to working precision.
+ */
+typedef enum {
+	HODGE_SOLVER_AUTO = 0, HODGE_SOLVER_CHOLMOD, HODGE_SOLVER_AMG,
+	HODGE_NSOLVERS
+} hodge_solver_method;
+extern const char *const hodge_solver_name[HODGE_NSOLVERS];
+typedef struct hodge_solver hodge_solver;
+typedef struct hodge_solver_info {
+	hodge_solver_method method; /* the backend that ran */
+	int n, q, m;      /* unknowns, kernel dimension, columns last solved */
+	double tol;       /* relative residual asked of one backend solve
+	                   * (0: direct) */
+	long iters;       /* backend iterations of the last solve, all
+	                   * columns and refinement steps (0: direct) */
+	int steps;        /* refinement steps of the last solve */
+	double resid;     /* worst |B - L X| / |B| of the last solve */
+} hodge_solver_info;
+
+int hodge_solver_available(hodge_solver_method m);
+hodge_solver *hodge_solver_setup(hodge_ctx *c, const hodge_csr *L,
+    const double *K, int q, const double *w);
+/* X = L^+ B for the m columns of B (in place), w-orthogonal to K;
+ * resid (m, or NULL) |B - L X| / |B|; *steps (or NULL) refinements. */
+int hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
+    double *resid, int *steps);
+const hodge_solver_info *hodge_solver_report(const hodge_solver *s);
+void hodge_solver_free(hodge_solver *s);
+
 /* ---- eigenproblems (solve/eig.c) ------------------------------------- */
 
 /*
@@ -320,22 +370,49 @@ int hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
 int hodge_solve_kernel(hodge_ctx *c, const hodge_csr *L, const double *K,
     int q, const double *w, double *B, int m, double *resid);
 
-/* alpha^{k-1} (interior (k-1)-simplices) and beta^{k+1} (all) of a
- * k-form with m columns. */
+/*
+ * How the parts are found (hodge-split -a, hodge.7):
+ *  scalar: with scalar Poisson problems only, for 1-forms
+ *            L_{0,n} alpha = D_{0,int}^T P1 S1 V    (d alpha),
+ *            L_{0,t} alpha_t = D0^T S1 V            (all of im D0),
+ *          delta beta = V - D0 alpha_t - h_t and
+ *          eta = D0 alpha_t - d alpha - h_n; for 2-forms
+ *            L_{3,t} beta = S3 D2 V                 (delta beta),
+ *            L_{3,n} beta_n = S3 D_{2,int} P2 V     (the normal coexact),
+ *          d alpha = P2^T (P2 V - S2^{-1} D_{2,int}^T S3 beta_n - h_n)
+ *          and eta the rest;
+ *  paper:  the paper's alpha and beta (Sec. 3.7): one of the two
+ *          systems is a vector Laplacian, L_{2,t} or L_{1,n}.
+ */
+typedef enum { HODGE_ROUTE_SCALAR = 0, HODGE_ROUTE_PAPER } hodge_route;
+extern const char *const hodge_route_name[2];
+
+/* The potentials of a k-form with m columns, by route:
+ *  paper:  alpha^{k-1} (interior (k-1)-simplices) and beta^{k+1} (all);
+ *  scalar: k = 1: alpha (interior vertices) and alpha_t (all vertices,
+ *          in scal; beta NULL); k = 2: beta (tets) and beta_n (tets, in
+ *          scal; alpha NULL). */
 typedef struct hodge_potentials {
 	int k, m;
-	int na, nb;        /* rows of alpha and beta */
+	hodge_route route;
+	int na, nb, ns;    /* rows of alpha, beta and scal (0: absent) */
 	double *alpha;     /* na x m */
 	double *beta;      /* nb x m */
-	double *resid;     /* 2 x m: |b - L x| / |b| of alpha's system per
-	                    * column, then beta's */
-	int steps[2];      /* refinement solves of alpha's and beta's */
+	double *scal;      /* ns x m: alpha_t or beta_n */
+	const char *name[2]; /* the two systems solved, as in resid */
+	double *resid;     /* 2 x m: |b - L x| / |b| of the first system per
+	                    * column, then the second's */
+	int steps[2];      /* refinement solves of each */
 } hodge_potentials;
 
 /* Hker: H2t (faces x q) for k = 1, H1n (interior edges x q) for k = 2. */
 int hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, const double *Hker, int q, hodge_potentials *p);
 void hodge_potentials_free(hodge_potentials *p);
+/* The scalar route's potentials (no harmonic basis needed: the kernels
+ * of L_{0,t} and L_{3,n} are constants per component). */
+int hodge_potentials_scalar(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, hodge_potentials *p);
 /* p->resid of given potentials (from a stream), both systems rebuilt. */
 int hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, hodge_potentials *p);

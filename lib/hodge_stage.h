@@ -121,11 +121,13 @@ int hodge_harm_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 void hodge_field_tag(const char *name, const double *V, size_t n, char *out,
     size_t len);
 
-/* alpha and beta of V: the stream's (objects alpha, beta with the kind
- * tag) when they match, else solved. */
+/* The potentials of V: the stream's when they match (kind tag, sizes),
+ * whichever route made them (alpha and beta: paper; alpha and alpha_t,
+ * or beta and beta_n: scalar), else solved by route. */
 int hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
-    int k, const double *V, int m, const char *tag, hodge_potentials *p,
-    const char **from);
+    int k, const double *V, int m, const char *tag, hodge_route route,
+    hodge_potentials *p, const char **from);
+/* The -a words of hodge-split and hodge-solve: "scalar", "paper". */
 /* hodge_potential_extra and hodge_split_newton with the bases of the
  * stream where it has them (else computed by the eigen-free route). */
 int hodge_stage_extra(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
@@ -169,7 +171,8 @@ typedef struct hodge_opt {
  * about (help text between the usage line and the options, or NULL),
  * opts (ended by a zero key), the operand bounds, and stop_at_operand
  * (options must come first: hodge-field's expressions may start with
- * '-').  -q, -h and -V are every command's and handled here.
+ * '-').  -q, -v, --solver, -h and -V are every command's and handled
+ * here.
  */
 typedef struct hodge_cli {
 	const char *prog, *synopsis, *about;
@@ -178,7 +181,9 @@ typedef struct hodge_cli {
 	const char *need;             /* message when operands are missing */
 	int stop_at_operand;
 	/* results */
-	int quiet;
+	int quiet;                    /* -q */
+	int verbose;                  /* -v */
+	int solver;                   /* --solver: hodge_solver_method */
 	int status;                   /* exit status once next/end fail */
 	int noperand;
 	const char *operand[HODGE_CLI_MAXOPERAND];
@@ -209,6 +214,13 @@ int hodge_cli_word(const hodge_cli *cl, const char *opt, const char *arg,
  * X in bcs, k in *k; or -1 after a usage message. */
 int hodge_cli_laplacian(const hodge_cli *cl, const char *spec,
     const char *bcs, int *k);
+
+/* The key of the common long option --solver. */
+#define HODGE_OPT_SOLVER_KEY 300
+/* -a: how hodge-split and hodge-solve find the parts (hodge_route). */
+#define HODGE_OPT_ROUTE {'a', "route", "route", \
+	"scalar (default: scalar Laplacians only) or paper (the paper's " \
+	"potentials, one vector Laplacian)"}
 
 /* The options of the stages, one spelling for all (table entries). */
 #define HODGE_OPT_INPUT {'i', "input", "file", \
@@ -288,6 +300,8 @@ typedef struct hodge_ops_args {
 	hodge_star_kind star;
 	int indefinite;          /* -I: let a non-positive star through */
 	int quiet;
+	int verbose;          /* -v: a line per phase */
+	int solver;           /* --solver */
 } hodge_ops_args;
 int hodge_run_ops(const char *prog, const hodge_ops_args *a);
 
@@ -297,6 +311,8 @@ typedef struct hodge_lap_args {
 	hodge_regions reg;      /* -b n=TAGS, -B OBJECT: region A */
 	hodge_specs sp;         /* the Laplacians asked for */
 	int quiet;
+	int verbose;          /* -v: a line per phase */
+	int solver;           /* --solver */
 } hodge_lap_args;
 int hodge_run_lap(const char *prog, const hodge_lap_args *a);
 
@@ -306,6 +322,8 @@ typedef struct hodge_harm_args {
 	hodge_harm_route route;    /* -a */
 	long spectrum;             /* -S N: the N lowest eigenpairs instead */
 	int quiet;                 /* -q */
+	int verbose;          /* -v: a line per phase */
+	int solver;           /* --solver */
 	hodge_specs sp;
 } hodge_harm_args;
 int hodge_run_harm(const char *prog, const hodge_harm_args *a);
@@ -316,6 +334,8 @@ typedef struct hodge_field_args {
 	const char *expr[HODGE_CLI_MAXOPERAND]; /* vx vy vz ... */
 	int nexpr;
 	int quiet;
+	int verbose;          /* -v: a line per phase */
+	int solver;           /* --solver */
 } hodge_field_args;
 int hodge_run_field(const char *prog, const hodge_field_args *a);
 
@@ -326,6 +346,8 @@ typedef struct hodge_get_args {
 	const char *names[HODGE_CLI_MAXOPERAND]; /* the objects asked for */
 	int nnames;
 	int quiet;
+	int verbose;          /* -v: a line per phase */
+	int solver;           /* --solver */
 } hodge_get_args;
 int hodge_run_get(const char *prog, const hodge_get_args *a);
 
@@ -333,6 +355,8 @@ typedef struct hodge_vtk_args {
 	const char *input;  /* -i, NULL: stdin */
 	const char *output; /* -o, NULL: stdout */
 	int quiet;          /* -q */
+	int verbose;          /* -v: a line per phase */
+	int solver;           /* --solver */
 	const char *names[HODGE_CLI_MAXOPERAND]; /* none: the defaults */
 	int nnames;
 } hodge_vtk_args;
@@ -341,9 +365,12 @@ int hodge_run_vtk(const char *prog, const hodge_vtk_args *a);
 typedef struct hodge_solve_args {
 	hodge_common co;     /* -i -N -f -F -k */
 	int quiet;           /* -q */
+	int verbose;          /* -v: a line per phase */
+	int solver;           /* --solver */
 	int eta;             /* -e: potentials of eta */
 	int harm;            /* -p: potentials of h_t and h_n */
 	char newton;         /* -w t|n: Newtonian potential */
+	hodge_route route;   /* -a: scalar (default) or paper */
 } hodge_solve_args;
 int hodge_run_solve(const char *prog, const hodge_solve_args *a);
 
@@ -362,6 +389,9 @@ typedef struct hodge_split_args {
 	const char *report;  /* -r: report file */
 	hodge_split_mode mode; /* -m */
 	int quiet;           /* -q */
+	int verbose;          /* -v: a line per phase */
+	int solver;           /* --solver */
+	hodge_route route;   /* -a: scalar (default) or paper */
 	hodge_regions reg;   /* -b, -B: mixed conditions */
 } hodge_split_args;
 int hodge_run_split(const char *prog, const hodge_split_args *a);

@@ -77,6 +77,21 @@ int hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
 int hodge_pick_pins(hodge_ctx *c, const double *K, int n, int q, int *idx,
     double *cond);
 
+/* y = b - L x (b NULL: y = L x), m columns, L symmetric (lower CSR),
+ * accumulated in long double (solve/solver.c). */
+int hodge_symv(hodge_ctx *c, const hodge_csr *L, const double *x,
+    const double *b, int m, double *y);
+
+/* BoomerAMG-preconditioned CG on a definite lower-CSR matrix (solve/amg.c,
+ * hypre; stubs unless built with HYPRE=1).  B (n x m) in place; *iters:
+ * CG iterations of all columns. */
+typedef struct hodge_amg hodge_amg;
+int hodge_amg_available(void);
+hodge_amg *hodge_amg_setup(hodge_ctx *c, const hodge_csr *A, double tol);
+int hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m,
+    long *iters);
+void hodge_amg_free(hodge_amg *a);
+
 /* Fill the report fields of s from its parts. */
 int hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, hodge_split *s);

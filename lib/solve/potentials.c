@@ -15,6 +15,9 @@
 
 #include "impl.h"
 
+static int aux_system(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, hodge_csr *L, double **rhs, int *nrows);
+
 /* Singular values of the q x q block K[idx, :] (K is n x q). */
 static int
 block_svd(const double *K, int n, int q, const int *idx, double *sv)
@@ -85,67 +88,6 @@ hodge_pick_pins(hodge_ctx *c, const double *K, int n, int q, int *idx,
 	return 0;
 }
 
-/*
- * y = b - L x for m columns (b NULL: y = L x), L symmetric given by its
- * lower triangle (CSR), accumulated in long double: the residual of
- * refinement in extended precision makes the solution accurate to
- * about eps whatever the condition of L (below 1/eps), not to
- * cond(L) eps (Wilkinson's mixed-precision refinement).
- */
-static int
-symv(hodge_ctx *c, const hodge_csr *L, const double *x, const double *b,
-    int m, double *y)
-{
-	int n = L->nrows, j, r;
-	long t;
-	long double *acc = hodge_malloc(c, (size_t)n + 1, sizeof *acc);
-
-	if (!acc)
-		return -1;
-	for (j = 0; j < m; j++) {
-		const double *xj = x + (size_t)j * n;
-		for (r = 0; r < n; r++)
-			acc[r] = b ? -(long double)b[(size_t)j * n + r] : 0;
-		for (r = 0; r < n; r++)
-			for (t = L->p[r]; t < L->p[r + 1]; t++) {
-				int cc = L->j[t];
-				acc[r] += (long double)L->x[t] * xj[cc];
-				if (cc != r)
-					acc[cc] += (long double)L->x[t] * xj[r];
-			}
-		for (r = 0; r < n; r++)
-			y[(size_t)j * n + r] = (double)(b ? -acc[r] : acc[r]);
-	}
-	free(acc);
-	return 0;
-}
-
-/* X <- X - W K K^T X (left = 1: Euclidean-orthogonal to K) or
- * X <- X - K K^T W X (left = 0: w-orthogonal to K), m columns. */
-static void
-kproject(const double *K, int n, int q, const double *w, double *X, int m,
-    int left)
-{
-	int j, a, i;
-
-	for (j = 0; j < m; j++)
-		for (a = 0; a < q; a++) {
-			const double *k = K + (size_t)a * n;
-			double *x = X + (size_t)j * n, s = 0;
-			if (left) {
-				for (i = 0; i < n; i++)
-					s += k[i] * x[i];
-				for (i = 0; i < n; i++)
-					x[i] -= s * w[i] * k[i];
-			} else {
-				for (i = 0; i < n; i++)
-					s += k[i] * w[i] * x[i];
-				for (i = 0; i < n; i++)
-					x[i] -= s * k[i];
-			}
-		}
-}
-
 static double
 norm2(const double *x, int n)
 {
@@ -157,202 +99,12 @@ norm2(const double *x, int n)
 	return sqrt(s);
 }
 
-/*
- * Solve L X = B for m columns, L (lower CSR, n x n) symmetric positive
- * semi-definite with the kernel spanned by the columns of K (n x q,
- * orthonormal in diag(w); q = 0, K and w NULL: L definite).
- *   1. B is made compatible, B - W K K^T B (Euclidean-orthogonal to K);
- *   2. q unknowns where the kernel is largest are pinned to 0 and the
- *      rest factored by Cholesky: a solver of L x = r for compatible r,
- *      up to a kernel component;
- *   3. iterative refinement on the true residual of the singular
- *      system: R = B - L X, projected like B, X += solve(R) made
- *      w-orthogonal to K, for as long as |R| keeps decreasing (by 2
- *      at least; at most 10 steps); each column keeps its best X.
- * X comes out w-orthogonal to K, the canonical solution.  resid (m,
- * may be NULL): |B - L X| / |B| per column, B the compatible one (0
- * when B is 0); *steps: the refinement solves done after the first.
- */
-int
-hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
-    int q, const double *w, double *B, int m, double *resid, int *steps)
-{
-	enum { MAXSTEPS = 10 };
-	int n = L->nrows, *idx = NULL, *map = NULL, nr, i, j, a, rc = -1;
-	int it, more;
-	double *Br = NULL, *Kc = NULL, *B0 = NULL, *X = NULL, *R = NULL;
-	double *nb = NULL, *best = NULL, *last = NULL, cond;
-	unsigned char *done = NULL;
-	int *ex = NULL;
-	hodge_factor *F = NULL;
-	hodge_csr Lr;
-	size_t nm = (size_t)n * m, z;
-
-	memset(&Lr, 0, sizeof Lr);
-	if (steps)
-		*steps = 0;
-	if (n == 0 || m == 0)
-		return 0;
-	idx = hodge_malloc(c, q + 1, sizeof *idx);
-	map = hodge_malloc(c, n + 1, sizeof *map);
-	Kc = hodge_malloc(c, (size_t)n * q + 1, sizeof *Kc);
-	B0 = hodge_malloc(c, nm, sizeof *B0);
-	X = hodge_calloc(c, nm, sizeof *X);
-	R = hodge_malloc(c, nm, sizeof *R);
-	nb = hodge_malloc(c, m, sizeof *nb);
-	best = hodge_malloc(c, m, sizeof *best);
-	last = hodge_malloc(c, m, sizeof *last);
-	done = hodge_calloc(c, m, 1);
-	ex = hodge_calloc(c, m, sizeof *ex);
-	if (!idx || !map || !Kc || !B0 || !X || !R || !nb || !best || !last ||
-	    !done || !ex)
-		goto out;
-	/* the basis as given may have lost some orthonormality */
-	if (q > 0) {
-		memcpy(Kc, K, (size_t)n * q * sizeof *Kc);
-		if (hodge_orthonormalize(c, Kc, n, q, w) < 0 ||
-		    hodge_pick_pins(c, Kc, n, q, idx, &cond) < 0)
-			goto out;
-	}
-	/* Power-of-2 scaling of each column to a largest entry in [1/2, 1):
-	 * exact (the solution scales back bit for bit), and the squares of
-	 * the residual norms never overflow or underflow.  A column that is
-	 * not finite came from an overflow upstream: an error, not zeros. */
-	for (j = 0; j < m; j++) {
-		double amax = 0;
-
-		for (i = 0; i < n; i++) {
-			double v = fabs(B[(size_t)j * n + i]);
-			if (!(v <= DBL_MAX)) {
-				hodge_fail(c, HODGE_ENUM, "the right-hand side "
-				    "(column %d, row %d) is not finite: an "
-				    "overflow in its assembly", j + 1, i + 1);
-				goto out;
-			}
-			if (v > amax)
-				amax = v;
-		}
-		ex[j] = 0;
-		if (amax > 0)
-			frexp(amax, &ex[j]);
-		for (i = 0; i < n; i++)
-			B[(size_t)j * n + i] = ldexp(B[(size_t)j * n + i],
-			    -ex[j]);
-	}
-	memcpy(B0, B, nm * sizeof *B0);
-	kproject(Kc, n, q, w, B0, m, 1);
-	for (i = 0; i < n; i++)
-		map[i] = 0;
-	for (a = 0; a < q; a++)
-		map[idx[a]] = -1;
-	for (nr = 0, i = 0; i < n; i++)
-		if (map[i] == 0)
-			map[i] = nr++;
-	if (!(Br = hodge_malloc(c, (size_t)nr * m + 1, sizeof *Br)))
-		goto out;
-	if (nr > 0 && (hodge_csr_select(c, L, map, nr, map, nr, &Lr) < 0 ||
-	    !(F = hodge_factor_chol(c, &Lr, 0, NULL))))
-		goto out;
-	memcpy(R, B0, nm * sizeof *R);
-	for (j = 0; j < m; j++) {
-		nb[j] = norm2(B0 + (size_t)j * n, n);
-		last[j] = best[j] = nb[j];
-		done[j] = !(nb[j] > 0);
-	}
-	for (it = 0, more = 1; more && it <= MAXSTEPS; it++) {
-		/* the correction: R, pinned solve, scattered, w-orthogonal */
-		for (j = 0; j < m; j++)
-			for (i = 0; i < n; i++)
-				if (map[i] >= 0)
-					Br[(size_t)j * nr + map[i]] =
-					    R[(size_t)j * n + i];
-		if (nr > 0 && hodge_factor_solve(c, F, Br, m) < 0)
-			goto out;
-		for (j = 0; j < m; j++)
-			for (i = 0; i < n; i++)
-				R[(size_t)j * n + i] = map[i] >= 0 ?
-				    Br[(size_t)j * nr + map[i]] : 0;
-		kproject(Kc, n, q, w, R, m, 0);
-		/* X + correction in B, its residual in R */
-		for (j = 0; j < m; j++)
-			for (i = 0; i < n; i++) {
-				z = (size_t)j * n + i;
-				B[z] = X[z] + R[z];
-			}
-		if (symv(c, L, B, B0, m, R) < 0)
-			goto out;
-		kproject(Kc, n, q, w, R, m, 1);
-		for (more = 0, j = 0; j < m; j++) {
-			double r = norm2(R + (size_t)j * n, n);
-			if (done[j])
-				continue;
-			if (r < best[j]) {
-				memcpy(X + (size_t)j * n, B + (size_t)j * n,
-				    n * sizeof *X);
-				best[j] = r;
-			}
-			if (r < 0.5 * last[j] && r > 0)
-				more = 1;
-			else
-				done[j] = 1;
-			last[j] = r;
-		}
-		if (steps && it > 0)
-			*steps = it;
-		/* a column still going took its X + correction: R is
-		 * its residual for the next step */
-	}
-	memcpy(B, X, nm * sizeof *B);
-	for (j = 0; j < m; j++)
-		for (i = 0; i < n; i++)
-			B[(size_t)j * n + i] = ldexp(B[(size_t)j * n + i], ex[j]);
-	if (resid)
-		for (j = 0; j < m; j++)
-			resid[j] = nb[j] > 0 ? best[j] / nb[j] : 0;
-	rc = 0;
-out:
-	hodge_factor_free(F);
-	hodge_csr_free(&Lr);
-	free(idx);
-	free(map);
-	free(Br);
-	free(Kc);
-	free(B0);
-	free(X);
-	free(R);
-	free(nb);
-	free(best);
-	free(last);
-	free(done);
-	free(ex);
-	return rc;
-}
-
-/* hodge_solve_refined, the worst relative residual of the m columns in
- * *resid. */
-int
-hodge_solve_kernel(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
-    const double *w, double *B, int m, double *resid)
-{
-	double *r = hodge_malloc(c, m + 1, sizeof *r);
-	int j, rc;
-
-	*resid = 0;
-	if (!r)
-		return -1;
-	rc = hodge_solve_refined(c, L, K, q, w, B, m, r, NULL);
-	for (j = 0; rc == 0 && j < m; j++)
-		if (r[j] > *resid)
-			*resid = r[j];
-	free(r);
-	return rc;
-}
-
 void
 hodge_potentials_free(hodge_potentials *p)
 {
 	free(p->alpha);
 	free(p->beta);
+	free(p->scal);
 	free(p->resid);
 	memset(p, 0, sizeof *p);
 }
@@ -438,6 +190,9 @@ hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
 	memset(p, 0, sizeof *p);
 	p->k = k;
 	p->m = m;
+	p->route = HODGE_ROUTE_PAPER;
+	p->name[0] = "alpha";
+	p->name[1] = "beta";
 	if (!(p->resid = hodge_calloc(c, 2 * (size_t)m + 1, sizeof *p->resid)))
 		goto out;
 	for (which = 0; which < 2; which++) {
@@ -503,22 +258,28 @@ hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
 	if (!(p->resid = hodge_calloc(c, 2 * (size_t)m + 1, sizeof *p->resid)))
 		return -1;
 	for (which = 0; which < 2; which++) {
-		const double *x = which ? p->beta : p->alpha;
-		if (potential_system(c, op, k, which, V, m, &L, &rhs, &rows) < 0)
+		/* scalar route: the gradient-side system first (k = 1: alpha,
+		 * alpha_t; k = 2: beta_n, beta) */
+		int aux = p->route == HODGE_ROUTE_SCALAR &&
+		    which == (k == 1 ? 1 : 0), got;
+		const double *x = aux ? p->scal : which ? p->beta : p->alpha;
+		got = aux ? p->ns : which ? p->nb : p->na;
+		if ((aux ? aux_system(c, op, k, V, m, &L, &rhs, &rows) :
+		    potential_system(c, op, k, which, V, m, &L, &rhs,
+		    &rows)) < 0)
 			return -1;
-		if (rows != (which ? p->nb : p->na)) {
+		if (rows != got) {
 			hodge_csr_free(&L);
 			free(rhs);
 			return hodge_fail(c, HODGE_EDATA, "potentials of %d "
-			    "rows, the system has %d", which ? p->nb : p->na,
-			    rows);
+			    "rows, the system has %d", got, rows);
 		}
 		if (!(y = hodge_malloc(c, (size_t)rows * m + 1, sizeof *y))) {
 			hodge_csr_free(&L);
 			free(rhs);
 			return -1;
 		}
-		if (rows > 0 && symv(c, &L, x, rhs, m, y) < 0) {
+		if (rows > 0 && hodge_symv(c, &L, x, rhs, m, y) < 0) {
 			hodge_csr_free(&L);
 			free(rhs);
 			free(y);
@@ -535,4 +296,145 @@ hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
 		rhs = y = NULL;
 	}
 	return 0;
+}
+
+const char *const hodge_route_name[2] = {"scalar", "paper"};
+
+/*
+ * The scalar route's second system (hodge_potentials_scalar): for
+ * k = 1 L_{0,t} (all vertices) and D0^T S1 V, for k = 2 L_{3,n} (all
+ * tets) and S3 D2 P2^T P2 V; L and *rhs (rows x m) allocated.
+ */
+static int
+aux_system(hodge_ctx *c, const hodge_ops *op, int k, const double *V, int m,
+    hodge_csr *L, double **rhs, int *nrows)
+{
+	hodge_restrict r;
+	double *tmp;
+	int nk = op->n[k], d = k == 1 ? 0 : 3, rows = op->n[d], i, j, rc = -1;
+	size_t z;
+
+	memset(L, 0, sizeof *L);
+	*nrows = rows;
+	*rhs = hodge_malloc(c, (size_t)rows * m + 1, sizeof **rhs);
+	tmp = hodge_malloc(c, (size_t)nk * m + 1, sizeof *tmp);
+	if (!*rhs || !tmp || hodge_restrict_make(c, op, k == 1 ?
+	    HODGE_BC_TANGENTIAL : HODGE_BC_NORMAL, NULL, &r) < 0) {
+		free(tmp);
+		free(*rhs);
+		*rhs = NULL;
+		return -1;
+	}
+	if (k == 1) {
+		/* D0^T S1 V */
+		for (j = 0; j < m; j++)
+			for (i = 0; i < nk; i++) {
+				z = (size_t)j * nk + i;
+				tmp[z] = op->S[1][i] * V[z];
+			}
+		hodge_csr_tmul(&op->D[0], tmp, m, *rhs);
+	} else {
+		/* S3 D2 P2^T P2 V: the boundary faces left out */
+		for (j = 0; j < m; j++)
+			for (i = 0; i < nk; i++) {
+				z = (size_t)j * nk + i;
+				tmp[z] = op->bnd[2][i] ? 0 : V[z];
+			}
+		hodge_csr_mul(&op->D[2], tmp, m, *rhs);
+		for (j = 0; j < m; j++)
+			for (i = 0; i < rows; i++)
+				(*rhs)[(size_t)j * rows + i] *= op->S[3][i];
+	}
+	if (rows == 0 || hodge_laplacian(c, op, &r, d, L) == 0)
+		rc = 0;
+	hodge_restrict_free(&r);
+	free(tmp);
+	if (rc < 0) {
+		free(*rhs);
+		*rhs = NULL;
+	}
+	return rc;
+}
+
+/*
+ * The scalar route (hodge.h, hodge_route).  Every system is a scalar
+ * Laplacian: the vertex ones for a 1-form, those of the dual graph of
+ * tets for a 2-form; each is set up (factored) once for all m columns.
+ *   k = 1: alpha   L_{0,n} alpha = D_{0,int}^T P1 S1 V     (definite)
+ *          alpha_t L_{0,t} alpha_t = D0^T S1 V             (constants)
+ *   k = 2: beta_n  L_{3,n} beta_n = S3 D_{2,int} P2 V      (constants)
+ *          beta    L_{3,t} beta = S3 D2 V                  (definite)
+ * The order is that of p->resid: the gradient-side system first.
+ */
+int
+hodge_potentials_scalar(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, hodge_potentials *p)
+{
+	hodge_restrict r;
+	hodge_harm_info info;
+	hodge_csr L;
+	double *rhs = NULL, *K = NULL, *w = NULL;
+	int rows, q, rc = -1, d, tang;
+
+	memset(p, 0, sizeof *p);
+	memset(&L, 0, sizeof L);
+	memset(&r, 0, sizeof r);
+	p->k = k;
+	p->m = m;
+	p->route = HODGE_ROUTE_SCALAR;
+	p->name[0] = k == 1 ? "alpha" : "beta_n";
+	p->name[1] = k == 1 ? "alpha_t" : "beta";
+	if (!(p->resid = hodge_calloc(c, 2 * (size_t)m + 1, sizeof *p->resid)))
+		return -1;
+	/* the definite system of the paper's route, as it is */
+	if (potential_system(c, op, k, k == 1 ? 0 : 1, V, m, &L, &rhs,
+	    &rows) < 0)
+		goto out;
+	hodge_phase(c, "assemble", NULL);
+	if (rows > 0 && hodge_solve_refined(c, &L, NULL, 0, NULL, rhs, m,
+	    p->resid + (size_t)(k == 1 ? 0 : 1) * m,
+	    &p->steps[k == 1 ? 0 : 1]) < 0)
+		goto out;
+	hodge_csr_free(&L);
+	if (k == 1) {
+		p->alpha = rhs;
+		p->na = rows;
+	} else {
+		p->beta = rhs;
+		p->nb = rows;
+	}
+	rhs = NULL;
+	/* the other: L_{0,t} on all vertices or L_{3,n} on all tets, with
+	 * the constants per component as kernel */
+	d = k == 1 ? 0 : 3;
+	tang = k == 1;
+	if (aux_system(c, op, k, V, m, &L, &rhs, &rows) < 0 ||
+	    hodge_restrict_make(c, op, tang ? HODGE_BC_TANGENTIAL :
+	    HODGE_BC_NORMAL, NULL, &r) < 0)
+		goto out;
+	if (hodge_harm_basis(c, op, d, tang ? HODGE_BC_TANGENTIAL :
+	    HODGE_BC_NORMAL, HODGE_HARM_FREE, &info, &K) < 0)
+		goto out;
+	q = info.dim;
+	hodge_harm_info_free(&info);
+	if (rows > 0 && !(w = hodge_star_kept(c, op, &r, d, 0)))
+		goto out;
+	hodge_phase(c, "assemble", NULL);
+	if (rows > 0 && hodge_solve_refined(c, &L, K, q, w, rhs, m,
+	    p->resid + (size_t)(k == 1 ? 1 : 0) * m,
+	    &p->steps[k == 1 ? 1 : 0]) < 0)
+		goto out;
+	p->scal = rhs;
+	p->ns = rows;
+	rhs = NULL;
+	rc = 0;
+out:
+	hodge_csr_free(&L);
+	hodge_restrict_free(&r);
+	free(rhs);
+	free(K);
+	free(w);
+	if (rc < 0)
+		hodge_potentials_free(p);
+	return rc;
 }

@@ -78,6 +78,67 @@ sumsq(const double *x, int n, const unsigned char *skip)
 	return s;
 }
 
+/*
+ * The parts the scalar route does not solve for, from the projections
+ * it has (hodge.h, hodge_route; every projection S_k-orthogonal):
+ *  k = 1: D0 alpha_t is the projection of V on im D0 = d alpha + h_n +
+ *         eta (h_n = D0 phi, phi constant on each boundary component;
+ *         eta exact), and V - D0 alpha_t is coclosed at every vertex,
+ *         so it is delta beta + h_t:
+ *           delta beta = V - D0 alpha_t - h_t,
+ *           eta (left for the caller) = D0 alpha_t - d alpha - h_n;
+ *  k = 2: the interior faces split as im D_{1,int} (+) im S2^{-1}
+ *         D_{2,int}^T S3 (+) H_{2,n} (the relative complex), and d alpha
+ *         lives on them, so with c_n = S2^{-1} D_{2,int}^T S3 beta_n:
+ *           d alpha = P2^T (P2 V - c_n - h_n).
+ * Called with d alpha (k = 1) or delta beta (k = 2), h_t, h_n in place.
+ */
+static int
+scalar_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
+    int m, const hodge_potentials *p, hodge_split *s)
+{
+	int n = op->n[k], j, i, nf = op->n[2];
+	size_t x;
+	double *g, *t;
+
+	if (!p->scal || p->ns != op->n[k == 1 ? 0 : 3])
+		return hodge_fail(c, HODGE_EDATA, "scalar potentials of %d "
+		    "rows, expected %d", p->ns, op->n[k == 1 ? 0 : 3]);
+	if (!(g = hodge_malloc(c, (size_t)n * m + 1, sizeof *g)))
+		return -1;
+	if (k == 1) {
+		hodge_csr_mul(&op->D[0], p->scal, m, g);	/* D0 alpha_t */
+		for (j = 0; j < m; j++)
+			for (i = 0; i < n; i++) {
+				x = (size_t)j * n + i;
+				s->part[1][x] = V[x] - g[x] - s->part[2][x];
+			}
+		/* eta = V - d alpha - delta beta - h_t - h_n, which is
+		 * D0 alpha_t - d alpha - h_n: the caller's sum */
+		free(g);
+		return 0;
+	}
+	if (!(t = hodge_malloc(c, (size_t)op->n[3] * m + 1, sizeof *t))) {
+		free(g);
+		return -1;
+	}
+	for (j = 0; j < m; j++)
+		for (i = 0; i < op->n[3]; i++) {
+			x = (size_t)j * op->n[3] + i;
+			t[x] = op->S[3][i] * p->scal[x];
+		}
+	hodge_csr_tmul(&op->D[2], t, m, g);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < nf; i++) {
+			x = (size_t)j * nf + i;
+			s->part[0][x] = op->bnd[2][i] ? 0 : V[x] -
+			    g[x] / op->S[2][i] - s->part[3][x];
+		}
+	free(t);
+	free(g);
+	return 0;
+}
+
 int
 hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
     int m, const hodge_potentials *p, const double *Ht, int qt,
@@ -106,18 +167,20 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		goto out;
 
 	/* d alpha: alpha scattered to all (k-1)-simplices, then D_{k-1} */
-	for (j = 0; j < m; j++)
+	for (j = 0; p->alpha && j < m; j++)
 		for (i = 0; i < p->na; i++)
 			full[(size_t)j * nkm + rn.idx[k - 1][i]] =
 			    p->alpha[(size_t)j * p->na + i];
-	hodge_csr_mul(&op->D[k - 1], full, m, s->part[0]);
+	if (p->alpha)
+		hodge_csr_mul(&op->D[k - 1], full, m, s->part[0]);
 	/* delta beta: S_k^{-1} D_k^T S_{k+1} beta */
-	for (j = 0; j < m; j++)
+	for (j = 0; p->beta && j < m; j++)
 		for (i = 0; i < p->nb; i++)
 			full[(size_t)j * p->nb + i] = op->S[k + 1][i] *
 			    p->beta[(size_t)j * p->nb + i];
-	hodge_csr_tmul(&op->D[k], full, m, s->part[1]);
-	for (j = 0; j < m; j++)
+	if (p->beta)
+		hodge_csr_tmul(&op->D[k], full, m, s->part[1]);
+	for (j = 0; p->beta && j < m; j++)
 		for (i = 0; i < n; i++)
 			s->part[1][(size_t)j * n + i] /= w[i];
 	/* h_t on all simplices, h_n on the interior ones */
@@ -139,6 +202,9 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		for (i = 0; i < rn.n[k]; i++)
 			s->part[3][(size_t)j * n + rn.idx[k][i]] =
 			    yi[(size_t)j * rn.n[k] + i];
+	if (p->route == HODGE_ROUTE_SCALAR && scalar_parts(c, op, k, V, m, p,
+	    s) < 0)
+		goto out;
 	for (j = 0; j < m; j++)
 		for (i = 0; i < n; i++) {
 			size_t x = (size_t)j * n + i;

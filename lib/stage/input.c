@@ -153,49 +153,80 @@ matching(hodge_set *s, const char *name, long rows, long cols,
 	return o;
 }
 
+/* A copy of an object's values (rows x m) into *x. */
+static int
+take(hodge_ctx *c, const hodge_obj *o, double **x)
+{
+	if (!(*x = hodge_malloc(c, (size_t)o->nnz + 1, sizeof **x)))
+		return -1;
+	memcpy(*x, o->v, (size_t)o->nnz * sizeof **x);
+	return 0;
+}
+
 int
 hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
-    const double *V, int m, const char *tag, hodge_potentials *p,
-    const char **from)
+    const double *V, int m, const char *tag, hodge_route route,
+    hodge_potentials *p, const char **from)
 {
-	hodge_obj *a, *b;
+	hodge_obj *a, *b, *x;
 	double *H = NULL;
-	int q, na = op->n[k - 1] - op->nb[k - 1], rc;
+	int q, na = op->n[k - 1] - op->nb[k - 1], nd = op->n[k == 1 ? 0 : 3];
+	int rc;
 	const char *hf;
 
 	memset(p, 0, sizeof *p);
 	a = matching(s, "alpha", na, m, tag);
 	b = matching(s, "beta", op->n[k + 1], m, tag);
+	x = matching(s, k == 1 ? "alpha_t" : "beta_n", nd, m, tag);
+	p->k = k;
+	p->m = m;
 	if (a && b) {
-		p->k = k;
-		p->m = m;
+		p->route = HODGE_ROUTE_PAPER;
+		p->name[0] = "alpha";
+		p->name[1] = "beta";
 		p->na = na;
 		p->nb = op->n[k + 1];
-		p->alpha = hodge_malloc(c, (size_t)na * m + 1, sizeof *p->alpha);
-		p->beta = hodge_malloc(c, (size_t)p->nb * m + 1,
-		    sizeof *p->beta);
-		if (!p->alpha || !p->beta) {
-			hodge_potentials_free(p);
-			return -1;
+		if (take(c, a, &p->alpha) < 0 || take(c, b, &p->beta) < 0)
+			goto fail;
+	} else if (x && (k == 1 ? a : b)) {
+		p->route = HODGE_ROUTE_SCALAR;
+		p->name[0] = k == 1 ? "alpha" : "beta_n";
+		p->name[1] = k == 1 ? "alpha_t" : "beta";
+		p->ns = nd;
+		if (take(c, x, &p->scal) < 0)
+			goto fail;
+		if (k == 1) {
+			p->na = na;
+			if (take(c, a, &p->alpha) < 0)
+				goto fail;
+		} else {
+			p->nb = op->n[3];
+			if (take(c, b, &p->beta) < 0)
+				goto fail;
 		}
-		memcpy(p->alpha, a->v, (size_t)na * m * sizeof *p->alpha);
-		memcpy(p->beta, b->v, (size_t)p->nb * m * sizeof *p->beta);
-		*from = "stream";
-		/* how well they solve their systems, for the report */
-		if (hodge_potentials_resid(c, op, k, V, m, p) < 0) {
-			hodge_potentials_free(p);
+	} else if (route == HODGE_ROUTE_SCALAR) {
+		*from = "computed, scalar route";
+		return hodge_potentials_scalar(c, op, k, V, m, p);
+	} else {
+		/* the singular one of the two systems: L2t (k = 1), L1n
+		 * (k = 2) */
+		if (hodge_harm_get(c, s, op, k == 1 ? 2 : 1, k == 1 ?
+		    HODGE_BC_TANGENTIAL : HODGE_BC_NORMAL, &H, &q, &hf) < 0)
 			return -1;
-		}
-		return 0;
+		rc = hodge_potentials_solve(c, op, k, V, m, H, q, p);
+		free(H);
+		*from = "computed, paper route";
+		return rc;
 	}
-	/* the singular one of the two systems: L2t (k = 1), L1n (k = 2) */
-	if (hodge_harm_get(c, s, op, k == 1 ? 2 : 1, k == 1 ?
-	    HODGE_BC_TANGENTIAL : HODGE_BC_NORMAL, &H, &q, &hf) < 0)
-		return -1;
-	rc = hodge_potentials_solve(c, op, k, V, m, H, q, p);
-	free(H);
-	*from = "computed";
-	return rc;
+	*from = p->route == HODGE_ROUTE_SCALAR ? "stream, scalar route" :
+	    "stream, paper route";
+	/* how well they solve their systems, for the report */
+	if (hodge_potentials_resid(c, op, k, V, m, p) < 0)
+		goto fail;
+	return 0;
+fail:
+	hodge_potentials_free(p);
+	return -1;
 }
 
 /* The basis a potential_extra system needs, from the stream if there,

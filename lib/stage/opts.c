@@ -18,6 +18,10 @@
 /* The options every command has, after its own. */
 static const hodge_opt common[] = {
 	{'q', "quiet", NULL, "no notes, warnings or report on stderr"},
+	{'v', "verbose", NULL, "a line per phase on stderr: wall time and "
+	    "peak memory, and what each solver did"},
+	{HODGE_OPT_SOLVER_KEY, "solver", "name", "the scalar solves: auto "
+	    "(default), cholmod, amg (if built with HYPRE=1)"},
 	{'h', "help", NULL, "this help"},
 	{'V', "version", NULL, "the version of the suite"},
 	{0, NULL, NULL, NULL}
@@ -231,6 +235,22 @@ hodge_cli_next(hodge_cli *cl, int argc, char **argv, const char **arg)
 			return -1;
 		case 'q':
 			cl->quiet = 1;
+			continue;
+		case 'v':
+			cl->verbose = 1;
+			continue;
+		case HODGE_OPT_SOLVER_KEY:
+			if ((i = hodge_cli_word(cl, "--solver", optarg,
+			    hodge_solver_name, HODGE_NSOLVERS)) < 0) {
+				cl->status = HODGE_EUSAGE;
+				return -1;
+			}
+			if (!hodge_solver_available((hodge_solver_method)i)) {
+				cl->status = hodge_cli_usage(cl, "--solver %s: "
+				    "not built in (make HYPRE=1)", optarg);
+				return -1;
+			}
+			cl->solver = i;
 			continue;
 		}
 		o = find(cl, ch);

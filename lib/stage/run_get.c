@@ -191,6 +191,8 @@ hodge_run_get(const char *progname, const hodge_get_args *args)
 	prog = progname;
 	hodge_ctx_init(&c, prog);
 	c.quiet = op.quiet;
+	c.verbose = op.verbose;
+	c.solver = op.solver;
 	if (op.input && strcmp(op.input, "-") != 0) {
 		file = op.input;
 		if (!(in = fopen(file, "r"))) {

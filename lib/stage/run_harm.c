@@ -197,6 +197,8 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 	prog = progname;
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;
+	c.verbose = o.verbose;
+	c.solver = o.solver;
 	from = o.input ? o.input : "<stdin>";
 	if (hodge_stage_read(&c, o.input, &set) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)

@@ -53,7 +53,9 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 
 	prog = progname;
 	hodge_ctx_init(&c, prog);
-	c.quiet = o.quiet;	/* from the first message on */
+	c.quiet = o.quiet;
+	c.verbose = o.verbose;
+	c.solver = o.solver;	/* from the first message on */
 	memset(&m, 0, sizeof m);
 	if (hodge_mesh_read(&c, o.mesh, o.format, &m) < 0 ||
 	    hodge_complex_build(&c, &m, &k) < 0 ||

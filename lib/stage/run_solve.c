@@ -34,6 +34,27 @@ put(hodge_ctx *c, hodge_set *out, const char *name, const char *mesh,
 	return hodge_set_add(c, out, &o);
 }
 
+/* The rows of an interior-indexed object: 1-based d-simplex numbers. */
+static int
+interior_rows(hodge_ctx *c, hodge_set *out, const hodge_ops *op, int d,
+    const char *name, int n)
+{
+	static const char *const set[4] = {"vertices:interior",
+	    "edges:interior", "faces:interior", "tets:interior"};
+	double *idx = hodge_malloc(c, n + 1, sizeof *idx);
+	int i, r = 0, rc;
+
+	if (!idx)
+		return -1;
+	for (i = 0; i < op->n[d]; i++)
+		if (!op->bnd[d][i])
+			idx[r++] = i + 1;
+	rc = put(c, out, name, op->mesh, set[d], "", idx, r, 1,
+	    HODGE_MM_INTEGER);
+	free(idx);
+	return rc;
+}
+
 /* One potential of hodge_stage_extra, as an object (+ its rows). */
 static int
 extra(hodge_ctx *c, hodge_set *in, hodge_set *out, const hodge_ops *op,
@@ -129,6 +150,8 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 	prog = progname;
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;
+	c.verbose = o.verbose;
+	c.solver = o.solver;
 	hodge_set_init(&out);
 	k = o.co.k;
 	if (hodge_stage_read(&c, o.co.input, &in) < 0 ||
@@ -144,7 +167,9 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 		}
 	hodge_field_tag(o.co.file ? o.co.file : o.co.field, V, (size_t)op.n[k] * m,
 	    tag, sizeof tag);
-	if (hodge_potentials_get(&c, &in, &op, k, V, m, tag, &pot, &from) < 0)
+	hodge_phase(&c, "read", NULL);
+	if (hodge_potentials_get(&c, &in, &op, k, V, m, tag, o.route, &pot,
+	    &from) < 0)
 		return hodge_report(&c);
 	if (!o.quiet) {
 		double r[2] = {0, 0};
@@ -153,32 +178,66 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 			for (a = 0; a < 2; a++)
 				if (pot.resid[a * m + j] > r[a])
 					r[a] = pot.resid[a * m + j];
-		hodge_warn(&c, "%d-form %s, %d column%s: alpha on %d interior "
-		    "%s, beta on %d %s (%s); residual alpha %.3g beta %.3g, "
-		    "refinement steps %d %d", k,
-		    o.co.file ? o.co.file : o.co.field, m,
-		    m == 1 ? "" : "s", pot.na, set[k - 1], pot.nb, set[k + 1],
-		    from, r[0], r[1], pot.steps[0], pot.steps[1]);
+		if (pot.route == HODGE_ROUTE_PAPER)
+			hodge_warn(&c, "%d-form %s, %d column%s: alpha on %d "
+			    "interior %s, beta on %d %s (%s); residual alpha "
+			    "%.3g beta %.3g, refinement steps %d %d", k,
+			    o.co.file ? o.co.file : o.co.field, m,
+			    m == 1 ? "" : "s", pot.na, set[k - 1], pot.nb,
+			    set[k + 1], from, r[0], r[1], pot.steps[0],
+			    pot.steps[1]);
+		else if (k == 1)
+			hodge_warn(&c, "1-form %s, %d column%s: alpha on %d "
+			    "interior vertices, alpha_t on %d vertices (%s); "
+			    "residual alpha %.3g alpha_t %.3g, refinement "
+			    "steps %d %d", o.co.file ? o.co.file : o.co.field,
+			    m, m == 1 ? "" : "s", pot.na, pot.ns, from, r[0],
+			    r[1], pot.steps[0], pot.steps[1]);
+		else
+			hodge_warn(&c, "2-form %s, %d column%s: beta_n on %d "
+			    "tets, beta on %d tets (%s); residual beta_n %.3g "
+			    "beta %.3g, refinement steps %d %d",
+			    o.co.file ? o.co.file : o.co.field, m,
+			    m == 1 ? "" : "s", pot.ns, pot.nb, from, r[0],
+			    r[1], pot.steps[0], pot.steps[1]);
 	}
-	snprintf(rname, sizeof rname, "%s:interior", set[k - 1]);
-	n = pot.na;
-	if (!(rows = hodge_malloc(&c, n + 1, sizeof *rows)))
-		return hodge_report(&c);
-	for (i = 0, n = 0; i < op.n[k - 1]; i++)
-		if (!op.bnd[k - 1][i])
-			rows[n++] = i + 1;
-	if (put(&c, &out, "alpha", op.mesh, rname, tag, pot.alpha, pot.na, m,
-	    HODGE_MM_REAL) < 0 ||
-	    put(&c, &out, "alpha_rows", op.mesh, rname, "", rows, pot.na, 1,
-	    HODGE_MM_INTEGER) < 0 ||
-	    put(&c, &out, "beta", op.mesh, set[k + 1], tag, pot.beta, pot.nb,
-	    m, HODGE_MM_REAL) < 0)
-		return hodge_report(&c);
+	if (pot.route == HODGE_ROUTE_SCALAR) {
+		/* alpha (k = 1) or beta (k = 2) as the paper's, and the
+		 * gradient potential alpha_t on all vertices or the normal
+		 * coexact potential beta_n on all tets */
+		if ((k == 1 && (put(&c, &out, "alpha", op.mesh,
+		    "vertices:interior", tag, pot.alpha, pot.na, m,
+		    HODGE_MM_REAL) < 0 || interior_rows(&c, &out, &op, 0,
+		    "alpha_rows", pot.na) < 0 ||
+		    put(&c, &out, "alpha_t", op.mesh, "vertices", tag, pot.scal,
+		    pot.ns, m, HODGE_MM_REAL) < 0)) ||
+		    (k == 2 && (put(&c, &out, "beta_n", op.mesh, "tets", tag,
+		    pot.scal, pot.ns, m, HODGE_MM_REAL) < 0 ||
+		    put(&c, &out, "beta", op.mesh, "tets", tag, pot.beta,
+		    pot.nb, m, HODGE_MM_REAL) < 0)))
+			return hodge_report(&c);
+	} else {
+		snprintf(rname, sizeof rname, "%s:interior", set[k - 1]);
+		n = pot.na;
+		if (!(rows = hodge_malloc(&c, n + 1, sizeof *rows)))
+			return hodge_report(&c);
+		for (i = 0, n = 0; i < op.n[k - 1]; i++)
+			if (!op.bnd[k - 1][i])
+				rows[n++] = i + 1;
+		if (put(&c, &out, "alpha", op.mesh, rname, tag, pot.alpha,
+		    pot.na, m, HODGE_MM_REAL) < 0 ||
+		    put(&c, &out, "alpha_rows", op.mesh, rname, "", rows,
+		    pot.na, 1, HODGE_MM_INTEGER) < 0 ||
+		    put(&c, &out, "beta", op.mesh, set[k + 1], tag, pot.beta,
+		    pot.nb, m, HODGE_MM_REAL) < 0)
+			return hodge_report(&c);
+	}
 	if ((o.eta || o.harm || o.newton) &&
 	    extras(&c, &o, &in, &out, &op, k, V, m, &pot, tag) < 0)
 		return hodge_report(&c);
 	if (hodge_stage_write(&c, &in, &out, o.co.only_new) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "write", NULL);
 	free(V);
 	free(rows);
 	hodge_potentials_free(&pot);

@@ -94,8 +94,10 @@ report(FILE *f, const char *pre, const hodge_split_args *o, const hodge_ops *op,
 			for (a = 0; a < 2; a++)
 				if (pot->resid[a * pot->m + j] > r[a])
 					r[a] = pot->resid[a * pot->m + j];
-		fprintf(f, "; residual alpha %.3g beta %.3g; refinement steps "
-		    "%d %d", r[0], r[1], pot->steps[0], pot->steps[1]);
+		fprintf(f, "; residual %s %.3g %s %.3g; refinement steps "
+		    "%d %d", pot->name[0] ? pot->name[0] : "alpha", r[0],
+		    pot->name[1] ? pot->name[1] : "beta", r[1], pot->steps[0],
+		    pot->steps[1]);
 	}
 	fputc('\n', f);
 	for (j = 0; j < s->m; j++) {
@@ -144,6 +146,8 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	prog = progname;
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;
+	c.verbose = o.verbose;
+	c.solver = o.solver;
 	/* opened first: a report that cannot be written stops the run
 	 * before anything reaches stdout */
 	if (o.report && !(rep = fopen(o.report, "w"))) {
@@ -166,6 +170,7 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		}
 	hodge_field_tag(o.co.file ? o.co.file : o.co.field, V, (size_t)op.n[k] * m,
 	    tag, sizeof tag);
+	hodge_phase(&c, "read", NULL);
 	memset(&pot, 0, sizeof pot);
 	if (o.mode == HODGE_MODE_TANGENTIAL || o.mode == HODGE_MODE_NORMAL) {
 		/* form convention: a tangential k-form keeps all rows, a
@@ -214,9 +219,11 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		if (hodge_harm_get(&c, &in, &op, k, HODGE_BC_TANGENTIAL, &Ht,
 		    &qt, &hf1) < 0 ||
 		    hodge_harm_get(&c, &in, &op, k, HODGE_BC_NORMAL, &Hn, &qn,
-		    &hf2) < 0 ||
-		    hodge_potentials_get(&c, &in, &op, k, V, m, tag, &pot,
-		    &pfrom) < 0 ||
+		    &hf2) < 0)
+			return hodge_report(&c);
+		hodge_phase(&c, "harmonic", NULL);
+		if (hodge_potentials_get(&c, &in, &op, k, V, m, tag, o.route,
+		    &pot, &pfrom) < 0 ||
 		    hodge_split_parts(&c, &op, k, V, m, &pot, Ht, qt, Hn, qn,
 		    &sp) < 0)
 			return hodge_report(&c);
@@ -224,6 +231,7 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		    strcmp(hf1, hf2) ? "/" : "", strcmp(hf1, hf2) ? hf2 : "");
 	}
 
+	hodge_phase(&c, "parts", NULL);
 	ng = group(&o, k, names, masks);
 	/* the report names the five slots as this mode fills them */
 	if (o.mode == HODGE_MODE_TANGENTIAL || o.mode == HODGE_MODE_NORMAL) {
@@ -262,6 +270,7 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	}
 	if (hodge_stage_write(&c, &in, &out, o.co.only_new) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "write", NULL);
 	if (rep) {
 		report(rep, "", &o, &op, &sp, qt, qn, hfrom, pfrom, &pot, pn);
 		if (ferror(rep) || fclose(rep) == EOF) {

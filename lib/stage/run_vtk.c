@@ -655,6 +655,8 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 	prog = progname;
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;
+	c.verbose = o.verbose;
+	c.solver = o.solver;
 	memset(&as, 0, sizeof as);
 	from = o.input ? o.input : "<stdin>";
 	if (hodge_stage_read(&c, o.input, &set) < 0)

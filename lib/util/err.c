@@ -3,8 +3,12 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
+#include <time.h>
 
 #include "impl.h"
+
+static double wall(void);
 
 void
 hodge_ctx_init(hodge_ctx *c, const char *prog)
@@ -13,6 +17,7 @@ hodge_ctx_init(hodge_ctx *c, const char *prog)
 	c->prog = prog;
 	c->status = HODGE_OK;
 	c->log = stderr;
+	c->t0 = wall();
 }
 
 int
@@ -128,4 +133,46 @@ hodge_parse_double(const char *s, double *out)
 		return -1;
 	*out = v;
 	return 0;
+}
+
+double
+hodge_peak_mib(void)
+{
+	struct rusage ru;
+
+	if (getrusage(RUSAGE_SELF, &ru) < 0)
+		return 0;
+	return ru.ru_maxrss / 1024.0;	/* Linux: kilobytes */
+}
+
+static double
+wall(void)
+{
+	struct timespec t;
+
+	clock_gettime(CLOCK_MONOTONIC, &t);
+	return t.tv_sec + t.tv_nsec * 1e-9;
+}
+
+void
+hodge_phase(hodge_ctx *c, const char *name, const struct hodge_solver *what)
+{
+	double now = wall();
+
+	if (c->verbose) {
+		fprintf(c->log, "%s: phase %s %.3f s, peak %.0f MiB", c->prog,
+		    name, now - c->t0, hodge_peak_mib());
+		if (what) {
+			const hodge_solver_info *i = hodge_solver_report(what);
+			fprintf(c->log, "; %s n %d kernel %d columns %d",
+			    hodge_solver_name[i->method], i->n, i->q, i->m);
+			if (i->tol > 0)
+				fprintf(c->log, " tol %.0e iterations %ld",
+				    i->tol, i->iters);
+			fprintf(c->log, " refinement %d residual %.3g",
+			    i->steps, i->resid);
+		}
+		fputc('\n', c->log);
+	}
+	c->t0 = wall();
 }

@@ -12,6 +12,9 @@
       the field lies in part NAME: every other part is below 1e-9 of it
   check_split.py same STREAM1 STREAM2
       the parts of both streams agree to 1e-10 (relative)
+  check_split.py routes STREAM1 STREAM2 [TOL]
+      the parts of both (with their stars) agree in S_k: per column and
+      part |x - y|_S <= TOL (default 1e-10) |V|_S; prints the largest
   check_split.py scipy STREAM FIELD [TOL]
       an independent decomposition of FIELD (an object of STREAM, or a
       .mtx file) with scipy: the singular potential systems bordered by
@@ -111,6 +114,25 @@ def same(p1, p2):
         scale = max(abs(x).max(), 1e-300)
         if abs(x - y).max() > 1e-10 * scale:
             die("%s differs by %g" % (n, abs(x - y).max() / scale))
+
+
+def routes(p1, p2, tol="1e-10"):
+    a, b = hodgeio.load(p1), hodgeio.load(p2)
+    V = sum(np.asarray(a[n][1], float) for n in PARTS)
+    S = star(a, V.shape[0])
+    worst = 0
+    for n in PARTS:
+        x, y = np.asarray(a[n][1], float), np.asarray(b[n][1], float)
+        if x.shape != y.shape:
+            die(n + ": shapes differ")
+        for j in range(V.shape[1]):
+            d, v = x[:, j] - y[:, j], V[:, j]
+            nv = np.sqrt(v @ (S * v))
+            if nv > 0:
+                worst = max(worst, np.sqrt(d @ (S * d)) / nv)
+    if worst > float(tol):
+        die("the routes differ by %g of |V| in S_k" % worst)
+    print("%.3g" % worst)
 
 
 def bordered(L, b, w, q):
@@ -214,4 +236,5 @@ cmd = sys.argv[1]
 {"parts": lambda: parts(*sys.argv[2:]), "ranks": lambda: ranks(*sys.argv[2:]),
  "table1": lambda: table1(*sys.argv[2:]),
  "slot": lambda: slot(*sys.argv[2:]), "same": lambda: same(*sys.argv[2:]),
+ "routes": lambda: routes(*sys.argv[2:]),
  "scipy": lambda: scipy_split(*sys.argv[2:])}[cmd]()

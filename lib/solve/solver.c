@@ -1,0 +1,410 @@
+/*
+ * solver.c - the solver interface: set up once from a symmetric
+ * semi-definite L (lower CSR) and the basis of its kernel, solve any
+ * number of right-hand sides and columns, report what ran.
+ *
+ * The singular system is made definite by pinning q unknowns where the
+ * kernel is largest (hodge_pick_pins); the pinned matrix goes to a
+ * backend, sparse Cholesky (CHOLMOD, factor.c) or BoomerAMG-preconditioned
+ * CG (hypre, amg.c, when built with HYPRE=1); iterative refinement on
+ * the residual of the singular system itself, accumulated in long
+ * double, brings either to working precision: a backend only has to
+ * reduce the residual by a fair factor at each step.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "impl.h"
+
+const char *const hodge_solver_name[HODGE_NSOLVERS] = {
+	"auto", "cholmod", "amg"
+};
+
+/* Unknowns from which the automatic choice takes AMG, when built in:
+ * from the benchmark of the dual tet-graph Laplacian (README, bench). */
+#ifndef HODGE_AMG_FROM
+#define HODGE_AMG_FROM 2000000000
+#endif
+
+/* Relative residual asked of one AMG-CG solve; refinement does the rest. */
+#define HODGE_AMG_TOL 1e-10
+
+struct hodge_solver {
+	const hodge_csr *L;   /* the singular system (not owned) */
+	int n, q, nr;
+	double *K, *w;        /* orthonormalized kernel basis, weights */
+	int *idx, *map;       /* pins; map[i] = row in the pinned system */
+	hodge_csr Lr;         /* the pinned system */
+	hodge_factor *F;
+	hodge_amg *A;
+	hodge_solver_info info;
+};
+
+int
+hodge_solver_available(hodge_solver_method m)
+{
+	return m != HODGE_SOLVER_AMG || hodge_amg_available();
+}
+
+/*
+ * y = b - L x for m columns (b NULL: y = L x), L symmetric given by its
+ * lower triangle (CSR), accumulated in long double: the residual of
+ * refinement in extended precision makes the solution accurate to
+ * about eps whatever the condition of L (below 1/eps), not to
+ * cond(L) eps (Wilkinson's mixed-precision refinement).
+ */
+int
+hodge_symv(hodge_ctx *c, const hodge_csr *L, const double *x, const double *b,
+    int m, double *y)
+{
+	int n = L->nrows, j, r;
+	long t;
+	long double *acc = hodge_malloc(c, (size_t)n + 1, sizeof *acc);
+
+	if (!acc)
+		return -1;
+	for (j = 0; j < m; j++) {
+		const double *xj = x + (size_t)j * n;
+		for (r = 0; r < n; r++)
+			acc[r] = b ? -(long double)b[(size_t)j * n + r] : 0;
+		for (r = 0; r < n; r++)
+			for (t = L->p[r]; t < L->p[r + 1]; t++) {
+				int cc = L->j[t];
+				acc[r] += (long double)L->x[t] * xj[cc];
+				if (cc != r)
+					acc[cc] += (long double)L->x[t] * xj[r];
+			}
+		for (r = 0; r < n; r++)
+			y[(size_t)j * n + r] = (double)(b ? -acc[r] : acc[r]);
+	}
+	free(acc);
+	return 0;
+}
+
+/* X <- X - W K K^T X (left = 1: Euclidean-orthogonal to K) or
+ * X <- X - K K^T W X (left = 0: w-orthogonal to K), m columns. */
+static void
+kproject(const double *K, int n, int q, const double *w, double *X, int m,
+    int left)
+{
+	int j, a, i;
+
+	for (j = 0; j < m; j++)
+		for (a = 0; a < q; a++) {
+			const double *k = K + (size_t)a * n;
+			double *x = X + (size_t)j * n, s = 0;
+			if (left) {
+				for (i = 0; i < n; i++)
+					s += k[i] * x[i];
+				for (i = 0; i < n; i++)
+					x[i] -= s * w[i] * k[i];
+			} else {
+				for (i = 0; i < n; i++)
+					s += k[i] * w[i] * x[i];
+				for (i = 0; i < n; i++)
+					x[i] -= s * k[i];
+			}
+		}
+}
+
+static double
+norm2(const double *x, int n)
+{
+	double s = 0;
+	int i;
+
+	for (i = 0; i < n; i++)
+		s += x[i] * x[i];
+	return sqrt(s);
+}
+
+void
+hodge_solver_free(hodge_solver *s)
+{
+	if (!s)
+		return;
+	hodge_factor_free(s->F);
+	hodge_amg_free(s->A);
+	hodge_csr_free(&s->Lr);
+	free(s->K);
+	free(s->w);
+	free(s->idx);
+	free(s->map);
+	free(s);
+}
+
+hodge_solver *
+hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
+    const double *w)
+{
+	hodge_solver *s;
+	hodge_solver_method m = (hodge_solver_method)c->solver;
+	double cond;
+	int i, a, n = L->nrows;
+
+	if (m == HODGE_SOLVER_AMG && !hodge_amg_available()) {
+		hodge_fail(c, HODGE_EUSAGE, "the AMG solver is not built in "
+		    "(make HYPRE=1)");
+		return NULL;
+	}
+	if (m == HODGE_SOLVER_AUTO)
+		m = n >= HODGE_AMG_FROM && hodge_amg_available() ?
+		    HODGE_SOLVER_AMG : HODGE_SOLVER_CHOLMOD;
+	if (!(s = hodge_calloc(c, 1, sizeof *s)))
+		return NULL;
+	s->L = L;
+	s->n = n;
+	s->q = q;
+	s->info.method = m;
+	s->info.n = n;
+	s->info.q = q;
+	s->info.tol = m == HODGE_SOLVER_AMG ? HODGE_AMG_TOL : 0;
+	s->idx = hodge_malloc(c, q + 1, sizeof *s->idx);
+	s->map = hodge_malloc(c, n + 1, sizeof *s->map);
+	s->K = hodge_malloc(c, (size_t)n * q + 1, sizeof *s->K);
+	s->w = hodge_malloc(c, (size_t)(q > 0 ? n : 0) + 1, sizeof *s->w);
+	if (!s->idx || !s->map || !s->K || !s->w)
+		goto fail;
+	/* the basis as given may have lost some orthonormality */
+	if (q > 0) {
+		memcpy(s->K, K, (size_t)n * q * sizeof *s->K);
+		memcpy(s->w, w, (size_t)n * sizeof *s->w);
+		if (hodge_orthonormalize(c, s->K, n, q, s->w) < 0 ||
+		    hodge_pick_pins(c, s->K, n, q, s->idx, &cond) < 0)
+			goto fail;
+	}
+	for (i = 0; i < n; i++)
+		s->map[i] = 0;
+	for (a = 0; a < q; a++)
+		s->map[s->idx[a]] = -1;
+	for (s->nr = 0, i = 0; i < n; i++)
+		if (s->map[i] == 0)
+			s->map[i] = s->nr++;
+	if (s->nr > 0 && hodge_csr_select(c, L, s->map, s->nr, s->map, s->nr,
+	    &s->Lr) < 0)
+		goto fail;
+	if (s->nr > 0 && m == HODGE_SOLVER_CHOLMOD &&
+	    !(s->F = hodge_factor_chol(c, &s->Lr, 0, NULL)))
+		goto fail;
+	if (s->nr > 0 && m == HODGE_SOLVER_AMG &&
+	    !(s->A = hodge_amg_setup(c, &s->Lr, HODGE_AMG_TOL)))
+		goto fail;
+	return s;
+fail:
+	hodge_solver_free(s);
+	return NULL;
+}
+
+const hodge_solver_info *
+hodge_solver_report(const hodge_solver *s)
+{
+	return &s->info;
+}
+
+/* The backend on the pinned system, in place, m columns. */
+static int
+inner(hodge_ctx *c, hodge_solver *s, double *B, int m)
+{
+	long it = 0;
+
+	if (s->nr == 0)
+		return 0;
+	if (s->F)
+		return hodge_factor_solve(c, s->F, B, m);
+	if (hodge_amg_solve(c, s->A, B, m, &it) < 0)
+		return -1;
+	s->info.iters += it;
+	return 0;
+}
+
+/*
+ * Solve L X = B for m columns (in place).
+ *   1. B is made compatible, B - W K K^T B (Euclidean-orthogonal to K);
+ *   2. the backend solves the pinned system: a solver of L x = r for
+ *      compatible r, up to a kernel component;
+ *   3. iterative refinement on the true residual of the singular
+ *      system: R = B - L X, projected like B, X += solve(R) made
+ *      w-orthogonal to K, for as long as |R| keeps decreasing (by 2
+ *      at least; at most 10 steps, 30 for AMG); each column keeps its
+ *      best X.
+ * X comes out w-orthogonal to K, the canonical solution.  resid (m,
+ * may be NULL): |B - L X| / |B| per column, B the compatible one (0
+ * when B is 0); *steps: the refinement solves done after the first.
+ */
+int
+hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
+    double *resid, int *steps)
+{
+	int n = s->n, nr = s->nr, q = s->q, i, j, rc = -1, it, more;
+	int maxsteps = s->A ? 30 : 10;
+	const int *map = s->map;
+	double *Br = NULL, *B0 = NULL, *X = NULL, *R = NULL;
+	double *nb = NULL, *best = NULL, *last = NULL;
+	unsigned char *done = NULL;
+	int *ex = NULL;
+	size_t nm = (size_t)n * m, z;
+
+	if (steps)
+		*steps = 0;
+	s->info.m = m;
+	s->info.steps = 0;
+	s->info.resid = 0;
+	s->info.iters = 0;
+	if (n == 0 || m == 0)
+		return 0;
+	B0 = hodge_malloc(c, nm, sizeof *B0);
+	X = hodge_calloc(c, nm, sizeof *X);
+	R = hodge_malloc(c, nm, sizeof *R);
+	nb = hodge_malloc(c, m, sizeof *nb);
+	best = hodge_malloc(c, m, sizeof *best);
+	last = hodge_malloc(c, m, sizeof *last);
+	done = hodge_calloc(c, m, 1);
+	ex = hodge_calloc(c, m, sizeof *ex);
+	Br = hodge_malloc(c, (size_t)nr * m + 1, sizeof *Br);
+	if (!B0 || !X || !R || !nb || !best || !last || !done || !ex || !Br)
+		goto out;
+	/* Power-of-2 scaling of each column to a largest entry in [1/2, 1):
+	 * exact (the solution scales back bit for bit), and the squares of
+	 * the residual norms never overflow or underflow.  A column that is
+	 * not finite came from an overflow upstream: an error, not zeros. */
+	for (j = 0; j < m; j++) {
+		double amax = 0;
+
+		for (i = 0; i < n; i++) {
+			double v = fabs(B[(size_t)j * n + i]);
+			if (!(v <= DBL_MAX)) {
+				hodge_fail(c, HODGE_ENUM, "the right-hand side "
+				    "(column %d, row %d) is not finite: an "
+				    "overflow in its assembly", j + 1, i + 1);
+				goto out;
+			}
+			if (v > amax)
+				amax = v;
+		}
+		ex[j] = 0;
+		if (amax > 0)
+			frexp(amax, &ex[j]);
+		for (i = 0; i < n; i++)
+			B[(size_t)j * n + i] = ldexp(B[(size_t)j * n + i],
+			    -ex[j]);
+	}
+	memcpy(B0, B, nm * sizeof *B0);
+	kproject(s->K, n, q, s->w, B0, m, 1);
+	memcpy(R, B0, nm * sizeof *R);
+	for (j = 0; j < m; j++) {
+		nb[j] = norm2(B0 + (size_t)j * n, n);
+		last[j] = best[j] = nb[j];
+		done[j] = !(nb[j] > 0);
+	}
+	for (it = 0, more = 1; more && it <= maxsteps; it++) {
+		/* the correction: R, pinned solve, scattered, w-orthogonal */
+		for (j = 0; j < m; j++)
+			for (i = 0; i < n; i++)
+				if (map[i] >= 0)
+					Br[(size_t)j * nr + map[i]] =
+					    R[(size_t)j * n + i];
+		if (inner(c, s, Br, m) < 0)
+			goto out;
+		for (j = 0; j < m; j++)
+			for (i = 0; i < n; i++)
+				R[(size_t)j * n + i] = map[i] >= 0 ?
+				    Br[(size_t)j * nr + map[i]] : 0;
+		kproject(s->K, n, q, s->w, R, m, 0);
+		/* X + correction in B, its residual in R */
+		for (j = 0; j < m; j++)
+			for (i = 0; i < n; i++) {
+				z = (size_t)j * n + i;
+				B[z] = X[z] + R[z];
+			}
+		if (hodge_symv(c, s->L, B, B0, m, R) < 0)
+			goto out;
+		kproject(s->K, n, q, s->w, R, m, 1);
+		for (more = 0, j = 0; j < m; j++) {
+			double r = norm2(R + (size_t)j * n, n);
+			if (done[j])
+				continue;
+			if (r < best[j]) {
+				memcpy(X + (size_t)j * n, B + (size_t)j * n,
+				    n * sizeof *X);
+				best[j] = r;
+			}
+			if (r < 0.5 * last[j] && r > 0)
+				more = 1;
+			else
+				done[j] = 1;
+			last[j] = r;
+		}
+		if (it > 0)
+			s->info.steps = it;
+		/* a column still going took its X + correction: R is
+		 * its residual for the next step */
+	}
+	memcpy(B, X, nm * sizeof *B);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < n; i++)
+			B[(size_t)j * n + i] = ldexp(B[(size_t)j * n + i], ex[j]);
+	for (j = 0; j < m; j++) {
+		double r = nb[j] > 0 ? best[j] / nb[j] : 0;
+		if (resid)
+			resid[j] = r;
+		if (r > s->info.resid)
+			s->info.resid = r;
+	}
+	if (steps)
+		*steps = s->info.steps;
+	rc = 0;
+out:
+	free(Br);
+	free(B0);
+	free(X);
+	free(R);
+	free(nb);
+	free(best);
+	free(last);
+	free(done);
+	free(ex);
+	return rc;
+}
+
+/* One system, one call: set up, solve, report (-v), free. */
+int
+hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
+    int q, const double *w, double *B, int m, double *resid, int *steps)
+{
+	hodge_solver *s;
+	int rc;
+
+	if (steps)
+		*steps = 0;
+	if (L->nrows == 0 || m == 0)
+		return 0;
+	if (!(s = hodge_solver_setup(c, L, K, q, w)))
+		return -1;
+	hodge_phase(c, "factor", NULL);
+	rc = hodge_solver_solve(c, s, B, m, resid, steps);
+	hodge_phase(c, "solve", s);
+	hodge_solver_free(s);
+	return rc;
+}
+
+/* hodge_solve_refined, the worst relative residual of the m columns in
+ * *resid. */
+int
+hodge_solve_kernel(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
+    const double *w, double *B, int m, double *resid)
+{
+	double *r = hodge_malloc(c, m + 1, sizeof *r);
+	int j, rc;
+
+	*resid = 0;
+	if (!r)
+		return -1;
+	rc = hodge_solve_refined(c, L, K, q, w, B, m, r, NULL);
+	for (j = 0; rc == 0 && j < m; j++)
+		if (r[j] > *resid)
+			*resid = r[j];
+	free(r);
+	return rc;
+}
