@@ -125,15 +125,45 @@ for p in ['d_alpha', 'delta_beta', 'h_t', 'h_n', 'eta']:
 @test "hodge-solve | hodge-split: potentials passed down the pipe are used, and agree" {
 	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
 	field random "$T/ops" "$T/V.mtx" 2 2
-	hodge-solve -q -F "$T/V.mtx" -i "$T/ops" > "$T/pot"
-	run --separate-stderr hodge-split -N -F "$T/V.mtx" -i "$T/pot"
-	[[ "$stderr" == *"potentials stream"* ]] || fail "$stderr"
-	echo "$output" > "$T/a"
 	hodge-split -q -N -F "$T/V.mtx" -i "$T/ops" > "$T/b"
-	splitcheck same "$T/a" "$T/b"
+	for a in paper scalar; do
+		hodge-solve -q -a "$a" -F "$T/V.mtx" -i "$T/ops" > "$T/pot.$a"
+		run --separate-stderr hodge-split -N -F "$T/V.mtx" -i "$T/pot.$a"
+		[[ "$stderr" == *"potentials stream, $a route"* ]] || fail "$stderr"
+		echo "$output" > "$T/a"
+		splitcheck same "$T/a" "$T/b"
+	done
 	# alpha vanishes nowhere it should not exist: one row per interior edge
-	run bash -c "hodge-get -l -i '$T/pot' | awk '\$1 == \"alpha\" { print \$5 }'"
+	run bash -c "hodge-get -l -i '$T/pot.paper' | awk '\$1 == \"alpha\" { print \$5 }'"
 	assert_output "2287x2"
+	# the scalar route of a 2-form: beta and beta_n on the tets, no alpha
+	run bash -c "hodge-get -l -i '$T/pot.scalar' | awk '\$1 ~ /^(alpha|beta|beta_n)\$/ { print \$1, \$5 }' | sort"
+	assert_output "beta 2680x2
+beta_n 2680x2"
+}
+
+@test "hodge-split -a scalar|paper: the two routes give the same parts on every fixture" {
+	# the scalar route solves only L0n, L0t (1-forms), L3t, L3n
+	# (2-forms); the paper's needs L2t or L1n.  Same parts to 1e-10 of
+	# |V| in S_k, and the exactness targets on both
+	for m in ball.msh cube-pi-2.msh tee.msh torus.msh torus-cavity.msh \
+	    tube.msh two-balls.msh two-tunnels.msh shell.mesh torus_tet.node; do
+		hodge-ops -q -s auto "$MESHES/$m" > "$T/ops"
+		for k in 1 2; do
+			hodge-field -k "$k" 'sin(3*x)*y+z' 'cos(2*y)*x' \
+			    'x*y*z+exp(z)' < "$T/ops" > "$T/in"
+			for a in scalar paper; do
+				hodge-split -a "$a" -r "$T/rep.$a" < "$T/in" > "$T/out.$a"
+				awk '$3 == "max_inner" && ($4 > 1e-12 ||
+				    $8 > 1e-10 || $10 > 1e-10) { bad = 1 }
+				    END { exit bad }' "$T/rep.$a" ||
+				    fail "$m $k-form $a: $(cat "$T/rep.$a")"
+			done
+			grep -q "scalar route" "$T/rep.scalar" || fail "$(cat "$T/rep.scalar")"
+			run splitcheck routes "$T/out.scalar" "$T/out.paper" 1e-10
+			[ "$status" -eq 0 ] || fail "$m $k-form: $output"
+		done
+	done
 }
 
 @test "hodge-split: the whole pipeline works in one pipe" {
@@ -292,7 +322,7 @@ scipy.io.mmwrite('$T/V.mtx', V)"
 			hodge-split -r "$T/rep" < "$T/in" > "$T/out.$s.$k"
 			awk '$3 == "max_inner" && ($4 > 1e-12 || $6 > 1e-12 ||
 			    $8 > 1e-10 || $10 > 1e-10) { bad = 1 }
-			    /refinement steps/ && !/residual alpha [0-9.e-]+ beta [0-9.e-]+; refinement steps [0-9]+ [0-9]+$/ { bad = 1 }
+			    /refinement steps/ && !/residual [a-z_]+ [0-9.e-]+ [a-z_]+ [0-9.e-]+; refinement steps [0-9]+ [0-9]+$/ { bad = 1 }
 			    END { exit bad }' "$T/rep" ||
 			    fail "$s $k-form: $(cat "$T/rep")"
 		done
