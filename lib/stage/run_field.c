@@ -128,6 +128,7 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	    !(simp = simplices(&c, &set, setname[o.co.k], o.co.k + 1, nv, from,
 	    &ns)))
 		return hodge_report(&c);
+	hodge_phase(&c, "read", NULL);
 	/* a field replaces an older field of its name, nothing else */
 	old = hodge_set_find(&set, o.name);
 	if (!o.co.only_new && old && strcmp(old->kind, "1-form") != 0 &&
@@ -160,6 +161,7 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 			return hodge_report(&c);
 	}
 
+	hodge_phase(&c, "sample", NULL);
 	if (hodge_obj_check(&c, &obj) < 0)
 		return hodge_report(&c);
 	for (i = 0; !o.co.only_new && i < set.n; i++)
@@ -170,6 +172,7 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 		return hodge_report(&c);
 	if (hodge_close_stdout(&c) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "write", NULL);
 	for (i = 0; i < o.nexpr; i++)
 		hodge_expr_free(ex[i]);
 	free(ex);

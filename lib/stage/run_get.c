@@ -207,6 +207,7 @@ hodge_run_get(const char *progname, const hodge_get_args *args)
 	}
 	if (run(&c, &op, in, file) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "write", NULL);
 	if (in != stdin)
 		fclose(in);
 	if (ferror(stdout) || fclose(stdout) == EOF) {

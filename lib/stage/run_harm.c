@@ -203,6 +203,7 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 	if (hodge_stage_read(&c, o.input, &set) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "read", NULL);
 	for (i = 0; i < o.sp.n; i++)
 		if (check_stars(&c, &op, o.sp.k[i], o.sp.bc[i], from) < 0)
 			return hodge_report(&c);
@@ -222,6 +223,8 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 		if (hodge_harm_basis(&c, &op, o.sp.k[i], o.sp.bc[i], o.route, &info,
 		    &H) < 0)
 			return hodge_report(&c);
+		hodge_phase(&c, o.route == HODGE_HARM_FREE || o.sp.k[i] == 0 ||
+		    o.sp.k[i] == 3 ? "harmonic" : "eigen", NULL);
 		if (!o.quiet) {
 			if (info.nev)
 				report_vals(&c, name, &info, now() - t0);
@@ -241,6 +244,7 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 	}
 	if (hodge_stage_write(&c, &set, &out, o.only_new) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "write", NULL);
 	hodge_ops_free(&op);
 	hodge_set_free(&set);
 	hodge_set_free(&out);

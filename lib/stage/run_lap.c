@@ -116,6 +116,7 @@ hodge_run_lap(const char *progname, const hodge_lap_args *args)
 	if (hodge_stage_read(&c, o.input, &set) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "read", NULL);
 	for (i = 0; i < o.sp.n; i++)
 		if (o.sp.bc[i] == HODGE_BC_REGION && !region &&
 		    !(region = region_faces(&c, &o, &set, &op, from, desc,
@@ -134,8 +135,10 @@ hodge_run_lap(const char *progname, const hodge_lap_args *args)
 		hodge_csr_free(&L);
 		hodge_restrict_free(&r);
 	}
+	hodge_phase(&c, "assemble", NULL);
 	if (hodge_stage_write(&c, &set, &out, o.only_new) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "write", NULL);
 	free(region);
 	hodge_ops_free(&op);
 	hodge_set_free(&set);

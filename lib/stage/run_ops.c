@@ -57,10 +57,13 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 	c.verbose = o.verbose;
 	c.solver = o.solver;	/* from the first message on */
 	memset(&m, 0, sizeof m);
-	if (hodge_mesh_read(&c, o.mesh, o.format, &m) < 0 ||
-	    hodge_complex_build(&c, &m, &k) < 0 ||
+	if (hodge_mesh_read(&c, o.mesh, o.format, &m) < 0)
+		return hodge_report(&c);
+	hodge_phase(&c, "read", NULL);
+	if (hodge_complex_build(&c, &m, &k) < 0 ||
 	    hodge_star_build(&c, &k, o.star, &s) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "assemble", NULL);
 	for (d = 0; d < 4; d++)
 		if (s.nonpos[d] && !o.indefinite) {
 			hodge_fail(&c, HODGE_ENUM, "%s: the %s star S%d has %d "
@@ -75,6 +78,7 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 		return hodge_report(&c);
 	if (hodge_close_stdout(&c) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "write", NULL);
 	hodge_star_free(&s);
 	hodge_complex_free(&k);
 	hodge_mesh_free(&m);

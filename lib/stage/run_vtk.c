@@ -667,6 +667,7 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 	}
 	if (mesh_load(&c, &set, from, &m) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "read", NULL);
 	if (o.nnames) {
 		for (i = 0; i < o.nnames; i++) {
 			for (j = 0; j < i; j++)
@@ -704,6 +705,7 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 		return hodge_report(&c);
 	if (o.output && hodge_close_stdout(&c) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "write", NULL);
 	if (!o.quiet) {
 		int ncell = 0;
 
