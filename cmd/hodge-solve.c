@@ -27,8 +27,8 @@ static const hodge_opt table[] = {
 static int
 parse(int argc, char **argv, hodge_solve_args *o)
 {
-	hodge_cli cl = {prog, "[-epNqv] [-a route] [-w t|n] [-f name | -F file] [-k 1|2] "
-	    "[-i file]", NULL, table, 0, 0, NULL, 0};
+	hodge_cli cl = {prog, "[-epNqv] [-a route] [-w t|n] [-f name | -F file]\n"
+	    "       [-k 1|2] [-i file]", NULL, table, 0, 0, NULL, 0};
 	const char *arg;
 	int ch, r;
 

@@ -34,9 +34,9 @@ static int
 parse(int argc, char **argv, hodge_split_args *o)
 {
 	static const char old[] = "tnu";
-	hodge_cli cl = {prog, "[-Nqv] [-a route] [-f name | -F file] [-k 1|2] "
-	    "[-m mode] [-r report]\n       [-b X=tags ... | -B object] [-i file]", NULL,
-	    table, 0, 0, NULL, 0};
+	hodge_cli cl = {prog, "[-Nqv] [-a route] [-f name | -F file] [-k 1|2]\n"
+	    "       [-m mode] [-r report] [-b X=tags ... | -B object] "
+	    "[-i file]", NULL, table, 0, 0, NULL, 0};
 	const char *arg;
 	int ch, r;
 	static hodge_opt oldb = {'b', NULL, "name", "", "-b NAME (an object) "

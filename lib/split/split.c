@@ -212,6 +212,16 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			    s->part[2][x] - s->part[3][x];
 		}
 
+	/* a field near the top of the range can overflow in the sums */
+	for (i = 0; i < HODGE_NPARTS; i++)
+		for (size_t x = 0; x < (size_t)n * m; x++)
+			if (!isfinite(s->part[i][x])) {
+				hodge_fail(c, HODGE_ENUM, "the parts (column %d, "
+				    "row %d) are not finite: an overflow of the "
+				    "field's size", (int)(x / n) + 1,
+				    (int)(x % n) + 1);
+				goto out;
+			}
 	if (hodge_split_measure(c, op, k, V, m, s) < 0)
 		goto out;
 	/* the residual of the report: that of the potentials' systems */
