@@ -64,9 +64,9 @@ set_star() {
 		print n, 1; for (i = 0; i < n; i++) print (i % 2 ? "1.7e308" : "-1.7e308") }' \
 		> "$T/V.mtx"
 	# S1 V overflows: refused (it once gave all-zero potentials, exit 0)
-	fails_one_line 3 "^hodge-split: the (right-hand side|parts) \(column 1, row [0-9]+\) (is|are) not finite" \
+	fails_one_line 3 "^hodge-split: the (right-hand side|solution|parts) \(column 1, row [0-9]+\) (is|are) not finite" \
 		hodge-split -q -N -F "$T/V.mtx" -i "$T/s"
-	fails_one_line 3 "^hodge-solve: the right-hand side \(column 1, row [0-9]+\) is not finite" \
+	fails_one_line 3 "^hodge-solve: the (right-hand side|solution) \(column 1, row [0-9]+\) is not finite" \
 		hodge-solve -q -N -F "$T/V.mtx" -i "$T/s"
 }
 

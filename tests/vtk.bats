@@ -25,9 +25,9 @@ setup_file() {
 	hodge-ops -q "$MESHES/torus-cavity.msh" | hodge-lap all |
 		hodge-harm -q > "$d/harm"
 	hodge-field -i "$d/harm" -- '-y/(x^2+y^2) + z*y' 'x/(x^2+y^2) + x*z' \
-	    'sin(2*x)' | hodge-solve -q | hodge-split -q > "$d/s1"
+	    'sin(2*x)' | hodge-solve -q -a paper | hodge-split -q > "$d/s1"
 	hodge-field -k 2 -i "$d/harm" -- 'x + y*z' 'y - x*z' 'z^2' |
-		hodge-solve -q | hodge-split -q > "$d/s2"
+		hodge-solve -q -a paper | hodge-split -q > "$d/s2"
 }
 
 @test "hodge-vtk: VTK reads the mesh: points, tets in stream order, positively oriented" {

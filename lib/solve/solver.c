@@ -343,8 +343,16 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 	}
 	memcpy(B, X, nm * sizeof *B);
 	for (j = 0; j < m; j++)
-		for (i = 0; i < n; i++)
-			B[(size_t)j * n + i] = ldexp(B[(size_t)j * n + i], ex[j]);
+		for (i = 0; i < n; i++) {
+			z = (size_t)j * n + i;
+			B[z] = ldexp(B[z], ex[j]);
+			if (!isfinite(B[z])) {
+				hodge_fail(c, HODGE_ENUM, "the solution (column "
+				    "%d, row %d) is not finite: an overflow of "
+				    "the right-hand side's size", j + 1, i + 1);
+				goto out;
+			}
+		}
 	for (j = 0; j < m; j++) {
 		double r = nb[j] > 0 ? best[j] / nb[j] : 0;
 		if (resid)
