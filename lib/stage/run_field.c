@@ -170,6 +170,8 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	prog = progname;
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;
+	c.verbose = o.verbose;
+	c.solver = o.solver;
 	nfield = o.nexpr / 3;
 	/* every expression is checked before any input is read */
 	if (!(ex = hodge_calloc(&c, (size_t)o.nexpr, sizeof *ex)))
@@ -200,6 +202,7 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	if (o.data && !(data = read_samples(&c, &o, set.mesh,
 	    o.at == HODGE_AT_VERTICES ? nv : nt, &nfield)))
 		return hodge_report(&c);
+	hodge_phase(&c, "read", NULL);
 	/* a field replaces an older field of its name, nothing else */
 	old = hodge_set_find(&set, o.name);
 	if (!o.co.only_new && old && (strlen(old->kind) != 6 ||
@@ -238,6 +241,7 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 			return hodge_report(&c);
 	}
 
+	hodge_phase(&c, "sample", NULL);
 	if (hodge_obj_check(&c, &obj) < 0)
 		return hodge_report(&c);
 	for (i = 0; !o.co.only_new && i < set.n; i++)
@@ -248,6 +252,7 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 		return hodge_report(&c);
 	if (hodge_close_stdout(&c) < 0)
 		return hodge_report(&c);
+	hodge_phase(&c, "write", NULL);
 	for (i = 0; i < o.nexpr; i++)
 		hodge_expr_free(ex[i]);
 	free(ex);
