@@ -4,6 +4,9 @@
 #   make check      run the bats test suite (ends with "N passed, N failed")
 #   make bench      benchmarks (not part of check)
 #   make demo       the README's main job on a bundled mesh
+#   make check SANITIZE=1  the same with AddressSanitizer, UBSan and
+#                   LeakSanitizer (rebuilds everything; so does going back)
+#   make fuzz       libFuzzer targets in fuzz/ (clang), run each FUZZTIME s
 #   make install PREFIX=/usr/local [DESTDIR=...]
 #   make clean
 
@@ -26,9 +29,16 @@ ARPACK_CFLAGS := $(shell $(PKG_CONFIG) --cflags arpack 2>/dev/null)
 ARPACK_LIBS := $(shell $(PKG_CONFIG) --libs arpack 2>/dev/null || echo -larpack)
 BLAS_LIBS := $(shell $(PKG_CONFIG) --libs lapack blas 2>/dev/null || echo -llapack -lblas)
 
-ALL_CFLAGS = -std=c11 -D_POSIX_C_SOURCE=200809L -fopenmp $(WARN) -Ilib \
+# SANITIZE=1: every error of ASan/UBSan is fatal, leaks too (tests/run
+# sets the options).
+ifeq ($(SANITIZE),1)
+SAN_FLAGS = -fsanitize=address,undefined,float-cast-overflow \
+	-fno-sanitize-recover=all -fno-omit-frame-pointer
+endif
+
+ALL_CFLAGS = $(SAN_FLAGS) -std=c11 -D_POSIX_C_SOURCE=200809L -fopenmp $(WARN) -Ilib \
 	$(SS_CFLAGS) $(ARPACK_CFLAGS) $(CFLAGS)
-LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(BLAS_LIBS) -fopenmp -lm
+LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(BLAS_LIBS) -fopenmp -lm $(SAN_FLAGS)
 
 LIBDIRS = util mesh dec solve split field stream stage
 LIBSRC = $(foreach d,$(LIBDIRS),$(wildcard lib/$(d)/*.c))
@@ -40,7 +50,15 @@ MAN57 = $(wildcard man/*.5) $(wildcard man/*.7)
 
 all: $(CMDS)
 
-LIBHDR = lib/hodge.h lib/hodge_stage.h lib/impl.h $(wildcard lib/*/*.h)
+LIBHDR = lib/hodge.h lib/hodge_stage.h lib/impl.h $(wildcard lib/*/*.h) \
+	lib/.flags
+
+# The compiler and flags of the last build: a change (SANITIZE=1 and
+# back) rebuilds everything.
+FLAGS_NOW := $(CC) $(ALL_CFLAGS) $(LDLIBS) $(LDFLAGS)
+ifneq ($(FLAGS_NOW),$(shell cat lib/.flags 2>/dev/null))
+$(shell printf '%s\n' '$(FLAGS_NOW)' > lib/.flags)
+endif
 
 lib/%.o: lib/%.c $(LIBHDR)
 	$(CC) $(ALL_CFLAGS) -c -o $@ $<
@@ -49,14 +67,14 @@ lib/libhodge.a: $(LIBOBJ)
 	rm -f $@
 	ar rcs $@ $(LIBOBJ)
 
-cmd/%: cmd/%.c lib/libhodge.a lib/hodge.h lib/hodge_stage.h
+cmd/%: cmd/%.c lib/libhodge.a lib/hodge.h lib/hodge_stage.h lib/.flags
 	$(CC) $(ALL_CFLAGS) -o $@ $< lib/libhodge.a $(LDLIBS) $(LDFLAGS)
 
 scripts/genmesh: scripts/genmesh.c
 	$(CC) -std=c11 -O2 $(WARN) -o $@ $< -lm
 
 check: all scripts/genmesh
-	tests/run
+	HODGE_SANITIZE=$(SANITIZE) tests/run
 
 bench: all scripts/genmesh
 	scripts/bench
@@ -75,7 +93,7 @@ install: all
 		s=$${f##*.}; install -m 644 $$f $(DESTDIR)$(MANDIR)/man$$s; done
 
 clean:
-	rm -f lib/*.o lib/*/*.o lib/libhodge.a $(CMDS) scripts/genmesh
+	rm -f lib/*.o lib/*/*.o lib/libhodge.a lib/.flags $(CMDS) scripts/genmesh
 	rm -rf tests/tmp
 
 .PHONY: all check bench demo install clean

@@ -52,6 +52,15 @@ int hodge_obj_check(hodge_ctx *c, const hodge_obj *o);
  * HODGE_ENUM, before anything is written, for a non-finite value). */
 int hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o);
 
+/*
+ * The last line of a stage's stream: "%hodge end N", N the objects it
+ * wrote.  Readers refuse a stream whose last objects no marker closes
+ * (a stage that failed half-way leaves such a prefix); a lone object
+ * without one (hodge-get's files, scipy's) is a stream too.  0, or -1
+ * with HODGE_EIO recorded.
+ */
+int hodge_stream_end(hodge_ctx *c, FILE *f, int nobj);
+
 /* Buffered, strict reader of a stream of objects. */
 typedef struct hodge_reader hodge_reader;
 hodge_reader *hodge_reader_open(hodge_ctx *c, FILE *f, const char *name);

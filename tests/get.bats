@@ -35,7 +35,7 @@ index_of() { # stream name -> the object's number in the stream, as 001
 split_stream() { # stream dir: each object's text as it stands, dir/001 ...
 	mkdir -p "$2"
 	awk -v d="$2" '/^%%MatrixMarket/ { if (f) close(f); f = sprintf("%s/%03d", d, ++k) }
-		{ print > f }' "$1"
+		/^%hodge end/ { next } { print > f }' "$1"
 }
 
 expected_list() { # stream -> the listing of hodge-get.1, made with awk
@@ -132,9 +132,12 @@ fails_quick() {
 	split_stream "$S" "$T/obj"
 	o() { echo "$T/obj/$(index_of "$S" "$1")"; }
 	hodge-get -i "$S" S1 D0 vertices betti > "$T/got"
-	cat "$(o S1)" "$(o D0)" "$(o vertices)" "$(o betti)" | cmp - "$T/got"
+	# several objects are a stream: the end marker follows them
+	{ cat "$(o S1)" "$(o D0)" "$(o vertices)" "$(o betti)"
+		echo '%hodge end 4'; } | cmp - "$T/got"
 	# a name given twice is written twice
-	hodge-get -i "$S" betti betti | cmp - <(cat "$(o betti)" "$(o betti)")
+	hodge-get -i "$S" betti betti |
+		cmp - <(cat "$(o betti)" "$(o betti)"; echo '%hodge end 2')
 }
 
 @test "hodge-get: every object taken out and concatenated is the stream, byte for byte" {
@@ -178,7 +181,9 @@ EOF
 	assert_equal "$output" ""
 	assert_equal "$stderr" ""
 	diff <(ls "$T/ops") <(names_of "$S" | sed 's/$/.mtx/' | sort)
-	cat $(names_of "$S" | sed "s|^|$T/ops/|; s|\$|.mtx|") | cmp - "$S"
+	# (with the stream's end marker, which no lone object has)
+	{ cat $(names_of "$S" | sed "s|^|$T/ops/|; s|\$|.mtx|"); tail -n 1 "$S"; } |
+		cmp - "$S"
 	# each file is what hodge-get NAME writes
 	hodge-get -i "$S" S2 | cmp - "$T/ops/S2.mtx"
 	# an existing directory is fine; the files are rewritten
@@ -205,7 +210,8 @@ S3.mtx"
 
 @test "hodge-get -d: refuses an object without a name, skips it when names are given" {
 	# a named stream with a scipy matrix (no name, no mesh) in the middle
-	{ hodge-get -i "$S" betti; cat "$SW/coo.mtx"; hodge-get -i "$S" S3; } > "$T/s"
+	{ hodge-get -i "$S" betti; cat "$SW/coo.mtx"; hodge-get -i "$S" S3
+		echo '%hodge end 3'; } > "$T/s"
 	fails_cleanly 1 hodge-get -d "$T/d" -i "$T/s"
 	[[ "$stderr" == "hodge-get: $T/s:8: object without a name: -d needs names"* ]] ||
 		fail "$stderr"
@@ -495,12 +501,19 @@ EOF
 }
 
 @test "hodge-get: a truncated object at the end of a real stream" {
+	# the last line is the end marker, the one before it S3's last entry
 	n=$(grep -c '' "$S")
-	head -n $((n - 1)) "$S" > "$T/bad.mtx"
+	head -n $((n - 2)) "$S" > "$T/bad.mtx"
 	l=$(grep -n '^%%MatrixMarket' "$S" | tail -n 1 | cut -d: -f1)
 	for args in S1 -l "-d $T/d"; do
 		fails_quick 1 hodge-get -i "$T/bad.mtx" $args
-		assert_equal "$stderr" "hodge-get: $T/bad.mtx:$n: object 'S3' (line $l): expected 2193 entries, got 2192"
+		assert_equal "$stderr" "hodge-get: $T/bad.mtx:$((n - 1)): object 'S3' (line $l): expected 2193 entries, got 2192"
+	done
+	# without its end marker the stream is a prefix: refused too
+	head -n $((n - 1)) "$S" > "$T/cut.mtx"
+	for args in S1 -l "-d $T/d"; do
+		fails_quick 1 hodge-get -i "$T/cut.mtx" $args
+		assert_equal "$stderr" "hodge-get: $T/cut.mtx:$((n - 1)): the stream ends before its end marker ('%hodge end N' after object 'S3' (line $l)): the stage that wrote it failed, or the stream was cut"
 	done
 }
 
@@ -679,12 +692,9 @@ EOF
 	hodge-get -i "$T/both" $names | cmp - "$f"
 	hodge-get -d "$T/d" -i "$T/both"
 	hodge-get -i "$f" D2 | cmp - "$T/d/D2.mtx"
-	# and a last line without its newline
+	# but a last line without its newline is an input cut short (a
+	# 0.10352382881045141 cut to 0.1035238288 would read as a number)
 	printf '%%%%MatrixMarket matrix array real general\r\n%%hodge name=x  \r\n1 1\r\n0.25' > "$T/nonl"
-	run hodge-get -i "$T/nonl" x
-	assert_success
-	assert_output "%%MatrixMarket matrix array real general
-%hodge name=x
-1 1
-0.25"
+	fails_cleanly 1 hodge-get -i "$T/nonl" x
+	assert_equal "$stderr" "hodge-get: $T/nonl:4: object 'x': the input is cut short: its last line '0.25' (entry 1 of 1) has no newline"
 }

@@ -84,3 +84,98 @@ set_star() {
 	cmp <(sed 's/v[12]//' "$T/r1") <(sed 's/v[12]//' "$T/r2")
 	! grep -q nan "$T/r2"
 }
+
+# ---- issue 10: damaged data must not pass with exit 0 ------------------
+
+@test "hardening: a stream cut inside its last value line" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	hodge-field -N -i "$T/s" 'y' 0 0 > "$T/v"
+	# 0.10352382881045141 read as 0.1035238288: no newline at the end
+	printf '%%%%MatrixMarket matrix array real general\n%%hodge name=V\n2 1\n0.5\n0.1035238288' > "$T/cut"
+	fails_one_line 1 "^hodge-get: $T/cut:5: object 'V': the input is cut short: its last line '0.1035238288' \(entry 2 of 2\) has no newline$" \
+		hodge-get -i "$T/cut" V
+	# a stage stream cut anywhere inside a line
+	head -c 100000 "$T/s" > "$T/cut2"
+	fails_one_line 1 'cut short|expected [0-9]+ entries' hodge-lap -i "$T/cut2" 1t
+	# and a field file cut inside its last line
+	head -c -2 "$T/v" | sed '$d' > "$T/vcut"
+	head -c -3 "$T/vcut" > "$T/vcut2"
+	fails_one_line 1 'cut short' hodge-split -q -N -F "$T/vcut2" -i "$T/s"
+}
+
+@test "hardening: a stage stream cut at an object boundary (no end marker)" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	# what hodge-ops leaves when it dies after the objects up to faces
+	l=$(grep -n '^%%MatrixMarket' "$T/s" | sed -n 6p | cut -d: -f1)
+	head -n $((l - 1)) "$T/s" > "$T/prefix"
+	fails_one_line 1 "^hodge-lap: $T/prefix:$((l - 1)): the stream ends before its end marker \('%hodge end N' after object 'faces' \(line [0-9]+\)\): the stage that wrote it failed, or the stream was cut$" \
+		hodge-lap -i "$T/prefix" 1t
+	fails_one_line 1 'the stream ends before its end marker' hodge-get -i "$T/prefix" edges
+	fails_one_line 1 'the stream ends before its end marker' hodge-field -i "$T/prefix" 1 0 0
+	# every stage ends its stream with the marker
+	[ "$(tail -n 1 "$T/s")" = "%hodge end 21" ]
+	hodge-lap -N -i "$T/s" 1t | tail -n 1 | grep -qx '%hodge end 1'
+	# a marker that counts more objects than there are
+	{ sed '$d' "$T/s"; echo '%hodge end 22'; } > "$T/more"
+	fails_one_line 1 'the end marker counts 22 objects, but 21 precede it' \
+		hodge-lap -i "$T/more" 1t
+	# streams concatenate: each run's marker closes its own objects
+	hodge-lap -N -i "$T/s" 1t > "$T/l"
+	cat "$T/s" "$T/l" | hodge-get -l | grep -q '^L1t'
+}
+
+@test "hardening: -F with more after its one object" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	hodge-field -N -i "$T/s" 'y' 0 0 > "$T/v"
+	{ cat "$T/v"; echo garbage; } > "$T/vg"
+	fails_one_line 1 "^hodge-split: $T/vg:[0-9]+: expected a banner or the end of input after the end marker of line [0-9]+, got 'garbage'$" \
+		hodge-split -q -N -F "$T/vg" -i "$T/s"
+	{ sed '$d' "$T/v"; echo garbage; } > "$T/vg2"
+	fails_one_line 1 "got 'garbage'" hodge-solve -q -N -F "$T/vg2" -i "$T/s"
+	cat "$T/v" "$T/v" > "$T/vv"
+	fails_one_line 1 "a second object after the field: a field file holds one object$" \
+		hodge-split -q -N -F "$T/vv" -i "$T/s"
+	# a plain scipy file (no marker, no metadata) is still a field file
+	"$PYTHON" -c "
+import numpy, scipy.io, sys
+n = int(sys.argv[1])
+scipy.io.mmwrite(sys.argv[2], numpy.ones((n, 1)))" \
+		"$(grep -A1 'name=D0' "$T/s" | tail -n 1 | cut -d' ' -f1)" "$T/plain.mtx"
+	hodge-split -q -N -F "$T/plain.mtx" -i "$T/s" > /dev/null
+}
+
+@test "hardening: an incidence matrix D_k with a bad row" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	# D0 row 1 as +1 +1: an edge that enters both its vertices
+	set_star "$T/s" D0 1 > "$T/d0"
+	fails_one_line 1 "^hodge-lap: <stdin>: object 'D0' \(line [0-9]+\): row 1 is not -1 and \+1" \
+		bash -c "hodge-lap 1t < '$T/d0'"
+	set_star "$T/s" D1 2 > "$T/d1"
+	fails_one_line 1 "object 'D1' \(line [0-9]+\): row 1 has the value 2, an incidence matrix only \+1 and -1" \
+		hodge-lap -i "$T/d1" 1t
+	# D2 with a row of 3 entries: the first entry moved to another row
+	awk '/name=D2/ { d = 1 } d && /^[0-9]+ [0-9]+ -?1$/ && !done { if (n++) { $1 = 2; done = 1 } }
+		{ print }' "$T/s" > "$T/d2"
+	fails_one_line 1 "object 'D2' \(line [0-9]+\): row 1 has 3 entries, an incidence matrix D2 has 4 in every row" \
+		hodge-lap -i "$T/d2" 1t
+}
+
+@test "hardening: hex floats and other non-decimal numbers in a mesh" {
+	for tok in 0x1p0 0x10 1e 1.5f ".e5" "1_0"; do
+		awk -v t="$tok" 'NR == 3 { $2 = t } { print }' "$MESHES/one-tet.node" > "$T/m.node"
+		cp "$MESHES/one-tet.ele" "$T/m.ele"
+		fails_one_line 1 "^hodge-ops: $T/m.node:3: expected an x coordinate \(a decimal number\), got '$tok'$" \
+			hodge-ops "$T/m.node"
+	done
+	# the same in Gmsh and Medit meshes
+	awk '/^\$Nodes/ { n = NR } n && NR == n + 4 { $2 = "0x1p-2" } { print }' \
+		"$MESHES/torus.msh" > "$T/h.msh"
+	fails_one_line 1 "got '0x1p-2'" hodge-ops "$T/h.msh"
+	awk '$1 == "Vertices" { n = NR } n && NR == n + 2 { $1 = "0X1P0" } { print }' \
+		"$MESHES/shell.mesh" > "$T/h.mesh"
+	fails_one_line 1 "got '0X1P0'" hodge-ops "$T/h.mesh"
+	# an integer field in hex
+	awk 'NR == 2 { $2 = "0x2" } { print }' "$MESHES/one-tet.ele" > "$T/m.ele"
+	cp "$MESHES/one-tet.node" "$T/m.node"
+	fails_one_line 1 "got '0x2'" hodge-ops "$T/m.node"
+}

@@ -78,6 +78,8 @@ entries() { # object of a stream file -> its data lines
 		echo "%hodge name=regions $id rows=faces cols=region"
 		hodge-get -i "$T/ops" face_tag | grep -v '^%' |
 			awk 'NR == 1 { print; next } { print ($1 == 0 ? 0 : $1 == 2 || $1 == 3 ? 2 : 1) }'
+		# objects with a mesh id are closed by an end marker (hodge.5)
+		echo '%hodge end 2'
 	} > "$T/lab"
 	hodge-lap -N -B regions -i "$T/lab" 1A | hodge-get L1A | grep -v '^%' > "$T/a"
 	hodge-lap -N -b n=2,3 -i "$T/ops" 1A | hodge-get L1A | grep -v '^%' > "$T/b"
@@ -98,7 +100,10 @@ entries() { # object of a stream file -> its data lines
 @test "hodge-lap: passes its input through unless -N" {
 	hodge-ops -q "$MESHES/ball.msh" > "$T/ops"
 	hodge-lap -i "$T/ops" 1t > "$T/s"
-	head -c "$(wc -c < "$T/ops")" "$T/s" | cmp - "$T/ops"
+	# all but the input's end marker, then the new objects and a marker
+	sed '$d' "$T/ops" > "$T/body"
+	head -c "$(wc -c < "$T/body")" "$T/s" | cmp - "$T/body"
+	[ "$(tail -n 1 "$T/s")" = "%hodge end $(($(grep -c '^%%MatrixMarket' "$T/ops") + 1))" ]
 	run bash -c "hodge-lap -N -i '$T/ops' 1t | hodge-get -l | cut -f 1"
 	assert_output "L1t"
 }

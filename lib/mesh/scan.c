@@ -50,6 +50,14 @@ hodge_scan_load(hodge_ctx *c, hodge_scan *s, FILE *f, const char *name,
 		n = fread(s->buf + s->len, 1, cap - 1 - s->len, f);
 		if (n == 0)
 			break;
+		/* A text mesh has no NUL byte: refuse binary input (or
+		 * /dev/zero) at once rather than read it all. */
+		if ((p = memchr(s->buf + s->len, '\0', n))) {
+			hodge_fail(c, HODGE_EDATA, "%s: a NUL byte at offset "
+			    "%zu: this is not a text mesh", name,
+			    (size_t)(p - s->buf));
+			goto fail;
+		}
 		s->len += n;
 	}
 	if (ferror(f)) {
@@ -58,6 +66,9 @@ hodge_scan_load(hodge_ctx *c, hodge_scan *s, FILE *f, const char *name,
 		goto fail;
 	}
 	s->buf[s->len] = '\0';
+	/* A UTF-8 byte order mark is not part of the text (Gmsh skips it). */
+	if (s->len >= 3 && memcmp(s->buf, "\xEF\xBB\xBF", 3) == 0)
+		s->pos = 3;
 	return 0;
 fail:
 	free(s->buf);
@@ -126,20 +137,34 @@ hodge_scan_is(const hodge_scan *s, const char *word)
 	return s->tok && s->toklen == n && strncasecmp(s->tok, word, n) == 0;
 }
 
+/* The token, short and printable: other bytes (control bytes, a BOM,
+ * any non-ASCII) as \xHH. */
 const char *
 hodge_scan_show(hodge_scan *s)
 {
-	size_t n = s->toklen, max = sizeof s->show - 4;
+	static const char hex[] = "0123456789abcdef";
+	size_t i, o = 0, max = sizeof s->show - 4;
 
 	if (!s->tok)
 		return "end of file";
-	if (n > max) {
-		memcpy(s->show, s->tok, max);
-		memcpy(s->show + max, "...", 4);
-	} else {
-		memcpy(s->show, s->tok, n);
-		s->show[n] = '\0';
+	for (i = 0; i < s->toklen; i++) {
+		unsigned char ch = (unsigned char)s->tok[i];
+		size_t w = ch >= ' ' && ch <= '~' && ch != '\\' ? 1 : 4;
+
+		if (o + w > max) {
+			memcpy(s->show + o, "...", 4);
+			return s->show;
+		}
+		if (w == 1)
+			s->show[o++] = (char)ch;
+		else {
+			s->show[o++] = '\\';
+			s->show[o++] = 'x';
+			s->show[o++] = hex[ch >> 4];
+			s->show[o++] = hex[ch & 15];
+		}
 	}
+	s->show[o] = '\0';
 	return s->show;
 }
 
@@ -216,6 +241,45 @@ hodge_scan_long(hodge_scan *s, long lo, long hi, const char *what, long *v)
 	return 0;
 }
 
+/* [+-] digits [. digits] [e [+-] digits], a digit in the mantissa */
+static int
+decimal(const char *p, size_t n)
+{
+	const char *e = p + n;
+	int any = 0;
+
+	if (p < e && (*p == '+' || *p == '-'))
+		p++;
+	for (; p < e && *p >= '0' && *p <= '9'; p++)
+		any = 1;
+	if (p < e && *p == '.')
+		for (p++; p < e && *p >= '0' && *p <= '9'; p++)
+			any = 1;
+	if (!any)
+		return 0;
+	if (p < e && (*p == 'e' || *p == 'E')) {
+		if (++p < e && (*p == '+' || *p == '-'))
+			p++;
+		if (p == e || *p < '0' || *p > '9')
+			return 0;
+		while (p < e && *p >= '0' && *p <= '9')
+			p++;
+	}
+	return p == e;
+}
+
+static int
+nonfinite(const char *p, size_t n)
+{
+	if (n && (*p == '+' || *p == '-')) {
+		p++;
+		n--;
+	}
+	return (n == 3 && (strncasecmp(p, "nan", 3) == 0 ||
+	    strncasecmp(p, "inf", 3) == 0)) ||
+	    (n == 8 && strncasecmp(p, "infinity", 8) == 0);
+}
+
 int
 hodge_scan_real(hodge_scan *s, const char *what, double *v)
 {
@@ -224,8 +288,13 @@ hodge_scan_real(hodge_scan *s, const char *what, double *v)
 	if (!hodge_scan_next(s))
 		return hodge_scan_fail(s, "unexpected end of file, expected %s",
 		    what);
-	/* The token ends at a blank, a '#' or the final NUL, none of which
+	/* Decimal only: strtod would also take hex (0x1p0), and nan and
+	 * inf are left to it for the callers' "not finite" message.  The
+	 * token ends at a blank, a '#' or the final NUL, none of which
 	 * strtod takes, so it cannot read past the token. */
+	if (!decimal(s->tok, s->toklen) && !nonfinite(s->tok, s->toklen))
+		return hodge_scan_fail(s, "expected %s (a decimal number), got "
+		    "'%s'", what, hodge_scan_show(s));
 	*v = strtod(s->tok, &end);
 	if (end != s->tok + s->toklen)
 		return hodge_scan_fail(s, "expected %s (a number), got '%s'",

@@ -21,12 +21,16 @@ head(hodge_obj *o, const hodge_complex *k, const char *name,
 	snprintf(o->cols, sizeof o->cols, "%s", cols);
 }
 
+/* Objects written so far, for the end marker. */
+static int nput;
+
 /* Write o, then free it: one object in memory at a time. */
 static int
 put(hodge_ctx *c, FILE *f, hodge_obj *o)
 {
 	int rc = hodge_obj_write(c, f, o);
 
+	nput++;
 	hodge_obj_free(o);
 	return rc;
 }
@@ -147,6 +151,7 @@ hodge_emit_complex(hodge_ctx *c, FILE *f, const hodge_complex *k,
 	long i;
 	int d;
 
+	nput = 0;
 	head(&o, k, "betti", "betti", "count");
 	if (array(c, &o, HODGE_MM_INTEGER, 4, 1) < 0)
 		return -1;
@@ -230,5 +235,5 @@ hodge_emit_complex(hodge_ctx *c, FILE *f, const hodge_complex *k,
 	for (d = 0; d < 4; d++)
 		if (star(c, f, k, s, d) < 0)
 			return -1;
-	return 0;
+	return hodge_stream_end(c, f, nput);
 }

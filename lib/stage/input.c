@@ -33,6 +33,24 @@ hodge_field_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
 			return -1;
 		}
 		got = hodge_reader_next(r, &own);
+		/* One object, then the end (or its end marker): anything
+		 * more is not a field file. */
+		if (got == 1) {
+			hodge_obj more;
+			int next = hodge_reader_next(r, &more);
+
+			if (next != 0) {
+				if (next == 1) {
+					hodge_fail(c, HODGE_EDATA, "%s:%ld: a "
+					    "second object after the field: a "
+					    "field file holds one object",
+					    file, more.line);
+					hodge_obj_free(&more);
+				}
+				got = -1;
+				hodge_obj_free(&own);
+			}
+		}
 		hodge_reader_close(r);
 		if (f != stdin)
 			fclose(f);

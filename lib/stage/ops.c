@@ -30,7 +30,8 @@ column(hodge_ctx *c, hodge_set *s, const char *name, const char *from,
 		return -1;
 	for (i = 0; i < n; i++) {
 		double v = o->v[i];
-		if (v != (int)v || v < lo || v > hi)
+		/* the range first: (int)1e300 is undefined */
+		if (!(v >= lo && v <= hi) || v != (int)v)
 			return hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
 			    "(line %ld): entry %ld is %g, expected an integer "
 			    "in %d..%d", from, name, o->line, i + 1, v, lo, hi);
@@ -38,6 +39,43 @@ column(hodge_ctx *c, hodge_set *s, const char *name, const char *from,
 			(*out)[i] = (int)v;
 		if (mask)
 			(*mask)[i] = (unsigned char)v;
+	}
+	return 0;
+}
+
+/*
+ * D_d is an incidence matrix: every row (a (d+1)-simplex) has d + 2
+ * entries, each +1 or -1; a row of D0 (an edge) is -1 at its first
+ * vertex and +1 at its second, so one of each.
+ */
+static int
+incidence_ok(hodge_ctx *c, const hodge_csr *D, int d, const char *name,
+    const hodge_obj *o, const char *from)
+{
+	int i;
+	long q;
+
+	for (i = 0; i < D->nrows; i++) {
+		int neg = 0;
+
+		if (D->p[i + 1] - D->p[i] != d + 2)
+			return hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
+			    "(line %ld): row %d has %ld entries, an incidence "
+			    "matrix %s has %d in every row", from, name,
+			    o->line, i + 1, D->p[i + 1] - D->p[i], name, d + 2);
+		for (q = D->p[i]; q < D->p[i + 1]; q++) {
+			if (D->x[q] != 1 && D->x[q] != -1)
+				return hodge_fail(c, HODGE_EDATA, "%s: object "
+				    "'%s' (line %ld): row %d has the value %g, "
+				    "an incidence matrix only +1 and -1", from,
+				    name, o->line, i + 1, D->x[q]);
+			neg += D->x[q] < 0;
+		}
+		if (d == 0 && neg != 1)
+			return hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
+			    "(line %ld): row %d is not -1 and +1: an edge "
+			    "leaves one vertex and enters another", from, name,
+			    o->line, i + 1);
 	}
 	return 0;
 }
@@ -63,7 +101,8 @@ hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 			goto fail;
 		}
 		op->n[d + 1] = (int)o->nrows;
-		if (hodge_csr_from_obj(c, &op->D[d], o) < 0)
+		if (hodge_csr_from_obj(c, &op->D[d], o) < 0 ||
+		    incidence_ok(c, &op->D[d], d, dn[d], o, from) < 0)
 			goto fail;
 	}
 	for (d = 0; d < 4; d++) {

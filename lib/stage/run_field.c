@@ -97,7 +97,7 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	const char *from;
 	FILE *in = stdin;
 	double *xyz;
-	int *simp, ns, i, nfield;
+	int *simp, ns, i, nfield, nout = 0;
 	long nv;
 
 	prog = progname;
@@ -161,10 +161,11 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	if (hodge_obj_check(&c, &obj) < 0)
 		return hodge_report(&c);
 	for (i = 0; !o.co.only_new && i < set.n; i++)
-		if (&set.obj[i] != old &&
-		    hodge_obj_write(&c, stdout, &set.obj[i]) < 0)
+		if (&set.obj[i] != old && (nout++,
+		    hodge_obj_write(&c, stdout, &set.obj[i]) < 0))
 			return hodge_report(&c);
-	if (hodge_obj_write(&c, stdout, &obj) < 0)
+	if (hodge_obj_write(&c, stdout, &obj) < 0 ||
+	    hodge_stream_end(&c, stdout, nout + 1) < 0)
 		return hodge_report(&c);
 	if (hodge_close_stdout(&c) < 0)
 		return hodge_report(&c);

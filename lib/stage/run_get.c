@@ -175,6 +175,10 @@ run(hodge_ctx *c, const hodge_get_args *op, FILE *in, const char *file)
 	for (k = 0; rc == 0 && !op->list && !op->dir && k < op->nnames; k++)
 		rc = hodge_obj_write(c, stdout,
 		    hodge_set_find(&got, op->names[k]));
+	/* Several objects are a stream, which ends in its marker; one is
+	 * a plain .mtx file (hodge.5). */
+	if (rc == 0 && !op->list && !op->dir && op->nnames > 1)
+		rc = hodge_stream_end(c, stdout, op->nnames);
 	hodge_set_free(&got);
 	free(all.o);
 	return rc < 0 ? -1 : 0;

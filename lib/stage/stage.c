@@ -50,5 +50,7 @@ hodge_stage_write(hodge_ctx *c, const hodge_set *in, const hodge_set *out,
 	for (i = 0; i < out->n; i++)
 		if (hodge_obj_write(c, stdout, &out->obj[i]) < 0)
 			return -1;
+	if (hodge_stream_end(c, stdout, (only_new ? 0 : in->n) + out->n) < 0)
+		return -1;
 	return hodge_close_stdout(c);
 }

@@ -216,18 +216,23 @@ hodge_rd_read_entries(hodge_reader *r, hodge_obj *o, long lines)
 	while (k < lines) {
 		p = r->pos;
 		r->ls[0] = p;
-		/* p passes the end only after a last line without newline. */
-		for (n = 0; n < MAXBATCH && k + n < lines && p <= r->len; ) {
-			q = memchr(r->buf + p, '\n', r->len - p);
-			if (!q) {
-				if (!r->eof || p == r->len)
-					break;
-				q = r->buf + r->len;
-			}
+		/* Whole lines only: a last line without its newline is an
+		 * input cut short (0.1035238288 of 0.10352382881045141). */
+		for (n = 0; n < MAXBATCH && k + n < lines && p < r->len; ) {
+			if (!(q = memchr(r->buf + p, '\n', r->len - p)))
+				break;
 			p = (size_t)(q - r->buf) + 1;
 			r->ls[++n] = p;
 		}
 		if (n == 0) {
+			if (r->eof && r->pos < r->len) {
+				char show[MAXSHOW + 4];
+
+				return hodge_rd_bad(r, r->line + 1, o, "the input "
+				    "is cut short: its last line '%s' (entry %ld "
+				    "of %ld) has no newline", hodge_rd_show(r->buf +
+				    r->pos, r->buf + r->len, show), k + 1, lines);
+			}
 			if (r->eof)
 				return hodge_rd_bad(r, r->line + 1, NULL, "%s: expected "
 				    "%ld entries, got %ld",

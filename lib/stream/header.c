@@ -22,6 +22,14 @@ hodge_rd_is_banner(const char *s)
 }
 
 int
+hodge_rd_is_marker(const char *s)
+{
+	return strncmp(s, END_MARKER, sizeof END_MARKER - 1) == 0 &&
+	    (s[sizeof END_MARKER - 1] == '\0' ||
+	    isblank_(s[sizeof END_MARKER - 1]));
+}
+
+int
 hodge_rd_parse_banner(hodge_reader *r, hodge_obj *o, const char *s, const char *e)
 {
 	const char *w[5], *we[5], *p = s + 14;

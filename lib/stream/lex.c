@@ -122,8 +122,19 @@ hodge_rd_next_line(hodge_reader *r, char **s, char **e)
 		if (hodge_rd_fill(r) < 0)
 			return -1;
 	}
-	if (!q)
-		q = r->buf + r->len;
+	if (!q) {
+		char show[MAXSHOW + 4];
+
+		r->line++;
+		return hodge_rd_bad(r, r->line, NULL, "the input is cut short: "
+		    "its last line '%s' has no newline",
+		    hodge_rd_show(r->buf + r->pos, r->buf + r->len, show));
+	}
+	/* A UTF-8 byte order mark before the first line, as some editors
+	 * write it, is not part of the line. */
+	if (r->line == 0 && r->pos == 0 && r->len >= 3 &&
+	    memcmp(r->buf, "\xEF\xBB\xBF", 3) == 0)
+		r->pos = 3;
 	*s = r->buf + r->pos;
 	r->pos = (size_t)(q - r->buf) + (q < r->buf + r->len);
 	r->line++;

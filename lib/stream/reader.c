@@ -29,6 +29,7 @@ hodge_reader_open(hodge_ctx *c, FILE *f, const char *name)
 		return NULL;
 	}
 	strcpy(r->name, name ? name : "<stdin>");
+	r->firstmeshed = -1;
 	r->buf[0] = '\0';
 	return r;
 }
@@ -44,6 +45,56 @@ hodge_reader_close(hodge_reader *r)
 	free(r);
 }
 
+/* "%hodge end N": N must count the objects since the last marker. */
+static int
+end_marker(hodge_reader *r, const char *s, const char *e)
+{
+	const char *p = s + sizeof END_MARKER - 1, *w, *we;
+	unsigned long long n;
+	char q[MAXSHOW + 4];
+
+	if (!(w = hodge_rd_word(&p, e, &we)) || hodge_rd_word(&p, e, &we) ||
+	    hodge_rd_scan_uint(w, we, INT_MAX, &n) < 0)
+		return hodge_rd_bad(r, r->line, NULL, "bad end marker '%s': "
+		    "expected '%s N'", hodge_rd_show(s, e, q), END_MARKER);
+	/* The marker closes the last n objects; objects before them,
+	 * written by hand or by scipy, must not be a stage's (a mesh id). */
+	if ((int)n > r->since)
+		return hodge_rd_bad(r, r->line, NULL, "the end marker counts "
+		    "%llu object%s, but %d precede%s it%s: objects were lost",
+		    n, n == 1 ? "" : "s", r->since, r->since == 1 ? "s" : "",
+		    r->marks ? " since the previous marker" : "");
+	if (r->firstmeshed >= 0 && r->firstmeshed < r->since - (int)n)
+		return hodge_rd_bad(r, r->line, NULL, "the end marker counts "
+		    "%llu object%s, but %d with a mesh id precede%s it%s: the "
+		    "stream was cut and joined, or objects were added", n,
+		    n == 1 ? "" : "s", r->since - r->firstmeshed,
+		    r->since - r->firstmeshed == 1 ? "s" : "",
+		    r->marks ? " since the previous marker" : "");
+	r->since = 0;
+	r->meshed = 0;
+	r->firstmeshed = -1;
+	r->marks++;
+	r->markline = r->line;
+	return 0;
+}
+
+/*
+ * The end of the input: objects with a mesh id come from a stage, and
+ * an end marker must close them, except a lone object (a .mtx file of
+ * hodge-get).  Objects without one (written by hand, by scipy) need no
+ * marker.
+ */
+static int
+at_end(hodge_reader *r)
+{
+	if (r->meshed == 0 || (r->marks == 0 && r->nobj == 1))
+		return 0;
+	return hodge_rd_bad(r, r->line, NULL, "the stream ends before its "
+	    "end marker ('%s N' after %s): the stage that wrote it failed, "
+	    "or the stream was cut", END_MARKER, r->prev);
+}
+
 static int
 read_object(hodge_reader *r, hodge_obj *o)
 {
@@ -51,9 +102,22 @@ read_object(hodge_reader *r, hodge_obj *o)
 	long lines = 0, line0;
 	int rc;
 
-	if ((rc = hodge_rd_next_line(r, &s, &e)) <= 0)
-		return rc;
+	for (;;) {
+		if ((rc = hodge_rd_next_line(r, &s, &e)) < 0)
+			return rc;
+		if (rc == 0)
+			return at_end(r) < 0 ? -1 : 0;
+		if (!hodge_rd_is_marker(s))
+			break;
+		if (end_marker(r, s, e) < 0)
+			return -1;
+	}
 	if (!hodge_rd_is_banner(s)) {
+		if (r->nobj > 0 && r->since == 0 && r->marks)
+			return hodge_rd_bad(r, r->line, NULL, "expected a banner "
+			    "or the end of input after the end marker of line "
+			    "%ld, got '%s'", r->markline,
+			    hodge_rd_show(s, e, q));
 		if (r->nobj == 0)
 			return hodge_rd_bad(r, r->line, NULL, "expected a Matrix Market "
 			    "banner " BANNER_FORM ", got '%s'", hodge_rd_show(s, e, q));
@@ -95,5 +159,8 @@ hodge_reader_next(hodge_reader *r, hodge_obj *o)
 		return -1;
 	}
 	r->nobj += rc;
+	if (rc && o->mesh[0] && r->meshed++ == 0)
+		r->firstmeshed = r->since;
+	r->since += rc;
 	return rc;
 }

@@ -31,7 +31,17 @@ struct hodge_reader {
 	char prev[HODGE_NAMELEN + 40]; /* the last object, for messages */
 	long prevlines;
 	int nobj;
+	int since;             /* objects since the last end marker */
+	int marks;             /* end markers read */
+	int meshed;            /* of those, how many have a mesh id */
+	int firstmeshed;       /* the first of them with one (-1: none) */
+	long markline;         /* line of the last one */
 };
+
+/* The last line of every stage's stream: "%hodge end N", N the number
+ * of objects since the previous marker (or the start). */
+#define END_MARKER "%hodge end"
+int hodge_rd_is_marker(const char *s);
 
 static inline int
 isblank_(int ch)

@@ -504,3 +504,12 @@ hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o)
 	free(buf);
 	return rc;
 }
+
+int
+hodge_stream_end(hodge_ctx *c, FILE *f, int nobj)
+{
+	if (fprintf(f, "%%hodge end %d\n", nobj) < 0)
+		return hodge_fail(c, HODGE_EIO, "write error: %s",
+		    strerror(errno));
+	return 0;
+}

@@ -15,6 +15,8 @@ def split(text):
     """Yield (meta, object text) per object of a stream."""
     chunks, cur = [], []
     for line in text.splitlines(keepends=True):
+        if line.startswith("%hodge end"):
+            continue  # the stream's end marker (hodge.5), not an object's
         if line.startswith("%%MatrixMarket") and cur:
             chunks.append("".join(cur))
             cur = []
