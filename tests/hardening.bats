@@ -179,3 +179,18 @@ scipy.io.mmwrite(sys.argv[2], numpy.ones((n, 1)))" \
 	cp "$MESHES/one-tet.node" "$T/m.node"
 	fails_one_line 1 "got '0x2'" hodge-ops "$T/m.node"
 }
+
+@test "hardening: a closed pipe is a write error (exit 4, one line), not SIGPIPE" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	hodge-field -i "$T/s" y 0 0 > "$T/sv"
+	for c in "hodge-ops -q $MESHES/torus.msh" "hodge-get -i $T/s D1" \
+	    "hodge-lap -i $T/s 1t" "hodge-field -i $T/s y 0 0" \
+	    "hodge-harm -q -i $T/s 1t" "hodge-split -q -i $T/sv" \
+	    "hodge-solve -q -i $T/sv" "hodge-vtk -q -i $T/sv"; do
+		run bash -c "$c 2> '$T/err' | head -c 10 > /dev/null; echo \${PIPESTATUS[0]}"
+		assert_output 4
+		[ "$(wc -l < "$T/err")" -eq 1 ] || fail "$c: $(cat "$T/err")"
+		grep -q '^hodge-[a-z]*: write error.*: Broken pipe$' "$T/err" ||
+			fail "$c: $(cat "$T/err")"
+	done
+}

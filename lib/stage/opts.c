@@ -5,6 +5,7 @@
  * old spellings that still work for one release, with a warning.
  */
 #include <getopt.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -180,6 +181,9 @@ hodge_cli_next(hodge_cli *cl, int argc, char **argv, const char **arg)
 	if (!cl->started) {
 		optind = 1;
 		cl->started = 1;
+		/* A closed pipe is a write error (EPIPE, exit 4, a message),
+		 * not a silent death by SIGPIPE (hodge.7). */
+		signal(SIGPIPE, SIG_IGN);
 	}
 	for (;;) {
 		idx = -1;
