@@ -153,6 +153,29 @@ int hodge_stage_write(hodge_ctx *c, const hodge_set *in,
 /* fflush, ferror and fclose of stdout: a full disk is an error. */
 int hodge_close_stdout(hodge_ctx *c);
 
+/* ---- files a command names (stage/atomic.c) ----------------------- */
+
+/*
+ * Written to a temporary file beside path, renamed over it only when
+ * complete and checked: a failing run leaves the old file (hodge.7).
+ * open; write to f; close (flush, fsync: every write error is known
+ * here); rename.  Any failure removes the temporary; abort does so
+ * explicitly (and is a no-op after rename).
+ */
+typedef struct hodge_atomic {
+	FILE *f;
+	char *tmp;
+	const char *path;
+} hodge_atomic;
+int hodge_atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path);
+int hodge_atomic_close(hodge_ctx *c, hodge_atomic *a);
+int hodge_atomic_rename(hodge_ctx *c, hodge_atomic *a);
+void hodge_atomic_abort(hodge_atomic *a);
+/* All four in one: fill writes the content to f (0, or -1 with the
+ * error recorded). */
+int hodge_atomic_write(hodge_ctx *c, const char *path,
+    int (*fill)(hodge_ctx *, FILE *, void *), void *arg);
+
 /* ---- the command line (stage/opts.c) ------------------------------ */
 
 /*

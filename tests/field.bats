@@ -189,7 +189,10 @@ EOF
 	nin=$output
 	run bash -c "grep -c '^%%MatrixMarket' '$T/s'"
 	assert_equal "$output" "$((nin + 1))"
-	head -c "$(wc -c < "$T/one")" "$T/s" | cmp - "$T/one"
+	# the input but its end marker, the field, then the new marker
+	sed '$d' "$T/one" > "$T/body"
+	head -c "$(wc -c < "$T/body")" "$T/s" | cmp - "$T/body"
+	[ "$(tail -n 1 "$T/s")" = "%hodge end $((nin + 1))" ]
 	id=$(grep -o 'mesh=[0-9a-f]*' "$T/one" | head -n 1)
 	run bash -c "hodge-get -i '$T/s' -l | grep '^V'"
 	assert_output --partial "rows=edges"

@@ -667,11 +667,22 @@ EOF
 		assert_equal "$status" 4
 		assert_output "hodge-get: write error: No space left on device"
 	done
-	# -d: a file that cannot be written, a directory that cannot be made
+	# -d: a file that cannot be written (a 64 kB file size limit; EFBIG,
+	# not SIGXFSZ), a directory that cannot be made
 	mkdir "$T/d"
+	echo old > "$T/d/D1.mtx"
+	fails_cleanly 4 bash -c "trap '' XFSZ; ulimit -f 64; hodge-get -d '$T/d' -i '$S'"
+	[[ "$stderr" =~ ^"hodge-get: "(.*)"$T/d/"[A-Za-z0-9_]+".mtx: write error".*": File too large"$ ]] ||
+		fail "$stderr"
+	# the files are written whole or not at all: the old D1 is left
+	# as it was, and no temporary file
+	assert_equal "$(cat "$T/d/D1.mtx")" old
+	run bash -c "ls '$T/d' | grep -c tmp"
+	assert_output 0
+	# a symbolic link is replaced by the file, not written through
 	ln -s /dev/full "$T/d/S1.mtx"
-	fails_cleanly 4 hodge-get -d "$T/d" -i "$S"
-	assert_equal "$stderr" "hodge-get: $T/d/S1.mtx: write error: No space left on device"
+	hodge-get -d "$T/d" -i "$S" S1
+	[ -f "$T/d/S1.mtx" ] && [ ! -L "$T/d/S1.mtx" ]
 	fails_cleanly 4 hodge-get -d /dev/full/d -i "$S"
 	[[ "$stderr" == "hodge-get: /dev/full/d: "* ]] || fail "$stderr"
 }

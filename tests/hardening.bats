@@ -194,3 +194,30 @@ scipy.io.mmwrite(sys.argv[2], numpy.ones((n, 1)))" \
 			fail "$c: $(cat "$T/err")"
 	done
 }
+
+@test "hardening: hodge-split -r is written whole or not at all" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	hodge-field -i "$T/s" y 0 0 z 0 0 x 0 0 > "$T/sv"
+	mkdir "$T/d"
+	echo old > "$T/d/rep"
+	# a failing run (no such field) leaves the old report, no temporary
+	fails_one_line 1 "no object named 'W'" hodge-split -q -f W -r "$T/d/rep" -i "$T/sv"
+	# a stdout that takes nothing: the old report stays
+	run --separate-stderr bash -c "hodge-split -q -N -r '$T/d/rep' -i '$T/sv' > /dev/full"
+	assert_equal "$status" 4
+	# the report's own write error (a 1 kB file size limit) is found
+	# before the stream goes out: stdout empty
+	fails_one_line 4 "^hodge-split: write error on $T/d/rep: File too large$" \
+		bash -c "trap '' XFSZ; ulimit -f 1; hodge-split -q -N -r '$T/d/rep' -i '$T/sv'"
+	assert_equal "$(cat "$T/d/rep")" old
+	run ls "$T/d"
+	assert_output rep
+	# a report that cannot be created stops the run before any work
+	fails_one_line 4 "^hodge-split: cannot create $T/nodir/rep.tmp.[A-Za-z0-9]+: No such file or directory$" \
+		hodge-split -q -N -r "$T/nodir/rep" -i "$T/sv"
+	# and a good run replaces it
+	hodge-split -q -N -r "$T/d/rep" -i "$T/sv" > /dev/null
+	grep -q '^field V: 1-form' "$T/d/rep"
+	run ls "$T/d"
+	assert_output rep
+}

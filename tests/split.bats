@@ -262,6 +262,7 @@ scipy.io.mmwrite('$T/V.mtx', V)"
 		echo "%hodge name=bc $id rows=faces cols=region"
 		hodge-get -i "$T/ops" face_tag | grep -v '^%' |
 			awk 'NR == 1 { print; next } { print ($1 == 0 ? 0 : $1 == 1 ? 1 : 3) }'
+		echo '%hodge end 1'	# it has a mesh id: closed (hodge.5)
 	} > "$T/lab"
 	hodge-split -q -N -F "$T/V.mtx" -B bc -i "$T/lab" > "$T/a"
 	hodge-split -q -N -F "$T/V.mtx" -b t=1 -b u=2,3 -i "$T/ops" > "$T/b"

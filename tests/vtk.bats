@@ -172,6 +172,7 @@ with open(sys.argv[2], "w") as f:
     f.write("%%%%MatrixMarket matrix array real general\n"
             "%%hodge name=rho mesh=%s rows=tets cols=fields\n%d 1\n" % (mesh, nt))
     f.write("".join("%d\n" % (k + 1) for k in range(nt)))
+    f.write("%hodge end 2\n")  # objects with a mesh id: closed (hodge.5)
 EOF
 	cat "$T/ops" "$T/extra" | hodge-vtk -q u rho boundary0 > "$T/e.vtu"
 	pycheck "$T/ops" "$T/e.vtu" <<'EOF'

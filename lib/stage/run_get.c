@@ -85,6 +85,12 @@ missing(hodge_ctx *c, const hodge_get_args *op, const struct meta *m,
 	    len ? list : "none with a name");
 }
 
+static int
+fill_obj(hodge_ctx *c, FILE *f, void *o)
+{
+	return hodge_obj_write(c, f, o);
+}
+
 /* A name becomes a file name: it must not leave the directory. */
 static int
 write_file(hodge_ctx *c, const char *dir, const hodge_obj *o,
@@ -92,7 +98,6 @@ write_file(hodge_ctx *c, const char *dir, const hodge_obj *o,
 {
 	char path[4096];
 	hodge_ctx wc;
-	FILE *f;
 
 	if (!o->name[0])
 		return hodge_fail(c, HODGE_EDATA, "%s:%ld: object without a "
@@ -105,18 +110,12 @@ write_file(hodge_ctx *c, const char *dir, const hodge_obj *o,
 	    sizeof path)
 		return hodge_fail(c, HODGE_EIO, "%s/%s.mtx: path too long",
 		    dir, o->name);
-	if (!(f = fopen(path, "w")))
-		return hodge_fail(c, HODGE_EIO, "%s: %s", path,
-		    strerror(errno));
-	/* A context of its own, to say which file the write error was in. */
+	/* Whole or not at all (stage/atomic.c); a context of its own, to
+	 * say which file a write error was in. */
 	hodge_ctx_init(&wc, prog);
-	if (hodge_obj_write(&wc, f, o) < 0) {
-		fclose(f);
-		return hodge_fail(c, wc.status, "%s: %s", path, wc.msg);
-	}
-	if (fclose(f) == EOF)
-		return hodge_fail(c, HODGE_EIO, "%s: write error: %s", path,
-		    strerror(errno));
+	if (hodge_atomic_write(&wc, path, fill_obj, (void *)o) < 0)
+		return strstr(wc.msg, path) ? hodge_fail(c, wc.status, "%s",
+		    wc.msg) : hodge_fail(c, wc.status, "%s: %s", path, wc.msg);
 	return 0;
 }
 

@@ -139,18 +139,17 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	unsigned masks[HODGE_NPARTS];
 	char tag[HODGE_NAMELEN], hfrom[160];
 	hodge_mixed_info mix;
-	FILE *rep = NULL;
+	hodge_atomic rep;
 
 	prog = progname;
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;
-	/* opened first: a report that cannot be written stops the run
-	 * before anything reaches stdout */
-	if (o.report && !(rep = fopen(o.report, "w"))) {
-		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.report,
-		    strerror(errno));
+	/* a report that cannot be created stops the run before any work
+	 * (its temporary made and removed: stage/atomic.c) */
+	if (o.report && hodge_atomic_open(&c, &rep, o.report) < 0)
 		return hodge_report(&c);
-	}
+	if (o.report)
+		hodge_atomic_abort(&rep);
 	hodge_set_init(&out);
 	k = o.co.k;
 	if (hodge_stage_read(&c, o.co.input, &in) < 0 ||
@@ -260,15 +259,23 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		if (hodge_set_add(&c, &out, &ob) < 0)
 			return hodge_report(&c);
 	}
-	if (hodge_stage_write(&c, &in, &out, o.co.only_new) < 0)
-		return hodge_report(&c);
-	if (rep) {
-		report(rep, "", &o, &op, &sp, qt, qn, hfrom, pfrom, &pot, pn);
-		if (ferror(rep) || fclose(rep) == EOF) {
-			hodge_fail(&c, HODGE_EIO, "write error on %s",
-			    o.report);
+	/* the report complete and checked before the stream goes out, in
+	 * place (renamed over the old one) only once the stream is out */
+	if (o.report) {
+		if (hodge_atomic_open(&c, &rep, o.report) < 0)
 			return hodge_report(&c);
-		}
+		report(rep.f, "", &o, &op, &sp, qt, qn, hfrom, pfrom, &pot, pn);
+		if (hodge_atomic_close(&c, &rep) < 0)
+			return hodge_report(&c);
+	}
+	if (hodge_stage_write(&c, &in, &out, o.co.only_new) < 0) {
+		if (o.report)
+			hodge_atomic_abort(&rep);
+		return hodge_report(&c);
+	}
+	if (o.report) {
+		if (hodge_atomic_rename(&c, &rep) < 0)
+			return hodge_report(&c);
 	} else if (!o.quiet) {
 		char pre[32];
 		snprintf(pre, sizeof pre, "%s: ", prog);

@@ -586,58 +586,19 @@ write_vtu(hodge_ctx *c, FILE *f, const struct mesh *m,
 	return 0;
 }
 
-/* -o file: a temporary file beside it, renamed over it when complete. */
-static int
-write_file(hodge_ctx *c, const char *path, const struct mesh *m,
-    const struct arrays *as, const char *meshid)
-{
-	char *tmp;
-	mode_t mask;
-	FILE *f;
-	int fd;
+/* -o file: written whole or not at all (stage/atomic.c). */
+struct vtu_job {
+	const struct mesh *m;
+	const struct arrays *as;
+	const char *meshid;
+};
 
-	if (!(tmp = hodge_malloc(c, strlen(path) + 16, 1)))
-		return -1;
-	sprintf(tmp, "%s.tmp.XXXXXX", path);
-	if ((fd = mkstemp(tmp)) < 0) {
-		hodge_fail(c, HODGE_EIO, "cannot create %s: %s", tmp,
-		    strerror(errno));
-		free(tmp);
-		return -1;
-	}
-	mask = umask(0);
-	umask(mask);
-	if (fchmod(fd, 0666 & ~mask) < 0 || !(f = fdopen(fd, "wb"))) {
-		hodge_fail(c, HODGE_EIO, "%s: %s", tmp, strerror(errno));
-		close(fd);
-		goto fail;
-	}
-	if (write_vtu(c, f, m, as, meshid) < 0) {
-		fclose(f);
-		goto fail;
-	}
-	if (fflush(f) == EOF || ferror(f) || fsync(fileno(f)) < 0) {
-		hodge_fail(c, HODGE_EIO, "write error on %s: %s", tmp,
-		    strerror(errno));
-		fclose(f);
-		goto fail;
-	}
-	if (fclose(f) == EOF) {
-		hodge_fail(c, HODGE_EIO, "write error on %s: %s", tmp,
-		    strerror(errno));
-		goto fail;
-	}
-	if (rename(tmp, path) < 0) {
-		hodge_fail(c, HODGE_EIO, "cannot rename %s to %s: %s", tmp,
-		    path, strerror(errno));
-		goto fail;
-	}
-	free(tmp);
-	return 0;
-fail:
-	unlink(tmp);
-	free(tmp);
-	return -1;
+static int
+fill_vtu(hodge_ctx *c, FILE *f, void *arg)
+{
+	const struct vtu_job *j = arg;
+
+	return write_vtu(c, f, j->m, j->as, j->meshid);
 }
 
 int
@@ -695,7 +656,9 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 			}
 	}
 	if (o.output) {
-		if (write_file(&c, o.output, &m, &as, set.mesh) < 0)
+		struct vtu_job job = { &m, &as, set.mesh };
+
+		if (hodge_atomic_write(&c, o.output, fill_vtu, &job) < 0)
 			return hodge_report(&c);
 	} else if (write_vtu(&c, stdout, &m, &as, set.mesh) < 0 ||
 	    hodge_close_stdout(&c) < 0)

@@ -1,0 +1,107 @@
+/*
+ * atomic.c - files that a command names (hodge-get -d, hodge-split -r,
+ * hodge-vtk -o) are written whole or not at all: into a temporary file
+ * beside the target, checked (flush, fsync, close), then renamed over
+ * it.  A failing run leaves the old file as it was, and no temporary.
+ */
+#include <sys/stat.h>
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "hodge_stage.h"
+
+int
+hodge_atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path)
+{
+	mode_t mask;
+	int fd;
+
+	memset(a, 0, sizeof *a);
+	a->path = path;
+	if (!(a->tmp = hodge_malloc(c, strlen(path) + 16, 1)))
+		return -1;
+	sprintf(a->tmp, "%s.tmp.XXXXXX", path);
+	if ((fd = mkstemp(a->tmp)) < 0) {
+		hodge_fail(c, HODGE_EIO, "cannot create %s: %s", a->tmp,
+		    strerror(errno));
+		free(a->tmp);
+		a->tmp = NULL;
+		return -1;
+	}
+	/* mkstemp makes it 0600: give it the mode fopen would */
+	mask = umask(0);
+	umask(mask);
+	if (fchmod(fd, 0666 & ~mask) < 0 || !(a->f = fdopen(fd, "wb"))) {
+		hodge_fail(c, HODGE_EIO, "%s: %s", a->tmp, strerror(errno));
+		close(fd);
+		hodge_atomic_abort(a);
+		return -1;
+	}
+	return 0;
+}
+
+int
+hodge_atomic_close(hodge_ctx *c, hodge_atomic *a)
+{
+	FILE *f = a->f;
+	int bad;
+
+	a->f = NULL;
+	bad = fflush(f) == EOF || ferror(f) || fsync(fileno(f)) < 0;
+	if (fclose(f) == EOF)
+		bad = 1;
+	if (bad) {
+		hodge_fail(c, HODGE_EIO, "write error on %s: %s", a->path,
+		    strerror(errno ? errno : EIO));
+		hodge_atomic_abort(a);
+		return -1;
+	}
+	return 0;
+}
+
+int
+hodge_atomic_rename(hodge_ctx *c, hodge_atomic *a)
+{
+	if (rename(a->tmp, a->path) < 0) {
+		hodge_fail(c, HODGE_EIO, "cannot rename %s to %s: %s", a->tmp,
+		    a->path, strerror(errno));
+		hodge_atomic_abort(a);
+		return -1;
+	}
+	free(a->tmp);
+	a->tmp = NULL;
+	return 0;
+}
+
+void
+hodge_atomic_abort(hodge_atomic *a)
+{
+	if (a->f)
+		fclose(a->f);
+	a->f = NULL;
+	if (a->tmp) {
+		unlink(a->tmp);
+		free(a->tmp);
+	}
+	a->tmp = NULL;
+}
+
+int
+hodge_atomic_write(hodge_ctx *c, const char *path,
+    int (*fill)(hodge_ctx *, FILE *, void *), void *arg)
+{
+	hodge_atomic a;
+
+	if (hodge_atomic_open(c, &a, path) < 0)
+		return -1;
+	if (fill(c, a.f, arg) < 0) {
+		hodge_atomic_abort(&a);
+		return -1;
+	}
+	if (hodge_atomic_close(c, &a) < 0 || hodge_atomic_rename(c, &a) < 0)
+		return -1;
+	return 0;
+}
