@@ -45,7 +45,7 @@ enum {
 typedef struct hodge_ctx {
 	const char *prog; /* program name used in messages */
 	int status;       /* HODGE_OK or the code of the first error */
-	char msg[1024];   /* the first error's message, without "prog: " */
+	char msg[4096];   /* the first error's message, without "prog: " */
 	int quiet;        /* suppress warnings and notes */
 	FILE *log;        /* where warnings and notes go (stderr) */
 } hodge_ctx;

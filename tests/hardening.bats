@@ -221,3 +221,38 @@ scipy.io.mmwrite(sys.argv[2], numpy.ones((n, 1)))" \
 	run ls "$T/d"
 	assert_output rep
 }
+
+@test "hardening: messages keep their end; mesh tokens are escaped; a BOM is accepted" {
+	hodge-ops -q "$MESHES/one-tet.node" > "$T/s"
+	# a 3001-character expression: the reason and the column survive
+	e=$(awk 'BEGIN { for (i = 0; i < 1500; i++) printf "x+"; printf ")" }')
+	fails_one_line 2 "column 3001: expected an expression$" hodge-field -i "$T/s" "$e" 0 0
+	# a control byte and a BOM in the middle of a token: shown as \xHH
+	printf '4\001\357\273\277 3 0 0\n' > "$T/e.node"
+	cp "$MESHES/one-tet.ele" "$T/e.ele"
+	fails_one_line 1 "got '4\\\\x01\\\\xef\\\\xbb\\\\xbf'$" hodge-ops "$T/e.node"
+	# a UTF-8 BOM at the start of a mesh (as Gmsh reads it) and a stream
+	printf '\357\273\277' | cat - "$MESHES/torus.msh" > "$T/bom.msh"
+	hodge-ops -q "$T/bom.msh" | cmp - <(hodge-ops -q "$MESHES/torus.msh")
+	printf '\357\273\277' | cat - "$MESHES/one-tet.node" > "$T/bom.node"
+	cp "$MESHES/one-tet.ele" "$T/bom.ele"
+	hodge-ops -q "$T/bom.node" > /dev/null
+	printf '\357\273\277' | cat - "$T/s" > "$T/bom.s"
+	hodge-get -i "$T/bom.s" betti | cmp - <(hodge-get -i "$T/s" betti)
+}
+
+@test "hardening: hodge-ops of /dev/zero or binary data stops at once" {
+	fails_one_line 1 "^hodge-ops: /dev/zero: a NUL byte at offset 0: this is not a text mesh$" \
+		timeout 20 hodge-ops -M gmsh /dev/zero
+	fails_one_line 1 "^hodge-get: <stdin>:1: NUL byte in the line$" \
+		bash -c "head -c 1000 /dev/zero | hodge-get -l"
+}
+
+@test "hardening: hodge-harm -a eigen on the one- and two-tet meshes (empty bases)" {
+	for m in one-tet two-tets; do
+		hodge-ops -q "$MESHES/$m.node" > "$T/s"
+		hodge-harm -q -N -a eigen -i "$T/s" 1t 1n 2t 2n > "$T/h"
+		hodge-harm -q -N -a free -i "$T/s" 1t 1n 2t 2n > "$T/f"
+		cmp <(hodge-get -l -i "$T/h" | cut -f 1,5) <(hodge-get -l -i "$T/f" | cut -f 1,5)
+	done
+}

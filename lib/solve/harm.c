@@ -539,7 +539,8 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 	if (!(w = hodge_star_kept(c, op, &r, k, 0)) ||
 	    !(H = hodge_calloc(c, (size_t)n * dim + 1, sizeof *H)))
 		goto out;
-	if (k == 0 || k == 3 || (dim == 0 && route == HODGE_HARM_FREE)) {
+	if (k == 0 || k == 3 || (dim == 0 && (route == HODGE_HARM_FREE ||
+	    n == 0))) {
 		/* nothing to solve: constants, or an empty basis */
 		constants(op, k, dim, H);
 	} else if (route == HODGE_HARM_FREE) {

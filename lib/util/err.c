@@ -19,12 +19,28 @@ int
 hodge_fail(hodge_ctx *c, int status, const char *fmt, ...)
 {
 	va_list ap;
+	char *big;
+	int n;
 
 	if (c->status != HODGE_OK)
 		return -1; /* the first error is the one worth reading */
 	c->status = status;
 	va_start(ap, fmt);
-	vsnprintf(c->msg, sizeof c->msg, fmt, ap);
+	n = vsnprintf(NULL, 0, fmt, ap);
+	va_end(ap);
+	va_start(ap, fmt);
+	if (n >= 0 && (size_t)n >= sizeof c->msg && (big = malloc((size_t)n + 1))) {
+		/* Too long (a long expression, a long path): keep the start
+		 * and the end, where the reason and the column are. */
+		size_t head = sizeof c->msg / 4, tail = sizeof c->msg - head - 6;
+
+		vsnprintf(big, (size_t)n + 1, fmt, ap);
+		memcpy(c->msg, big, head);
+		memcpy(c->msg + head, " ... ", 5);
+		memcpy(c->msg + head + 5, big + n - tail, tail + 1);
+		free(big);
+	} else
+		vsnprintf(c->msg, sizeof c->msg, fmt, ap);
 	va_end(ap);
 	return -1;
 }
