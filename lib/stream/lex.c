@@ -126,6 +126,9 @@ hodge_rd_next_line(hodge_reader *r, char **s, char **e)
 		char show[MAXSHOW + 4];
 
 		r->line++;
+		if (memchr(r->buf + r->pos, '\0', r->len - r->pos))
+			return hodge_rd_bad(r, r->line, NULL, "NUL byte in the "
+			    "line");
 		return hodge_rd_bad(r, r->line, NULL, "the input is cut short: "
 		    "its last line '%s' has no newline",
 		    hodge_rd_show(r->buf + r->pos, r->buf + r->len, show));
