@@ -256,3 +256,13 @@ scipy.io.mmwrite(sys.argv[2], numpy.ones((n, 1)))" \
 		cmp <(hodge-get -l -i "$T/h" | cut -f 1,5) <(hodge-get -l -i "$T/f" | cut -f 1,5)
 	done
 }
+
+@test "hardening: hodge-harm -S beyond the order or 1000 is refused at once" {
+	hodge-ops -q "$MESHES/cube-pi-1.msh" > "$T/s"
+	fails_one_line 1 "^hodge-harm: -S 9000: L1t has order 2493: at most 1000 eigenpairs$" \
+		timeout 20 hodge-harm -S 9000 -i "$T/s" 1t
+	hodge-ops -q "$MESHES/one-tet.node" > "$T/one"
+	fails_one_line 1 "^hodge-harm: -S 7: L1t has order 6: at most 6 eigenpairs$" \
+		hodge-harm -S 7 -i "$T/one" 1t
+	hodge-harm -q -N -S 6 -i "$T/one" 1t | hodge-get -l | grep -q '^spec1t_values'
+}

@@ -117,6 +117,8 @@ report_vals(hodge_ctx *c, const char *what, const hodge_harm_info *in,
 		    in->dim, in->n, buf, secs);
 }
 
+#define HODGE_MAXSPECTRUM 1000
+
 /* -s N: the N lowest eigenpairs of L_{k,bc} against S_k. */
 static int
 spectrum(hodge_ctx *c, const hodge_harm_args *o, const hodge_ops *op, int k,
@@ -133,7 +135,15 @@ spectrum(hodge_ctx *c, const hodge_harm_args *o, const hodge_ops *op, int k,
 	if (hodge_restrict_make(c, op, bc, NULL, &r) < 0)
 		return -1;
 	n = r.n[k];
-	nev = o->spectrum < n ? (int)o->spectrum : n;
+	/* the bound of hodge-harm.1: at most the order, and 1000 (the
+	 * dense eigensolver beyond, n^2 memory and n^3 time) */
+	if (o->spectrum > n || o->spectrum > HODGE_MAXSPECTRUM) {
+		hodge_restrict_free(&r);
+		return hodge_fail(c, HODGE_EDATA, "-S %ld: L%d%c has order %d: "
+		    "at most %d eigenpairs", o->spectrum, k, bcl, n,
+		    n < HODGE_MAXSPECTRUM ? n : HODGE_MAXSPECTRUM);
+	}
+	nev = (int)o->spectrum;
 	t0 = now();
 	w = hodge_malloc(c, n + 1, sizeof *w);
 	vals = hodge_malloc(c, nev + 1, sizeof *vals);
