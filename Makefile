@@ -94,7 +94,41 @@ install: all
 
 clean:
 	rm -f lib/*.o lib/*/*.o lib/libhodge.a lib/.flags $(CMDS) scripts/genmesh
-	rm -rf tests/tmp
+	rm -rf tests/tmp fuzz/obj fuzz/bin
 
-.PHONY: all check bench demo install clean
+.PHONY: all check bench demo install clean fuzz fuzz-build
 .SECONDARY: $(LIBOBJ)
+
+# ---- fuzzing (clang's libFuzzer; not part of check) ----------------------
+# make fuzz: build fuzz/bin/* and run each for FUZZTIME seconds from its
+# seed corpus (tests/meshes, the tests' streams); crashers land in
+# fuzz/crash-*, to be kept in tests/fuzz-crashers/ (tests/fuzz.bats).
+FUZZCC ?= clang
+FUZZTIME ?= 60
+FUZZ_FLAGS = -g -O1 -fsanitize=fuzzer-no-link,address,undefined \
+	-fno-sanitize-recover=all -std=c11 -D_GNU_SOURCE -fopenmp=libgomp \
+	-Ilib $(SS_CFLAGS) $(ARPACK_CFLAGS)
+FUZZ_TARGETS = stream roundtrip expr mesh-tetgen mesh-gmsh mesh-medit
+FUZZOBJ = $(patsubst lib/%.c,fuzz/obj/%.o,$(LIBSRC))
+
+fuzz/obj/%.o: lib/%.c $(LIBHDR)
+	@mkdir -p $(dir $@)
+	$(FUZZCC) $(FUZZ_FLAGS) -c -o $@ $<
+
+fuzz/bin/%: fuzz/fuzz_%.c $(FUZZOBJ)
+	@mkdir -p fuzz/bin
+	$(FUZZCC) $(FUZZ_FLAGS) -fsanitize=fuzzer -o $@ $< $(FUZZOBJ) $(LDLIBS)
+fuzz/bin/mesh-tetgen: fuzz/fuzz_mesh.c $(FUZZOBJ)
+	@mkdir -p fuzz/bin
+	$(FUZZCC) $(FUZZ_FLAGS) -DFUZZ_FORMAT=HODGE_FMT_TETGEN -fsanitize=fuzzer -o $@ $< $(FUZZOBJ) $(LDLIBS)
+fuzz/bin/mesh-gmsh: fuzz/fuzz_mesh.c $(FUZZOBJ)
+	@mkdir -p fuzz/bin
+	$(FUZZCC) $(FUZZ_FLAGS) -DFUZZ_FORMAT=HODGE_FMT_GMSH -fsanitize=fuzzer -o $@ $< $(FUZZOBJ) $(LDLIBS)
+fuzz/bin/mesh-medit: fuzz/fuzz_mesh.c $(FUZZOBJ)
+	@mkdir -p fuzz/bin
+	$(FUZZCC) $(FUZZ_FLAGS) -DFUZZ_FORMAT=HODGE_FMT_MEDIT -fsanitize=fuzzer -o $@ $< $(FUZZOBJ) $(LDLIBS)
+
+fuzz-build: $(addprefix fuzz/bin/,$(FUZZ_TARGETS))
+
+fuzz: fuzz-build
+	scripts/fuzz $(FUZZTIME) $(FUZZ_TARGETS)

@@ -78,7 +78,8 @@ typedef struct hodge_set {
 
 void hodge_set_init(hodge_set *s);
 void hodge_set_free(hodge_set *s);
-/* Read a whole stream into s; objects of another mesh are an error. */
+/* Read a whole stream into s; objects of another mesh are an error.
+ * On an error s is freed (empty). */
 int hodge_set_read(hodge_ctx *c, hodge_set *s, FILE *f, const char *name);
 /* Take ownership of o (o is reset).  Same-name objects replace. */
 int hodge_set_add(hodge_ctx *c, hodge_set *s, hodge_obj *o);

@@ -105,38 +105,47 @@ hodge_run_lap(const char *progname, const hodge_lap_args *args)
 	unsigned char *region = NULL;
 	char desc[HODGE_NAMELEN] = "";
 	const char *from;
-	int i;
+	int i, rc = -1;
 
 	prog = progname;
+	hodge_set_init(&set);
+	hodge_set_init(&out);
+	memset(&op, 0, sizeof op);
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;
 	from = o.input ? o.input : "<stdin>";
 	if (hodge_stage_read(&c, o.input, &set) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)
-		return hodge_report(&c);
+		goto out;
 	for (i = 0; i < o.sp.n; i++)
 		if (o.sp.bc[i] == HODGE_BC_REGION && !region &&
 		    !(region = region_faces(&c, &o, &set, &op, from, desc,
 		    sizeof desc)))
-			return hodge_report(&c);
-	hodge_set_init(&out);
+			goto out;
 	for (i = 0; i < o.sp.n; i++) {
 		hodge_restrict r;
 		hodge_csr L;
 
+		memset(&r, 0, sizeof r);
+		memset(&L, 0, sizeof L);
 		if (hodge_restrict_make(&c, &op, o.sp.bc[i], region, &r) < 0 ||
 		    hodge_laplacian(&c, &op, &r, o.sp.k[i], &L) < 0 ||
 		    emit(&c, &op, &r, o.sp.k[i],
-		    o.sp.bc[i] == HODGE_BC_REGION ? desc : "", &L) < 0)
-			return hodge_report(&c);
+		    o.sp.bc[i] == HODGE_BC_REGION ? desc : "", &L) < 0) {
+			hodge_csr_free(&L);
+			hodge_restrict_free(&r);
+			goto out;
+		}
 		hodge_csr_free(&L);
 		hodge_restrict_free(&r);
 	}
 	if (hodge_stage_write(&c, &set, &out, o.only_new) < 0)
-		return hodge_report(&c);
+		goto out;
+	rc = 0;
+out:
 	free(region);
 	hodge_ops_free(&op);
 	hodge_set_free(&set);
 	hodge_set_free(&out);
-	return 0;
+	return rc < 0 ? hodge_report(&c) : 0;
 }

@@ -129,5 +129,7 @@ hodge_set_read(hodge_ctx *c, hodge_set *s, FILE *f, const char *name)
 			break;
 		}
 	hodge_reader_close(r);
+	if (rc < 0)
+		hodge_set_free(s);	/* nothing half-read is left to free */
 	return rc < 0 ? -1 : 0;
 }
