@@ -98,7 +98,8 @@ hodge_field_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
 	*m = (int)o->ncols;
 	if (!(*V = hodge_malloc(c, (size_t)o->nnz, sizeof **V)))
 		goto out;
-	memcpy(*V, o->v, (size_t)o->nnz * sizeof **V);
+	if (o->nnz)	/* no values: o->v may be NULL */
+		memcpy(*V, o->v, (size_t)o->nnz * sizeof **V);
 	rc = 0;
 out:
 	hodge_obj_free(&own);
@@ -127,7 +128,8 @@ hodge_harm_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 		if (!(*H = hodge_malloc(c, (size_t)rows * want + 1,
 		    sizeof **H)))
 			return -1;
-		memcpy(*H, o->v, (size_t)rows * want * sizeof **H);
+		if (rows && want)	/* a basis of 0 columns */
+			memcpy(*H, o->v, (size_t)rows * want * sizeof **H);
 		*dim = want;
 		*from = "stream";
 		return 0;
@@ -196,8 +198,10 @@ hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 			hodge_potentials_free(p);
 			return -1;
 		}
-		memcpy(p->alpha, a->v, (size_t)na * m * sizeof *p->alpha);
-		memcpy(p->beta, b->v, (size_t)p->nb * m * sizeof *p->beta);
+		if (na && m)
+			memcpy(p->alpha, a->v, (size_t)na * m * sizeof *p->alpha);
+		if (p->nb && m)
+			memcpy(p->beta, b->v, (size_t)p->nb * m * sizeof *p->beta);
 		*from = "stream";
 		/* how well they solve their systems, for the report */
 		if (hodge_potentials_resid(c, op, k, V, m, p) < 0) {

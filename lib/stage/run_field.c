@@ -38,7 +38,8 @@ simplices(hodge_ctx *c, hodge_set *set, const char *name, int nc, long nv,
 	for (i = 0; i < n; i++)
 		for (j = 0; j < nc; j++) {
 			double v = o->v[j * n + i];
-			if (v != (long)v || v < 1 || v > nv) {
+			/* the range first: (long)1e300 is undefined */
+			if (!(v >= 1 && v <= nv) || v != (long)v) {
 				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
 				    "(line %ld): row %ld has vertex %g, "
 				    "expected 1..%ld", from, name, o->line,
@@ -96,36 +97,37 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	hodge_obj obj, *old;
 	const char *from;
 	FILE *in = stdin;
-	double *xyz;
-	int *simp, ns, i, nfield, nout = 0;
+	double *xyz = NULL;
+	int *simp = NULL, ns, i, nfield, nout = 0, rc = -1;
 	long nv;
 
 	prog = progname;
 	hodge_ctx_init(&c, prog);
+	hodge_set_init(&set);
+	hodge_obj_init(&obj);
 	c.quiet = o.quiet;
 	nfield = o.nexpr / 3;
 	/* every expression is checked before any input is read */
 	if (!(ex = hodge_calloc(&c, (size_t)o.nexpr, sizeof *ex)))
-		return hodge_report(&c);
+		goto out;
 	for (i = 0; i < o.nexpr; i++) {
 		char label[32];
 
 		snprintf(label, sizeof label, "expression %d", i + 1);
 		if (hodge_expr_parse(&c, o.expr[i], label, &ex[i]) < 0)
-			return hodge_report(&c);
+			goto out;
 	}
 	from = o.co.input ? o.co.input : "<stdin>";
 	if (o.co.input && !(in = fopen(o.co.input, "r"))) {
 		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.co.input,
 		    strerror(errno));
-		return hodge_report(&c);
+		goto out;
 	}
-	hodge_set_init(&set);
 	if (hodge_set_read(&c, &set, in, from) < 0 ||
 	    !(xyz = coordinates(&c, &set, from, &nv)) ||
 	    !(simp = simplices(&c, &set, setname[o.co.k], o.co.k + 1, nv, from,
 	    &ns)))
-		return hodge_report(&c);
+		goto out;
 	/* a field replaces an older field of its name, nothing else */
 	old = hodge_set_find(&set, o.name);
 	if (!o.co.only_new && old && strcmp(old->kind, "1-form") != 0 &&
@@ -133,10 +135,9 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 		hodge_fail(&c, HODGE_EDATA, "%s: the new object would replace "
 		    "object '%s' (line %ld), which is not a field; choose "
 		    "another name with -n", from, o.name, old->line);
-		return hodge_report(&c);
+		goto out;
 	}
 
-	hodge_obj_init(&obj);
 	snprintf(obj.name, sizeof obj.name, "%s", o.name);
 	snprintf(obj.mesh, sizeof obj.mesh, "%s", set.mesh);
 	snprintf(obj.rows, sizeof obj.rows, "%s", setname[o.co.k]);
@@ -148,33 +149,37 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	obj.ncols = nfield;
 	obj.nnz = (long)ns * nfield;
 	if (hodge_obj_alloc(&c, &obj) < 0)
-		return hodge_report(&c);
+		goto out;
 	for (i = 0; i < nfield; i++) {
 		char what[32];
 
 		snprintf(what, sizeof what, "field %d", i + 1);
 		if (hodge_field_sample(&c, o.co.k, xyz, ns, simp, ex + 3 * i, what,
 		    obj.v + (size_t)ns * i) < 0)
-			return hodge_report(&c);
+			goto out;
 	}
 
 	if (hodge_obj_check(&c, &obj) < 0)
-		return hodge_report(&c);
+		goto out;
 	for (i = 0; !o.co.only_new && i < set.n; i++)
 		if (&set.obj[i] != old && (nout++,
 		    hodge_obj_write(&c, stdout, &set.obj[i]) < 0))
-			return hodge_report(&c);
+			goto out;
 	if (hodge_obj_write(&c, stdout, &obj) < 0 ||
 	    hodge_stream_end(&c, stdout, nout + 1) < 0)
-		return hodge_report(&c);
+		goto out;
 	if (hodge_close_stdout(&c) < 0)
-		return hodge_report(&c);
-	for (i = 0; i < o.nexpr; i++)
+		goto out;
+	rc = 0;
+out:
+	for (i = 0; ex && i < o.nexpr; i++)
 		hodge_expr_free(ex[i]);
 	free(ex);
 	free(xyz);
 	free(simp);
+	if (in != stdin)
+		fclose(in);
 	hodge_obj_free(&obj);
 	hodge_set_free(&set);
-	return 0;
+	return rc < 0 ? hodge_report(&c) : 0;
 }

@@ -49,16 +49,18 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 	hodge_mesh m;
 	hodge_complex k;
 	hodge_star s;
-	int d;
+	int d, rc = -1;
 
 	prog = progname;
+	memset(&k, 0, sizeof k);
+	memset(&s, 0, sizeof s);
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;	/* from the first message on */
 	memset(&m, 0, sizeof m);
 	if (hodge_mesh_read(&c, o.mesh, o.format, &m) < 0 ||
 	    hodge_complex_build(&c, &m, &k) < 0 ||
 	    hodge_star_build(&c, &k, o.star, &s) < 0)
-		return hodge_report(&c);
+		goto out;
 	for (d = 0; d < 4; d++)
 		if (s.nonpos[d] && !o.indefinite) {
 			hodge_fail(&c, HODGE_ENUM, "%s: the %s star S%d has %d "
@@ -66,15 +68,17 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 			    "be indefinite (use -s auto, or -I to write it "
 			    "anyway)", m.name, hodge_star_name(s.kind[d]), d,
 			    s.nonpos[d], k.n[d]);
-			return hodge_report(&c);
+			goto out;
 		}
 	summary(&c, &o, &m, &k, &s);
 	if (hodge_emit_complex(&c, stdout, &k, &m, &s) < 0)
-		return hodge_report(&c);
+		goto out;
 	if (hodge_close_stdout(&c) < 0)
-		return hodge_report(&c);
+		goto out;
+	rc = 0;
+out:
 	hodge_star_free(&s);
 	hodge_complex_free(&k);
 	hodge_mesh_free(&m);
-	return 0;
+	return rc < 0 ? hodge_report(&c) : 0;
 }
