@@ -196,10 +196,10 @@ EOF
 	id=$(grep -o 'mesh=[0-9a-f]*' "$T/one" | head -n 1)
 	run bash -c "hodge-get -i '$T/s' -l | grep '^V'"
 	assert_output --partial "rows=edges"
-	run bash -c "hodge-field -N -i '$T/one' x 0 0 | grep '^%hodge'"
+	run bash -c "hodge-field -N -i '$T/one' x 0 0 | grep '^%hodge name'"
 	assert_output "%hodge name=V $id rows=edges cols=fields kind=1-form"
 	# stdin works, and -n names the object
-	run bash -c "hodge-field -N -k 2 -n flux < '$T/one' 0 0 1 | grep '^%hodge'"
+	run bash -c "hodge-field -N -k 2 -n flux < '$T/one' 0 0 1 | grep '^%hodge name'"
 	assert_output "%hodge name=flux $id rows=faces cols=fields kind=2-form"
 }
 
