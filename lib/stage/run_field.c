@@ -177,7 +177,7 @@ out:
 	free(ex);
 	free(xyz);
 	free(simp);
-	if (in != stdin)
+	if (in && in != stdin)
 		fclose(in);
 	hodge_obj_free(&obj);
 	hodge_set_free(&set);
