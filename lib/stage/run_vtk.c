@@ -611,21 +611,23 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 	struct arrays as;
 	const char *from;
 	hodge_obj *obj;
-	int i, j;
+	int i, j, rc = -1;
 
 	prog = progname;
+	memset(&m, 0, sizeof m);
+	hodge_set_init(&set);
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;
 	memset(&as, 0, sizeof as);
 	from = o.input ? o.input : "<stdin>";
 	if (hodge_stage_read(&c, o.input, &set) < 0)
-		return hodge_report(&c);
+		goto out;
 	if (set.n == 0) {
 		hodge_fail(&c, HODGE_EDATA, "%s: empty stream", from);
-		return hodge_report(&c);
+		goto out;
 	}
 	if (mesh_load(&c, &set, from, &m) < 0)
-		return hodge_report(&c);
+		goto out;
 	if (o.nnames) {
 		for (i = 0; i < o.nnames; i++) {
 			for (j = 0; j < i; j++)
@@ -635,13 +637,13 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 				continue;	/* named twice: once */
 			if (!(obj = hodge_set_need(&c, &set, o.names[i], from)) ||
 			    add_object(&c, &set, obj, from, &m, &as) < 0)
-				return hodge_report(&c);
+				goto out;
 		}
 	} else
 		for (i = 0; defaults[i]; i++)
 			if ((obj = hodge_set_find(&set, defaults[i])) &&
 			    add_object(&c, &set, obj, from, &m, &as) < 0)
-				return hodge_report(&c);
+				goto out;
 	/* nothing goes out that is not finite (hodge.7) */
 	for (i = 0; i < as.n; i++) {
 		size_t n = as.a[i].n * as.a[i].ncomp, e;
@@ -652,19 +654,19 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 				    "entry %zu is not finite", as.a[i].cell ?
 				    "cell" : "point", as.a[i].name,
 				    e / as.a[i].ncomp + 1);
-				return hodge_report(&c);
+				goto out;
 			}
 	}
 	if (o.output) {
 		struct vtu_job job = { &m, &as, set.mesh };
 
 		if (hodge_atomic_write(&c, o.output, fill_vtu, &job) < 0)
-			return hodge_report(&c);
+			goto out;
 	} else if (write_vtu(&c, stdout, &m, &as, set.mesh) < 0 ||
 	    hodge_close_stdout(&c) < 0)
-		return hodge_report(&c);
+		goto out;
 	if (o.output && hodge_close_stdout(&c) < 0)
-		return hodge_report(&c);
+		goto out;
 	if (!o.quiet) {
 		int ncell = 0;
 
@@ -676,8 +678,10 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 		    as.nfield, as.nfield == 1 ? "" : "s",
 		    as.nfield ? as.names : " none");
 	}
+	rc = 0;
+out:
 	arrays_free(&as);
 	mesh_free(&m);
 	hodge_set_free(&set);
-	return 0;
+	return rc < 0 ? hodge_report(&c) : 0;
 }
