@@ -52,6 +52,15 @@ int hodge_obj_check(hodge_ctx *c, const hodge_obj *o);
  * HODGE_ENUM, before anything is written, for a non-finite value). */
 int hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o);
 
+/*
+ * The last line of a stage's stream: "%hodge end N", N the objects it
+ * wrote.  Readers refuse a stream whose last objects no marker closes
+ * (a stage that failed half-way leaves such a prefix); a lone object
+ * without one (hodge-get's files, scipy's) is a stream too.  0, or -1
+ * with HODGE_EIO recorded.
+ */
+int hodge_stream_end(hodge_ctx *c, FILE *f, int nobj);
+
 /* Buffered, strict reader of a stream of objects. */
 typedef struct hodge_reader hodge_reader;
 hodge_reader *hodge_reader_open(hodge_ctx *c, FILE *f, const char *name);
@@ -69,7 +78,8 @@ typedef struct hodge_set {
 
 void hodge_set_init(hodge_set *s);
 void hodge_set_free(hodge_set *s);
-/* Read a whole stream into s; objects of another mesh are an error. */
+/* Read a whole stream into s; objects of another mesh are an error.
+ * On an error s is freed (empty). */
 int hodge_set_read(hodge_ctx *c, hodge_set *s, FILE *f, const char *name);
 /* Take ownership of o (o is reset).  Same-name objects replace. */
 int hodge_set_add(hodge_ctx *c, hodge_set *s, hodge_obj *o);
@@ -145,6 +155,29 @@ int hodge_stage_write(hodge_ctx *c, const hodge_set *in,
     const hodge_set *out, int only_new);
 /* fflush, ferror and fclose of stdout: a full disk is an error. */
 int hodge_close_stdout(hodge_ctx *c);
+
+/* ---- files a command names (stage/atomic.c) ----------------------- */
+
+/*
+ * Written to a temporary file beside path, renamed over it only when
+ * complete and checked: a failing run leaves the old file (hodge.7).
+ * open; write to f; close (flush, fsync: every write error is known
+ * here); rename.  Any failure removes the temporary; abort does so
+ * explicitly (and is a no-op after rename).
+ */
+typedef struct hodge_atomic {
+	FILE *f;
+	char *tmp;
+	const char *path;
+} hodge_atomic;
+int hodge_atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path);
+int hodge_atomic_close(hodge_ctx *c, hodge_atomic *a);
+int hodge_atomic_rename(hodge_ctx *c, hodge_atomic *a);
+void hodge_atomic_abort(hodge_atomic *a);
+/* All four in one: fill writes the content to f (0, or -1 with the
+ * error recorded). */
+int hodge_atomic_write(hodge_ctx *c, const char *path,
+    int (*fill)(hodge_ctx *, FILE *, void *), void *arg);
 
 /* ---- the command line (stage/opts.c) ------------------------------ */
 

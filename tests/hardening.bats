@@ -84,3 +84,185 @@ set_star() {
 	cmp <(sed 's/v[12]//' "$T/r1") <(sed 's/v[12]//' "$T/r2")
 	! grep -q nan "$T/r2"
 }
+
+# ---- issue 10: damaged data must not pass with exit 0 ------------------
+
+@test "hardening: a stream cut inside its last value line" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	hodge-field -N -i "$T/s" 'y' 0 0 > "$T/v"
+	# 0.10352382881045141 read as 0.1035238288: no newline at the end
+	printf '%%%%MatrixMarket matrix array real general\n%%hodge name=V\n2 1\n0.5\n0.1035238288' > "$T/cut"
+	fails_one_line 1 "^hodge-get: $T/cut:5: object 'V': the input is cut short: its last line '0.1035238288' \(entry 2 of 2\) has no newline$" \
+		hodge-get -i "$T/cut" V
+	# a stage stream cut anywhere inside a line
+	head -c 100000 "$T/s" > "$T/cut2"
+	fails_one_line 1 'cut short|expected [0-9]+ entries' hodge-lap -i "$T/cut2" 1t
+	# and a field file cut inside its last line
+	head -c -2 "$T/v" | sed '$d' > "$T/vcut"
+	head -c -3 "$T/vcut" > "$T/vcut2"
+	fails_one_line 1 'cut short' hodge-split -q -N -F "$T/vcut2" -i "$T/s"
+}
+
+@test "hardening: a stage stream cut at an object boundary (no end marker)" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	# what hodge-ops leaves when it dies after the objects up to faces
+	l=$(grep -n '^%%MatrixMarket' "$T/s" | sed -n 6p | cut -d: -f1)
+	head -n $((l - 1)) "$T/s" > "$T/prefix"
+	fails_one_line 1 "^hodge-lap: $T/prefix:$((l - 1)): the stream ends before its end marker \('%hodge end N' after object 'faces' \(line [0-9]+\)\): the stage that wrote it failed, or the stream was cut$" \
+		hodge-lap -i "$T/prefix" 1t
+	fails_one_line 1 'the stream ends before its end marker' hodge-get -i "$T/prefix" edges
+	fails_one_line 1 'the stream ends before its end marker' hodge-field -i "$T/prefix" 1 0 0
+	# every stage ends its stream with the marker
+	[ "$(tail -n 1 "$T/s")" = "%hodge end 21" ]
+	hodge-lap -N -i "$T/s" 1t | tail -n 1 | grep -qx '%hodge end 1'
+	# a marker that counts more objects than there are
+	{ sed '$d' "$T/s"; echo '%hodge end 22'; } > "$T/more"
+	fails_one_line 1 'the end marker counts 22 objects, but 21 precede it' \
+		hodge-lap -i "$T/more" 1t
+	# streams concatenate: each run's marker closes its own objects
+	hodge-lap -N -i "$T/s" 1t > "$T/l"
+	cat "$T/s" "$T/l" | hodge-get -l | grep -q '^L1t'
+}
+
+@test "hardening: -F with more after its one object" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	hodge-field -N -i "$T/s" 'y' 0 0 > "$T/v"
+	{ cat "$T/v"; echo garbage; } > "$T/vg"
+	fails_one_line 1 "^hodge-split: $T/vg:[0-9]+: expected a banner or the end of input after the end marker of line [0-9]+, got 'garbage'$" \
+		hodge-split -q -N -F "$T/vg" -i "$T/s"
+	{ sed '$d' "$T/v"; echo garbage; } > "$T/vg2"
+	fails_one_line 1 "got 'garbage'" hodge-solve -q -N -F "$T/vg2" -i "$T/s"
+	cat "$T/v" "$T/v" > "$T/vv"
+	fails_one_line 1 "a second object after the field: a field file holds one object$" \
+		hodge-split -q -N -F "$T/vv" -i "$T/s"
+	# a plain scipy file (no marker, no metadata) is still a field file
+	"$PYTHON" -c "
+import numpy, scipy.io, sys
+n = int(sys.argv[1])
+scipy.io.mmwrite(sys.argv[2], numpy.ones((n, 1)))" \
+		"$(grep -A1 'name=D0' "$T/s" | tail -n 1 | cut -d' ' -f1)" "$T/plain.mtx"
+	hodge-split -q -N -F "$T/plain.mtx" -i "$T/s" > /dev/null
+}
+
+@test "hardening: an incidence matrix D_k with a bad row" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	# D0 row 1 as +1 +1: an edge that enters both its vertices
+	set_star "$T/s" D0 1 > "$T/d0"
+	fails_one_line 1 "^hodge-lap: <stdin>: object 'D0' \(line [0-9]+\): row 1 is not -1 and \+1" \
+		bash -c "hodge-lap 1t < '$T/d0'"
+	set_star "$T/s" D1 2 > "$T/d1"
+	fails_one_line 1 "object 'D1' \(line [0-9]+\): row 1 has the value 2, an incidence matrix only \+1 and -1" \
+		hodge-lap -i "$T/d1" 1t
+	# D2 with a row of 3 entries: the first entry moved to another row
+	awk '/name=D2/ { d = 1 } d && /^[0-9]+ [0-9]+ -?1$/ && !done { if (n++) { $1 = 2; done = 1 } }
+		{ print }' "$T/s" > "$T/d2"
+	fails_one_line 1 "object 'D2' \(line [0-9]+\): row 1 has 3 entries, an incidence matrix D2 has 4 in every row" \
+		hodge-lap -i "$T/d2" 1t
+}
+
+@test "hardening: hex floats and other non-decimal numbers in a mesh" {
+	for tok in 0x1p0 0x10 1e 1.5f ".e5" "1_0"; do
+		awk -v t="$tok" 'NR == 3 { $2 = t } { print }' "$MESHES/one-tet.node" > "$T/m.node"
+		cp "$MESHES/one-tet.ele" "$T/m.ele"
+		fails_one_line 1 "^hodge-ops: $T/m.node:3: expected an x coordinate \(a decimal number\), got '$tok'$" \
+			hodge-ops "$T/m.node"
+	done
+	# the same in Gmsh and Medit meshes
+	awk '/^\$Nodes/ { n = NR } n && NR == n + 4 { $2 = "0x1p-2" } { print }' \
+		"$MESHES/torus.msh" > "$T/h.msh"
+	fails_one_line 1 "got '0x1p-2'" hodge-ops "$T/h.msh"
+	awk '$1 == "Vertices" { n = NR } n && NR == n + 2 { $1 = "0X1P0" } { print }' \
+		"$MESHES/shell.mesh" > "$T/h.mesh"
+	fails_one_line 1 "got '0X1P0'" hodge-ops "$T/h.mesh"
+	# an integer field in hex
+	awk 'NR == 2 { $2 = "0x2" } { print }' "$MESHES/one-tet.ele" > "$T/m.ele"
+	cp "$MESHES/one-tet.node" "$T/m.node"
+	fails_one_line 1 "got '0x2'" hodge-ops "$T/m.node"
+}
+
+@test "hardening: a closed pipe is a write error (exit 4, one line), not SIGPIPE" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	hodge-field -i "$T/s" y 0 0 > "$T/sv"
+	for c in "hodge-ops -q $MESHES/torus.msh" "hodge-get -i $T/s D1" \
+	    "hodge-lap -i $T/s 1t" "hodge-field -i $T/s y 0 0" \
+	    "hodge-harm -q -i $T/s 1t" "hodge-split -q -i $T/sv" \
+	    "hodge-solve -q -i $T/sv" "hodge-vtk -q -i $T/sv"; do
+		run bash -c "$c 2> '$T/err' | head -c 10 > /dev/null; echo \${PIPESTATUS[0]}"
+		assert_output 4
+		[ "$(wc -l < "$T/err")" -eq 1 ] || fail "$c: $(cat "$T/err")"
+		grep -q '^hodge-[a-z]*: write error.*: Broken pipe$' "$T/err" ||
+			fail "$c: $(cat "$T/err")"
+	done
+}
+
+@test "hardening: hodge-split -r is written whole or not at all" {
+	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	hodge-field -i "$T/s" y 0 0 z 0 0 x 0 0 > "$T/sv"
+	mkdir "$T/d"
+	echo old > "$T/d/rep"
+	# a failing run (no such field) leaves the old report, no temporary
+	fails_one_line 1 "no object named 'W'" hodge-split -q -f W -r "$T/d/rep" -i "$T/sv"
+	# a stdout that takes nothing: the old report stays
+	run --separate-stderr bash -c "hodge-split -q -N -r '$T/d/rep' -i '$T/sv' > /dev/full"
+	assert_equal "$status" 4
+	# the report's own write error (a 1 kB file size limit) is found
+	# before the stream goes out: stdout empty
+	fails_one_line 4 "^hodge-split: write error on $T/d/rep: File too large$" \
+		bash -c "trap '' XFSZ; ulimit -f 1; hodge-split -q -N -r '$T/d/rep' -i '$T/sv'"
+	assert_equal "$(cat "$T/d/rep")" old
+	run ls "$T/d"
+	assert_output rep
+	# a report that cannot be created stops the run before any work
+	fails_one_line 4 "^hodge-split: cannot create $T/nodir/rep.tmp.[A-Za-z0-9]+: No such file or directory$" \
+		hodge-split -q -N -r "$T/nodir/rep" -i "$T/sv"
+	# and a good run replaces it
+	hodge-split -q -N -r "$T/d/rep" -i "$T/sv" > /dev/null
+	grep -q '^field V: 1-form' "$T/d/rep"
+	run ls "$T/d"
+	assert_output rep
+}
+
+@test "hardening: messages keep their end; mesh tokens are escaped; a BOM is accepted" {
+	hodge-ops -q "$MESHES/one-tet.node" > "$T/s"
+	# a 3001-character expression: the reason and the column survive
+	e=$(awk 'BEGIN { for (i = 0; i < 1500; i++) printf "x+"; printf ")" }')
+	fails_one_line 2 "column 3001: expected an expression$" hodge-field -i "$T/s" "$e" 0 0
+	# a control byte and a BOM in the middle of a token: shown as \xHH
+	printf '4\001\357\273\277 3 0 0\n' > "$T/e.node"
+	cp "$MESHES/one-tet.ele" "$T/e.ele"
+	fails_one_line 1 "got '4\\\\x01\\\\xef\\\\xbb\\\\xbf'$" hodge-ops "$T/e.node"
+	# a UTF-8 BOM at the start of a mesh (as Gmsh reads it) and a stream
+	printf '\357\273\277' | cat - "$MESHES/torus.msh" > "$T/bom.msh"
+	hodge-ops -q "$T/bom.msh" | cmp - <(hodge-ops -q "$MESHES/torus.msh")
+	printf '\357\273\277' | cat - "$MESHES/one-tet.node" > "$T/bom.node"
+	cp "$MESHES/one-tet.ele" "$T/bom.ele"
+	hodge-ops -q "$T/bom.node" > /dev/null
+	printf '\357\273\277' | cat - "$T/s" > "$T/bom.s"
+	hodge-get -i "$T/bom.s" betti | cmp - <(hodge-get -i "$T/s" betti)
+}
+
+@test "hardening: hodge-ops of /dev/zero or binary data stops at once" {
+	fails_one_line 1 "^hodge-ops: /dev/zero: a NUL byte at offset 0: this is not a text mesh$" \
+		timeout 20 hodge-ops -M gmsh /dev/zero
+	fails_one_line 1 "^hodge-get: <stdin>:1: NUL byte in the line$" \
+		bash -c "head -c 1000 /dev/zero | hodge-get -l"
+}
+
+@test "hardening: hodge-harm -a eigen on the one- and two-tet meshes (empty bases)" {
+	for m in one-tet two-tets; do
+		hodge-ops -q "$MESHES/$m.node" > "$T/s"
+		hodge-harm -q -N -a eigen -i "$T/s" 1t 1n 2t 2n > "$T/h"
+		hodge-harm -q -N -a free -i "$T/s" 1t 1n 2t 2n > "$T/f"
+		cmp <(hodge-get -l -i "$T/h" | cut -f 1,5) <(hodge-get -l -i "$T/f" | cut -f 1,5)
+	done
+}
+
+@test "hardening: hodge-harm -S beyond the order or 1000 is refused at once" {
+	hodge-ops -q "$MESHES/cube-pi-1.msh" > "$T/s"
+	fails_one_line 1 "^hodge-harm: -S 9000: L1t has order 2493: at most 1000 eigenpairs$" \
+		timeout 20 hodge-harm -S 9000 -i "$T/s" 1t
+	hodge-ops -q "$MESHES/one-tet.node" > "$T/one"
+	fails_one_line 1 "^hodge-harm: -S 7: L1t has order 6: at most 6 eigenpairs$" \
+		hodge-harm -S 7 -i "$T/one" 1t
+	hodge-harm -q -N -S 6 -i "$T/one" 1t | hodge-get -l | grep -q '^spec1t_values'
+}

@@ -33,6 +33,24 @@ hodge_field_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
 			return -1;
 		}
 		got = hodge_reader_next(r, &own);
+		/* One object, then the end (or its end marker): anything
+		 * more is not a field file. */
+		if (got == 1) {
+			hodge_obj more;
+			int next = hodge_reader_next(r, &more);
+
+			if (next != 0) {
+				if (next == 1) {
+					hodge_fail(c, HODGE_EDATA, "%s:%ld: a "
+					    "second object after the field: a "
+					    "field file holds one object",
+					    file, more.line);
+					hodge_obj_free(&more);
+				}
+				got = -1;
+				hodge_obj_free(&own);
+			}
+		}
 		hodge_reader_close(r);
 		if (f != stdin)
 			fclose(f);
@@ -80,7 +98,8 @@ hodge_field_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
 	*m = (int)o->ncols;
 	if (!(*V = hodge_malloc(c, (size_t)o->nnz, sizeof **V)))
 		goto out;
-	memcpy(*V, o->v, (size_t)o->nnz * sizeof **V);
+	if (o->nnz)	/* no values: o->v may be NULL */
+		memcpy(*V, o->v, (size_t)o->nnz * sizeof **V);
 	rc = 0;
 out:
 	hodge_obj_free(&own);
@@ -109,7 +128,8 @@ hodge_harm_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 		if (!(*H = hodge_malloc(c, (size_t)rows * want + 1,
 		    sizeof **H)))
 			return -1;
-		memcpy(*H, o->v, (size_t)rows * want * sizeof **H);
+		if (rows && want)	/* a basis of 0 columns */
+			memcpy(*H, o->v, (size_t)rows * want * sizeof **H);
 		*dim = want;
 		*from = "stream";
 		return 0;
@@ -159,7 +179,8 @@ take(hodge_ctx *c, const hodge_obj *o, double **x)
 {
 	if (!(*x = hodge_malloc(c, (size_t)o->nnz + 1, sizeof **x)))
 		return -1;
-	memcpy(*x, o->v, (size_t)o->nnz * sizeof **x);
+	if (o->nnz)	/* no values: o->v may be NULL */
+		memcpy(*x, o->v, (size_t)o->nnz * sizeof **x);
 	return 0;
 }
 

@@ -38,7 +38,8 @@ simplices(hodge_ctx *c, hodge_set *set, const char *name, int nc, long nv,
 	for (i = 0; i < n; i++)
 		for (j = 0; j < nc; j++) {
 			double v = o->v[j * n + i];
-			if (v != (long)v || v < 1 || v > nv) {
+			/* the range first: (long)1e300 is undefined */
+			if (!(v >= 1 && v <= nv) || v != (long)v) {
 				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
 				    "(line %ld): row %ld has vertex %g, "
 				    "expected 1..%ld", from, name, o->line,
@@ -163,45 +164,46 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	hodge_obj obj, *old;
 	const char *from;
 	FILE *in = stdin;
-	double *xyz, *data = NULL;
-	int *simp = NULL, *tet = NULL, ns, nt = 0, i, nfield;
+	double *xyz = NULL, *data = NULL;
+	int *simp = NULL, *tet = NULL, ns, nt = 0, i, nfield, nout = 0, rc = -1;
 	long nv;
 
 	prog = progname;
 	hodge_ctx_init(&c, prog);
+	hodge_set_init(&set);
+	hodge_obj_init(&obj);
 	c.quiet = o.quiet;
 	c.verbose = o.verbose;
 	c.solver = o.solver;
 	nfield = o.nexpr / 3;
 	/* every expression is checked before any input is read */
 	if (!(ex = hodge_calloc(&c, (size_t)o.nexpr, sizeof *ex)))
-		return hodge_report(&c);
+		goto out;
 	for (i = 0; i < o.nexpr; i++) {
 		char label[32];
 
 		snprintf(label, sizeof label, "expression %d", i + 1);
 		if (hodge_expr_parse(&c, o.expr[i], label, &ex[i]) < 0)
-			return hodge_report(&c);
+			goto out;
 	}
 	from = o.co.input ? o.co.input : "<stdin>";
 	if (o.co.input && !(in = fopen(o.co.input, "r"))) {
 		hodge_fail(&c, HODGE_EIO, "cannot open %s: %s", o.co.input,
 		    strerror(errno));
-		return hodge_report(&c);
+		goto out;
 	}
-	hodge_set_init(&set);
 	if (hodge_set_read(&c, &set, in, from) < 0 ||
 	    !(xyz = coordinates(&c, &set, from, &nv)))
-		return hodge_report(&c);
+		goto out;
 	ns = (int)nv;
 	if ((o.co.k > 0 && !(simp = simplices(&c, &set, setname[o.co.k],
 	    o.co.k + 1, nv, from, &ns))) || ((o.co.k == 3 || (o.data &&
 	    o.at == HODGE_AT_TETS)) && !(tet = simplices(&c, &set, "tets", 4,
 	    nv, from, &nt))))
-		return hodge_report(&c);
+		goto out;
 	if (o.data && !(data = read_samples(&c, &o, set.mesh,
 	    o.at == HODGE_AT_VERTICES ? nv : nt, &nfield)))
-		return hodge_report(&c);
+		goto out;
 	hodge_phase(&c, "read", NULL);
 	/* a field replaces an older field of its name, nothing else */
 	old = hodge_set_find(&set, o.name);
@@ -211,10 +213,9 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 		hodge_fail(&c, HODGE_EDATA, "%s: the new object would replace "
 		    "object '%s' (line %ld), which is not a field; choose "
 		    "another name with -n", from, o.name, old->line);
-		return hodge_report(&c);
+		goto out;
 	}
 
-	hodge_obj_init(&obj);
 	snprintf(obj.name, sizeof obj.name, "%s", o.name);
 	snprintf(obj.mesh, sizeof obj.mesh, "%s", set.mesh);
 	snprintf(obj.rows, sizeof obj.rows, "%s", setname[o.co.k]);
@@ -226,7 +227,7 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	obj.ncols = nfield;
 	obj.nnz = (long)ns * nfield;
 	if (hodge_obj_alloc(&c, &obj) < 0)
-		return hodge_report(&c);
+		goto out;
 	for (i = 0; i < nfield; i++) {
 		char what[32];
 		long npt = o.at == HODGE_AT_VERTICES ? nv : nt;
@@ -238,29 +239,34 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 		    data + (size_t)npt * per * i, obj.v + (size_t)ns * i) < 0 :
 		    hodge_field_sample(&c, o.co.k, xyz, ns, simp, ex + 3 * i,
 		    what, obj.v + (size_t)ns * i) < 0)
-			return hodge_report(&c);
+			goto out;
 	}
 
 	hodge_phase(&c, "sample", NULL);
 	if (hodge_obj_check(&c, &obj) < 0)
-		return hodge_report(&c);
+		goto out;
 	for (i = 0; !o.co.only_new && i < set.n; i++)
-		if (&set.obj[i] != old &&
-		    hodge_obj_write(&c, stdout, &set.obj[i]) < 0)
-			return hodge_report(&c);
-	if (hodge_obj_write(&c, stdout, &obj) < 0)
-		return hodge_report(&c);
+		if (&set.obj[i] != old && (nout++,
+		    hodge_obj_write(&c, stdout, &set.obj[i]) < 0))
+			goto out;
+	if (hodge_obj_write(&c, stdout, &obj) < 0 ||
+	    hodge_stream_end(&c, stdout, nout + 1) < 0)
+		goto out;
 	if (hodge_close_stdout(&c) < 0)
-		return hodge_report(&c);
+		goto out;
 	hodge_phase(&c, "write", NULL);
-	for (i = 0; i < o.nexpr; i++)
+	rc = 0;
+out:
+	for (i = 0; ex && i < o.nexpr; i++)
 		hodge_expr_free(ex[i]);
 	free(ex);
 	free(xyz);
 	free(simp);
 	free(tet);
 	free(data);
+	if (in && in != stdin)
+		fclose(in);
 	hodge_obj_free(&obj);
 	hodge_set_free(&set);
-	return 0;
+	return rc < 0 ? hodge_report(&c) : 0;
 }

@@ -57,9 +57,11 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 	hodge_mesh m;
 	hodge_complex k;
 	hodge_star s;
-	int d;
+	int d, rc = -1;
 
 	prog = progname;
+	memset(&k, 0, sizeof k);
+	memset(&s, 0, sizeof s);
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;
 	c.verbose = o.verbose;
@@ -70,7 +72,7 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 	hodge_phase(&c, "read", NULL);
 	if (hodge_complex_build(&c, &m, &k) < 0 ||
 	    hodge_star_build(&c, &k, o.star, &s) < 0)
-		return hodge_report(&c);
+		goto out;
 	hodge_phase(&c, "assemble", NULL);
 	for (d = 0; d < 4; d++)
 		if (s.nonpos[d] && !o.indefinite) {
@@ -79,16 +81,18 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 			    "be indefinite (use -s auto, or -I to write it "
 			    "anyway)", m.name, hodge_star_name(s.kind[d]), d,
 			    s.nonpos[d], k.n[d]);
-			return hodge_report(&c);
+			goto out;
 		}
 	summary(&c, &o, &m, &k, &s);
 	if (hodge_emit_complex(&c, stdout, &k, &m, &s) < 0)
-		return hodge_report(&c);
+		goto out;
 	if (hodge_close_stdout(&c) < 0)
-		return hodge_report(&c);
+		goto out;
 	hodge_phase(&c, "write", NULL);
+	rc = 0;
+out:
 	hodge_star_free(&s);
 	hodge_complex_free(&k);
 	hodge_mesh_free(&m);
-	return 0;
+	return rc < 0 ? hodge_report(&c) : 0;
 }

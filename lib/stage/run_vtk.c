@@ -586,58 +586,19 @@ write_vtu(hodge_ctx *c, FILE *f, const struct mesh *m,
 	return 0;
 }
 
-/* -o file: a temporary file beside it, renamed over it when complete. */
-static int
-write_file(hodge_ctx *c, const char *path, const struct mesh *m,
-    const struct arrays *as, const char *meshid)
-{
-	char *tmp;
-	mode_t mask;
-	FILE *f;
-	int fd;
+/* -o file: written whole or not at all (stage/atomic.c). */
+struct vtu_job {
+	const struct mesh *m;
+	const struct arrays *as;
+	const char *meshid;
+};
 
-	if (!(tmp = hodge_malloc(c, strlen(path) + 16, 1)))
-		return -1;
-	sprintf(tmp, "%s.tmp.XXXXXX", path);
-	if ((fd = mkstemp(tmp)) < 0) {
-		hodge_fail(c, HODGE_EIO, "cannot create %s: %s", tmp,
-		    strerror(errno));
-		free(tmp);
-		return -1;
-	}
-	mask = umask(0);
-	umask(mask);
-	if (fchmod(fd, 0666 & ~mask) < 0 || !(f = fdopen(fd, "wb"))) {
-		hodge_fail(c, HODGE_EIO, "%s: %s", tmp, strerror(errno));
-		close(fd);
-		goto fail;
-	}
-	if (write_vtu(c, f, m, as, meshid) < 0) {
-		fclose(f);
-		goto fail;
-	}
-	if (fflush(f) == EOF || ferror(f) || fsync(fileno(f)) < 0) {
-		hodge_fail(c, HODGE_EIO, "write error on %s: %s", tmp,
-		    strerror(errno));
-		fclose(f);
-		goto fail;
-	}
-	if (fclose(f) == EOF) {
-		hodge_fail(c, HODGE_EIO, "write error on %s: %s", tmp,
-		    strerror(errno));
-		goto fail;
-	}
-	if (rename(tmp, path) < 0) {
-		hodge_fail(c, HODGE_EIO, "cannot rename %s to %s: %s", tmp,
-		    path, strerror(errno));
-		goto fail;
-	}
-	free(tmp);
-	return 0;
-fail:
-	unlink(tmp);
-	free(tmp);
-	return -1;
+static int
+fill_vtu(hodge_ctx *c, FILE *f, void *arg)
+{
+	const struct vtu_job *j = arg;
+
+	return write_vtu(c, f, j->m, j->as, j->meshid);
 }
 
 int
@@ -650,9 +611,11 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 	struct arrays as;
 	const char *from;
 	hodge_obj *obj;
-	int i, j;
+	int i, j, rc = -1;
 
 	prog = progname;
+	memset(&m, 0, sizeof m);
+	hodge_set_init(&set);
 	hodge_ctx_init(&c, prog);
 	c.quiet = o.quiet;
 	c.verbose = o.verbose;
@@ -660,13 +623,13 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 	memset(&as, 0, sizeof as);
 	from = o.input ? o.input : "<stdin>";
 	if (hodge_stage_read(&c, o.input, &set) < 0)
-		return hodge_report(&c);
+		goto out;
 	if (set.n == 0) {
 		hodge_fail(&c, HODGE_EDATA, "%s: empty stream", from);
-		return hodge_report(&c);
+		goto out;
 	}
 	if (mesh_load(&c, &set, from, &m) < 0)
-		return hodge_report(&c);
+		goto out;
 	hodge_phase(&c, "read", NULL);
 	if (o.nnames) {
 		for (i = 0; i < o.nnames; i++) {
@@ -677,13 +640,13 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 				continue;	/* named twice: once */
 			if (!(obj = hodge_set_need(&c, &set, o.names[i], from)) ||
 			    add_object(&c, &set, obj, from, &m, &as) < 0)
-				return hodge_report(&c);
+				goto out;
 		}
 	} else
 		for (i = 0; defaults[i]; i++)
 			if ((obj = hodge_set_find(&set, defaults[i])) &&
 			    add_object(&c, &set, obj, from, &m, &as) < 0)
-				return hodge_report(&c);
+				goto out;
 	/* nothing goes out that is not finite (hodge.7) */
 	for (i = 0; i < as.n; i++) {
 		size_t n = as.a[i].n * as.a[i].ncomp, e;
@@ -694,17 +657,19 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 				    "entry %zu is not finite", as.a[i].cell ?
 				    "cell" : "point", as.a[i].name,
 				    e / as.a[i].ncomp + 1);
-				return hodge_report(&c);
+				goto out;
 			}
 	}
 	if (o.output) {
-		if (write_file(&c, o.output, &m, &as, set.mesh) < 0)
-			return hodge_report(&c);
+		struct vtu_job job = { &m, &as, set.mesh };
+
+		if (hodge_atomic_write(&c, o.output, fill_vtu, &job) < 0)
+			goto out;
 	} else if (write_vtu(&c, stdout, &m, &as, set.mesh) < 0 ||
 	    hodge_close_stdout(&c) < 0)
-		return hodge_report(&c);
+		goto out;
 	if (o.output && hodge_close_stdout(&c) < 0)
-		return hodge_report(&c);
+		goto out;
 	hodge_phase(&c, "write", NULL);
 	if (!o.quiet) {
 		int ncell = 0;
@@ -717,8 +682,10 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 		    as.nfield, as.nfield == 1 ? "" : "s",
 		    as.nfield ? as.names : " none");
 	}
+	rc = 0;
+out:
 	arrays_free(&as);
 	mesh_free(&m);
 	hodge_set_free(&set);
-	return 0;
+	return rc < 0 ? hodge_report(&c) : 0;
 }
