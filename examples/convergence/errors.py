@@ -51,6 +51,8 @@ def objects(path, want):
                 flush()
                 chunk, name = [line], None
                 continue
+            if line.startswith("%hodge end"):
+                continue    # the stream's end marker (hodge.5)
             if line.startswith("%hodge "):
                 kv = dict(w.split("=", 1) for w in line.split()[1:])
                 name = kv.get("name")
