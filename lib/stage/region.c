@@ -13,18 +13,21 @@ static const char regletter[3] = {'t', 'n', 'u'};
 int
 hodge_regions_add(const hodge_cli *cl, hodge_regions *r, const char *spec)
 {
-	const char *p = strchr("tnuTNU", spec[0]);
+	static const char letters[] = "tnuTNU";
+	const char *p = spec[0] ? strchr(letters, spec[0]) : NULL;
+	int g;
 
-	if (!p || spec[0] == '\0' || spec[1] != '=' || spec[2] == '\0') {
+	if (!p || spec[1] != '=' || spec[2] == '\0') {
 		hodge_cli_usage(cl, "-b wants t=TAGS, n=TAGS or u=TAGS "
 		    "(TAGS comma-separated, or 'rest'), not '%s'", spec);
 		return -1;
 	}
-	if (r->tags[(p - "tnuTNU") % 3]) {
+	g = (int)(p - letters) % 3;
+	if (r->tags[g]) {
 		hodge_cli_usage(cl, "-b %c= given twice", spec[0]);
 		return -1;
 	}
-	r->tags[(p - "tnuTNU") % 3] = spec + 2;
+	r->tags[g] = spec + 2;
 	return 0;
 }
 
