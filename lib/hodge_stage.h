@@ -138,6 +138,11 @@ int hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
     int k, const double *V, int m, const char *tag, hodge_route route,
     hodge_potentials *p, const char **from);
 /* The -a words of hodge-split and hodge-solve: "scalar", "paper". */
+/* Object name of the set as nc ascending 1-based vertex numbers (< nv)
+ * a row, checked, returned 0-based (a new array; *ns rows): the
+ * simplices object edges, faces or tets, as hodge-ops writes them. */
+int *hodge_stage_simplices(hodge_ctx *c, hodge_set *set, const char *name,
+    int nc, long nv, const char *from, int *ns);
 /* hodge_potential_extra and hodge_split_newton with the bases of the
  * stream where it has them (else computed by the eigen-free route). */
 int hodge_stage_extra(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,

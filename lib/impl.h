@@ -26,6 +26,9 @@ void dgesvd_(const char *jobu, const char *jobvt, const int *m, const int *n,
 
 /* ---- core internals ------------------------------------------------ */
 
+/* The Euclidean norm of x (n values). */
+double hodge_norm2(const double *x, int n);
+
 /* Format-specific readers, on an open stream; used by hodge_mesh_read. */
 int hodge_read_tetgen(hodge_ctx *c, FILE *node, const char *nodename,
     FILE *ele, const char *elename, hodge_mesh *m);

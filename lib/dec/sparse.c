@@ -291,3 +291,14 @@ hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y)
 				y[(size_t)j * A->ncols + A->j[q]] += A->x[q] *
 				    x[(size_t)j * A->nrows + r];
 }
+
+double
+hodge_norm2(const double *x, int n)
+{
+	double s = 0;
+	int i;
+
+	for (i = 0; i < n; i++)
+		s += x[i] * x[i];
+	return sqrt(s);
+}

@@ -88,17 +88,6 @@ hodge_pick_pins(hodge_ctx *c, const double *K, int n, int q, int *idx,
 	return 0;
 }
 
-static double
-norm2(const double *x, int n)
-{
-	double s = 0;
-	int i;
-
-	for (i = 0; i < n; i++)
-		s += x[i] * x[i];
-	return sqrt(s);
-}
-
 void
 hodge_potentials_free(hodge_potentials *p)
 {
@@ -286,8 +275,8 @@ hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
 			return -1;
 		}
 		for (j = 0; j < m; j++) {
-			double nb = norm2(rhs + (size_t)j * rows, rows), nr;
-			nr = norm2(y + (size_t)j * rows, rows);
+			double nb = hodge_norm2(rhs + (size_t)j * rows, rows), nr;
+			nr = hodge_norm2(y + (size_t)j * rows, rows);
 			p->resid[(size_t)which * m + j] = nb > 0 ? nr / nb : nr;
 		}
 		hodge_csr_free(&L);

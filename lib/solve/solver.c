@@ -109,17 +109,6 @@ kproject(const double *K, int n, int q, const double *w, double *X, int m,
 		}
 }
 
-static double
-norm2(const double *x, int n)
-{
-	double s = 0;
-	int i;
-
-	for (i = 0; i < n; i++)
-		s += x[i] * x[i];
-	return sqrt(s);
-}
-
 void
 hodge_solver_free(hodge_solver *s)
 {
@@ -294,7 +283,7 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 	kproject(s->K, n, q, s->w, B0, m, 1);
 	memcpy(R, B0, nm * sizeof *R);
 	for (j = 0; j < m; j++) {
-		nb[j] = norm2(B0 + (size_t)j * n, n);
+		nb[j] = hodge_norm2(B0 + (size_t)j * n, n);
 		last[j] = best[j] = nb[j];
 		done[j] = !(nb[j] > 0);
 	}
@@ -322,7 +311,7 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 			goto out;
 		kproject(s->K, n, q, s->w, R, m, 1);
 		for (more = 0, j = 0; j < m; j++) {
-			double r = norm2(R + (size_t)j * n, n);
+			double r = hodge_norm2(R + (size_t)j * n, n);
 			if (done[j])
 				continue;
 			if (r < best[j]) {

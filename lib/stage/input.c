@@ -3,6 +3,7 @@
  * field, and the harmonic bases (from hodge-harm, or computed here).
  */
 #include <errno.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -285,4 +286,52 @@ hodge_stage_newton(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 	rc = hodge_split_newton(c, op, k, normal, V, m, H, q, sp);
 	free(H);
 	return rc;
+}
+
+int *
+hodge_stage_simplices(hodge_ctx *c, hodge_set *set, const char *name, int nc,
+    long nv, const char *from, int *ns)
+{
+	hodge_obj *o = hodge_set_need(c, set, name, from);
+	long n, i;
+	int j, *s;
+
+	if (!o)
+		return NULL;
+	if (o->layout != HODGE_MM_ARRAY || o->ncols != nc ||
+	    o->nrows > INT32_MAX) {
+		hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld): "
+		    "expected an array of n x %d vertex numbers, got %s %ld x "
+		    "%ld", from, name, o->line, nc, o->layout ==
+		    HODGE_MM_ARRAY ? "an array" : "a coordinate matrix",
+		    o->nrows, o->ncols);
+		return NULL;
+	}
+	n = o->nrows;
+	if (!(s = hodge_malloc(c, (size_t)n * nc + 1, sizeof *s)))
+		return NULL;
+	for (i = 0; i < n; i++)
+		for (j = 0; j < nc; j++) {
+			double v = o->v[j * n + i];
+			/* the range first: (long)1e300 is undefined */
+			if (!(v >= 1 && v <= nv) || v != (long)v) {
+				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
+				    "(line %ld): row %ld has vertex %g, "
+				    "expected 1..%ld", from, name, o->line,
+				    i + 1, v, nv);
+				free(s);
+				return NULL;
+			}
+			s[nc * i + j] = (int)v - 1;
+			if (j > 0 && s[nc * i + j] <= s[nc * i + j - 1]) {
+				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
+				    "(line %ld): row %ld: vertices %d %d are "
+				    "not ascending", from, name, o->line, i + 1,
+				    s[nc * i + j - 1] + 1, s[nc * i + j] + 1);
+				free(s);
+				return NULL;
+			}
+		}
+	*ns = (int)n;
+	return s;
 }

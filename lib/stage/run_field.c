@@ -9,58 +9,6 @@
 
 static const char *prog;
 
-/*
- * The k-simplices of the stream (object edges or faces) as 0-based
- * vertex indices, ascending in each row as hodge-ops writes them: the
- * orientation the field is sampled with.
- */
-static int *
-simplices(hodge_ctx *c, hodge_set *set, const char *name, int nc, long nv,
-    const char *from, int *ns)
-{
-	hodge_obj *o = hodge_set_need(c, set, name, from);
-	long n, i;
-	int j, *s;
-
-	if (!o)
-		return NULL;
-	if (o->layout != HODGE_MM_ARRAY || o->ncols != nc) {
-		hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld): "
-		    "expected an array of n x %d vertex numbers, got %s %ld x "
-		    "%ld", from, name, o->line, nc, o->layout ==
-		    HODGE_MM_ARRAY ? "an array" : "a coordinate matrix",
-		    o->nrows, o->ncols);
-		return NULL;
-	}
-	n = o->nrows;
-	if (!(s = hodge_malloc(c, (size_t)n * nc + 1, sizeof *s)))
-		return NULL;
-	for (i = 0; i < n; i++)
-		for (j = 0; j < nc; j++) {
-			double v = o->v[j * n + i];
-			/* the range first: (long)1e300 is undefined */
-			if (!(v >= 1 && v <= nv) || v != (long)v) {
-				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
-				    "(line %ld): row %ld has vertex %g, "
-				    "expected 1..%ld", from, name, o->line,
-				    i + 1, v, nv);
-				free(s);
-				return NULL;
-			}
-			s[nc * i + j] = (int)v - 1;
-			if (j > 0 && s[nc * i + j] <= s[nc * i + j - 1]) {
-				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
-				    "(line %ld): row %ld: vertices %d %d are "
-				    "not ascending", from, name, o->line, i + 1,
-				    s[nc * i + j - 1] + 1, s[nc * i + j] + 1);
-				free(s);
-				return NULL;
-			}
-		}
-	*ns = (int)n;
-	return s;
-}
-
 /* The vertices object (V x 3, column-major) as 3 coordinates a point. */
 static double *
 coordinates(hodge_ctx *c, hodge_set *set, const char *from, long *nv)
@@ -196,10 +144,11 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	    !(xyz = coordinates(&c, &set, from, &nv)))
 		goto out;
 	ns = (int)nv;
-	if ((o.co.k > 0 && !(simp = simplices(&c, &set, setname[o.co.k],
-	    o.co.k + 1, nv, from, &ns))) || ((o.co.k == 3 || (o.data &&
-	    o.at == HODGE_AT_TETS)) && !(tet = simplices(&c, &set, "tets", 4,
-	    nv, from, &nt))))
+	if ((o.co.k > 0 && !(simp = hodge_stage_simplices(&c, &set,
+	    setname[o.co.k], o.co.k + 1, nv, from, &ns))) ||
+	    ((o.co.k == 3 || (o.data && o.at == HODGE_AT_TETS)) &&
+	    !(tet = hodge_stage_simplices(&c, &set, "tets", 4, nv, from,
+	    &nt))))
 		goto out;
 	if (o.data && !(data = read_samples(&c, &o, set.mesh,
 	    o.at == HODGE_AT_VERTICES ? nv : nt, &nfield)))

@@ -35,55 +35,6 @@ struct mesh {
 	double *vol;       /* signed volume of each sorted tet */
 };
 
-/* Object name of the stream as a table of nc ascending 1-based vertex
- * numbers a row, checked, 0-based. */
-static int *
-table(hodge_ctx *c, hodge_set *set, const char *name, int nc, int nv,
-    const char *from, int *ns)
-{
-	hodge_obj *o = hodge_set_need(c, set, name, from);
-	long n, i;
-	int j, *s;
-
-	if (!o)
-		return NULL;
-	if (o->layout != HODGE_MM_ARRAY || o->ncols != nc || o->nrows > INT32_MAX) {
-		hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld): "
-		    "expected an array of n x %d vertex numbers, got %s %ld x "
-		    "%ld", from, name, o->line, nc, o->layout ==
-		    HODGE_MM_ARRAY ? "an array" : "a coordinate matrix",
-		    o->nrows, o->ncols);
-		return NULL;
-	}
-	n = o->nrows;
-	if (!(s = hodge_malloc(c, (size_t)n * nc + 1, sizeof *s)))
-		return NULL;
-	for (i = 0; i < n; i++)
-		for (j = 0; j < nc; j++) {
-			double v = o->v[j * n + i];
-
-			if (v != (long)v || v < 1 || v > nv) {
-				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
-				    "(line %ld): row %ld has vertex %g, "
-				    "expected 1..%d", from, name, o->line,
-				    i + 1, v, nv);
-				free(s);
-				return NULL;
-			}
-			s[nc * i + j] = (int)v - 1;
-			if (j > 0 && s[nc * i + j] <= s[nc * i + j - 1]) {
-				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
-				    "(line %ld): row %ld: vertices %d %d are "
-				    "not ascending", from, name, o->line, i + 1,
-				    s[nc * i + j - 1] + 1, s[nc * i + j] + 1);
-				free(s);
-				return NULL;
-			}
-		}
-	*ns = (int)n;
-	return s;
-}
-
 static int
 mesh_load(hodge_ctx *c, hodge_set *set, const char *from, struct mesh *m)
 {
@@ -107,7 +58,8 @@ mesh_load(hodge_ctx *c, hodge_set *set, const char *from, struct mesh *m)
 	for (j = 0; j < 3; j++)
 		for (i = 0; i < o->nrows; i++)
 			m->xyz[3 * i + j] = o->v[j * o->nrows + i];
-	if (!(m->simp[3] = table(c, set, "tets", 4, m->n[0], from, &m->n[3])))
+	if (!(m->simp[3] = hodge_stage_simplices(c, set, "tets", 4, m->n[0],
+	    from, &m->n[3])))
 		return -1;
 	if (m->n[3] < 1)
 		return hodge_fail(c, HODGE_EDATA, "%s: object 'tets': no tets",
@@ -143,8 +95,8 @@ mesh_need(hodge_ctx *c, hodge_set *set, const char *from, struct mesh *m,
 
 	if (m->ts[k])
 		return 0;
-	if (!(m->simp[k] = table(c, set, setname[k], k + 1, m->n[0], from,
-	    &m->n[k])))
+	if (!(m->simp[k] = hodge_stage_simplices(c, set, setname[k], k + 1,
+	    m->n[0], from, &m->n[k])))
 		return -1;
 	if (!(m->ts[k] = hodge_malloc(c, (size_t)m->n[3] * (k == 1 ? 6 : 4),
 	    sizeof *m->ts[k])))
