@@ -289,6 +289,14 @@ int hodge_cli_stream(int ch, const char *arg, const char **input,
 int hodge_cli_common(const hodge_cli *cl, int ch, const char *arg,
     hodge_common *co);
 
+/* What hodge-solve and hodge-split start with: the stream (co->input),
+ * its operators, the field (co: -f, -F, -k; *k its degree, *m columns),
+ * the stars it needs checked positive (the message says what "needs"
+ * them), and the field's tag for the kind= of its potentials. */
+int hodge_stage_field(hodge_ctx *c, const hodge_common *co,
+    const char *needs, hodge_set *in, hodge_ops *op, int *k, double **V,
+    int *m, char *tag, size_t taglen);
+
 /* The Laplacians or spaces a command is asked for, in order, each once. */
 #define HODGE_MAXSPEC 16
 typedef struct hodge_specs {

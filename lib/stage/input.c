@@ -335,3 +335,24 @@ hodge_stage_simplices(hodge_ctx *c, hodge_set *set, const char *name, int nc,
 	*ns = (int)n;
 	return s;
 }
+
+int
+hodge_stage_field(hodge_ctx *c, const hodge_common *co, const char *needs,
+    hodge_set *in, hodge_ops *op, int *k, double **V, int *m, char *tag,
+    size_t taglen)
+{
+	int i;
+
+	if (hodge_stage_read(c, co->input, in) < 0 ||
+	    hodge_ops_load(c, in, co->input ? co->input : "<stdin>", op) < 0 ||
+	    hodge_field_get(c, in, op, co->field, co->file, k, V, m) < 0)
+		return -1;
+	for (i = *k - 1; i <= *k + 1; i++)
+		if (hodge_ops_nonpos(op, i, NULL) >= 0)
+			return hodge_fail(c, HODGE_ENUM, "S%d has non-positive "
+			    "entries: %s positive stars (make the stream with "
+			    "hodge-ops -s auto)", i, needs);
+	hodge_field_tag(co->file ? co->file : co->field, *V,
+	    (size_t)op->n[*k] * *m, tag, taglen);
+	return 0;
+}

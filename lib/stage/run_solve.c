@@ -154,19 +154,9 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 	c.solver = o.solver;
 	hodge_set_init(&out);
 	k = o.co.k;
-	if (hodge_stage_read(&c, o.co.input, &in) < 0 ||
-	    hodge_ops_load(&c, &in, o.co.input ? o.co.input : "<stdin>", &op) < 0 ||
-	    hodge_field_get(&c, &in, &op, o.co.field, o.co.file, &k, &V, &m) < 0)
+	if (hodge_stage_field(&c, &o.co, "the potentials need", &in, &op, &k, &V, &m,
+	    tag, sizeof tag) < 0)
 		return hodge_report(&c);
-	for (i = k - 1; i <= k + 1; i++)
-		if (hodge_ops_nonpos(&op, i, NULL) >= 0) {
-			hodge_fail(&c, HODGE_ENUM, "S%d has non-positive "
-			    "entries: the potentials need positive stars "
-			    "(make the stream with hodge-ops -s auto)", i);
-			return hodge_report(&c);
-		}
-	hodge_field_tag(o.co.file ? o.co.file : o.co.field, V, (size_t)op.n[k] * m,
-	    tag, sizeof tag);
 	hodge_phase(&c, "read", NULL);
 	if (hodge_potentials_get(&c, &in, &op, k, V, m, tag, o.route, &pot,
 	    &from) < 0)
