@@ -26,6 +26,9 @@ void dgesvd_(const char *jobu, const char *jobvt, const int *m, const int *n,
 
 /* ---- core internals ------------------------------------------------ */
 
+/* grad lambda_0..3, the barycentric coordinates of the tet v (4 vertex
+ * indices into xyz), in g[4][3] (dec/whitney.c). */
+void hodge_tet_gradients(const double *xyz, const int *v, double g[4][3]);
 /* The Euclidean norm of x (n values). */
 double hodge_norm2(const double *x, int n);
 

@@ -43,23 +43,9 @@ cross3(const double *a, const double *b, double *r)
 static double
 gradients(const double *xyz, const int *tv, double g[4][3])
 {
-	double e[3][3], det;
-	int a, j;
-
-	for (a = 0; a < 3; a++)
-		for (j = 0; j < 3; j++)
-			e[a][j] = xyz[3 * tv[a + 1] + j] - xyz[3 * tv[0] + j];
-	/* rows of the inverse of [e1 e2 e3] (as columns): cross products */
-	cross3(e[1], e[2], g[1]);
-	cross3(e[2], e[0], g[2]);
-	cross3(e[0], e[1], g[3]);
-	det = dot3(e[0], g[1]);
-	for (a = 1; a < 4; a++)
-		for (j = 0; j < 3; j++)
-			g[a][j] /= det;
-	for (j = 0; j < 3; j++)
-		g[0][j] = -(g[1][j] + g[2][j] + g[3][j]);
-	return fabs(det) / 6;
+	hodge_tet_gradients(xyz, tv, g);
+	return fabs(hodge_tet_volume(xyz + 3 * tv[0], xyz + 3 * tv[1],
+	    xyz + 3 * tv[2], xyz + 3 * tv[3]));
 }
 
 /* int lambda_a lambda_b over the tet */

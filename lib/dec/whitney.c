@@ -183,9 +183,8 @@ cross(const double *a, const double *b, double *out)
 	out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-/* grad lambda_0..3 of the tet v, g[4][3]. */
-static void
-grads(const double *xyz, const int *v, double g[4][3])
+void
+hodge_tet_gradients(const double *xyz, const int *v, double g[4][3])
 {
 	double e[3][3], det;
 	int m, i;
@@ -231,7 +230,7 @@ hodge_whitney_bary(int k, const double *xyz, int nt, const int *tet,
 		double g[4][3], x[3] = {0, 0, 0}, a[3], b[3], d[3];
 		int l, i;
 
-		grads(xyz, tet + 4 * (size_t)t, g);
+		hodge_tet_gradients(xyz, tet + 4 * (size_t)t, g);
 		if (k == 1) {
 			/* (1/4) sum w_ij (grad l_j - grad l_i) */
 			for (l = 0; l < 6; l++) {
