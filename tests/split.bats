@@ -252,6 +252,21 @@ scipy.io.mmwrite('$T/V.mtx', W[:, ::-1] + 0.5)"
 	assert_failure
 }
 
+@test "hodge-solve -e -p: the bases it computes reuse the potentials' factorizations" {
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	for k in 1 2; do
+		field random "$T/ops" "$T/V.mtx" 1 "$k"
+		hodge-solve -v -e -p -N -F "$T/V.mtx" -i "$T/ops" 2> "$T/err" > /dev/null
+		# each scalar Laplacian (n, kernel) is set up once, then reused
+		awk '/phase solve/ && / n [0-9]+ kernel/ {
+			key = $0; sub(/.* n /, "", key); sub(/ columns.*/, "", key)
+			if ($0 ~ /factored before/) again[key]++; else first[key]++ }
+		    END { for (k in first) if (first[k] > 1) bad = 1
+			for (k in again) { if (!(k in first)) bad = 1; n++ }
+			exit bad || n < 2 }' "$T/err" || fail "$k-form: $(cat "$T/err")"
+	done
+}
+
 @test "hodge-split -m tangential|normal: three orthogonal parts of specialized inputs" {
 	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
 	# form convention: any k-form is tangential in the discrete sense; a

@@ -163,6 +163,9 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 	    tag, sizeof tag) < 0)
 		goto out;
 	hodge_phase(&c, "read", NULL);
+	/* -e and -p compute the bases the stream lacks from the scalar
+	 * Laplacians the potentials solve: each is factored once */
+	hodge_cache_begin(&c);
 	if (hodge_potentials_get(&c, &in, &op, k, V, m, tag, o.route, &pot,
 	    &from) < 0)
 		goto out;
@@ -230,11 +233,13 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 	if ((o.eta || o.harm || o.newton) &&
 	    extras(&c, &o, &in, &out, &op, k, V, m, &pot, tag) < 0)
 		goto out;
+	hodge_cache_end(&c);
 	if (hodge_stage_write(&c, &in, &out, o.co.only_new) < 0)
 		goto out;
 	hodge_phase(&c, "write", NULL);
 	rc = 0;
 out:
+	hodge_cache_end(&c);
 	free(V);
 	free(rows);
 	hodge_potentials_free(&pot);
