@@ -56,7 +56,8 @@ endif
 
 ALL_CFLAGS = $(SAN_FLAGS) -std=c11 -D_POSIX_C_SOURCE=200809L -fopenmp $(WARN) -Ilib \
 	$(SS_CFLAGS) $(ARPACK_CFLAGS) $(HYPRE_CFLAGS) $(CFLAGS)
-LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(HYPRE_LIBS) $(BLAS_LIBS) -fopenmp -lm $(SAN_FLAGS)
+# zlib: the compressed arrays of .vtu files (VTK's default compressor).
+LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(HYPRE_LIBS) $(BLAS_LIBS) -lz -fopenmp -lm $(SAN_FLAGS)
 
 LIBDIRS = util mesh dec solve split field stream stage vtk
 LIBSRC = $(foreach d,$(LIBDIRS),$(wildcard lib/$(d)/*.c))

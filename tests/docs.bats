@@ -274,6 +274,10 @@ run_examples() {
 
 @test "docs: examples of hodge-field.1" {
 	run_examples hodge-field.1
+	# VTK's zlib file read directly gives what its LZ4 twin gives via VTK
+	grep -q 'compressor="vtkZLibDataCompressor"' z.vtu
+	grep -q 'compressor="vtkLZ4DataCompressor"' l.vtu
+	cmp V2.mtx V3.mtx
 }
 
 @test "docs: examples of hodge-solve.1" {
@@ -313,7 +317,7 @@ run_examples() {
 
 @test "docs: examples of hodge-vtu-data.1" {
 	run_examples hodge-vtu-data.1
-	grep -q 'compressor="vtkZLibDataCompressor"' z.vtu
+	grep -q 'compressor="vtkLZ4DataCompressor"' z.vtu
 	[ -s mag.mtx ]
 }
 

@@ -34,7 +34,8 @@ setup_file() {
 	"$PYTHON" -c 'import vtk' 2> /dev/null ||
 		skip "VTK's Python bindings (python3-vtk9) are not installed"
 	hodge-ops -q "$MESHES/torus.msh" > "$d/ops"
-	for m in ascii binary appended raw uint64 bigendian zlib; do
+	for m in ascii binary appended raw uint64 bigendian zlib zlib-raw \
+	    zlib-appended lz4; do
 		"$PYTHON" "$TESTS/lib/write_vtu.py" "$d/ops" "$d/$m.vtu" $m
 	done
 }
@@ -183,18 +184,52 @@ EOF
 	hodge-field -N -i "$F/ops" -C "$T/ok.vtu:K" > /dev/null
 }
 
-@test "hodge-field: compressed data are refused, naming the file and the array, and scripts/vtu-data reads them" {
+@test "hodge-field: zlib-compressed .vtu (VTK's default) in every encoding give the values of the uncompressed file" {
 	F=$BATS_FILE_TMPDIR
 	grep -q 'compressor="vtkZLibDataCompressor"' "$F/zlib.vtu"
-	fails_cleanly 1 hodge-field -i "$F/ops" -P "$F/zlib.vtu:L"
-	assert_equal "$stderr" "hodge-field: $F/zlib.vtu:6: point array 'L' is compressed (vtkZLibDataCompressor), which hodge-field does not read: take it out with hodge-vtu-data (scripts/vtu-data), or write the file uncompressed"
-	"$TOP/scripts/vtu-data" -p "$F/zlib.vtu" L > "$T/samples"
-	hodge-field -N -i "$F/ops" -P "$T/samples" | hodge-get V > "$T/a"
-	hodge-field -N -i "$F/ops" -P "$F/binary.vtu:L" | hodge-get V > "$T/b"
-	cmp "$T/a" "$T/b"
+	for a in P:L C:K; do
+		hodge-field -N -i "$F/ops" -${a%:*} "$F/binary.vtu:${a#*:}" | hodge-get V > "$T/b"
+		for m in zlib zlib-raw zlib-appended; do
+			hodge-field -N -i "$F/ops" -${a%:*} "$F/$m.vtu:${a#*:}" | hodge-get V > "$T/a"
+			cmp "$T/a" "$T/b" || fail "$m, $a: not the values of binary.vtu"
+		done
+	done
 	# VTK's ascii files say compressor= too: their ascii arrays are read
 	grep -q 'compressor=' "$F/ascii.vtu" || skip "this VTK writes no compressor= in ascii files"
 	hodge-field -N -i "$F/ops" -P "$F/ascii.vtu:L" > /dev/null
+}
+
+@test "hodge-field: other compressors are refused by name, damaged zlib data fail, and scripts/vtu-data reads them" {
+	F=$BATS_FILE_TMPDIR
+	grep -q 'compressor="vtkLZ4DataCompressor"' "$F/lz4.vtu"
+	fails_cleanly 1 hodge-field -i "$F/ops" -P "$F/lz4.vtu:L"
+	assert_equal "$stderr" "hodge-field: $F/lz4.vtu:6: point array 'L' is compressed with vtkLZ4DataCompressor, which hodge-field does not read (it reads vtkZLibDataCompressor): take it out with hodge-vtu-data (scripts/vtu-data), or write the file with zlib or uncompressed"
+	"$TOP/scripts/vtu-data" -p "$F/lz4.vtu" L > "$T/samples"
+	hodge-field -N -i "$F/ops" -P "$T/samples" | hodge-get V > "$T/a"
+	hodge-field -N -i "$F/ops" -P "$F/binary.vtu:L" | hodge-get V > "$T/b"
+	cmp "$T/a" "$T/b"
+	# raw appended zlib data of L (offset 0), several blocks of 1000
+	# bytes: a byte of the first block changed, then the block size
+	edit() { "$PYTHON" - "$F/zlib-raw.vtu" "$1" "$2" <<'EOF'
+import struct, sys
+b = bytearray(open(sys.argv[1], "rb").read())
+at = b.index(b"_", b.index(b"<AppendedData")) + 1
+nb = struct.unpack_from("<I", b, at)[0]
+assert nb > 1, "L is one block: the test wants several"
+if sys.argv[3] == "block":
+    b[at + 4 * (3 + nb) + 5] ^= 0xff
+else:
+    struct.pack_into("<I", b, at + 4, 1)
+open(sys.argv[2], "wb").write(b)
+print(nb)
+EOF
+	}
+	edit "$T/z.vtu" block > /dev/null
+	fails_cleanly 1 hodge-field -i "$F/ops" -P "$T/z.vtu:L"
+	assert_stderr_has "hodge-field: $T/z.vtu:5: point array 'L': block 1 does not inflate to its 1000 bytes"
+	nb=$(edit "$T/h.vtu" size)
+	fails_cleanly 1 hodge-field -i "$F/ops" -P "$T/h.vtu:L"
+	assert_stderr_has "point array 'L': compressed header of $nb blocks of 1 bytes"
 }
 
 # broken FILE: a variant of $F/ascii.vtu, $F/binary.vtu or $F/raw.vtu made by a

@@ -5,10 +5,11 @@
  *
  * Read: the file's one Piece; DataArray formats "ascii", "binary"
  * (inline base64) and "appended" (AppendedData encoding "raw", as
- * hodge-vtk writes it, or "base64"), uncompressed, either byte order,
- * UInt32 or UInt64 block headers, every numeric type.  Compressed blocks
- * (the VTKFile's compressor=) are refused by name: VTK's own reader,
- * through hodge-vtu-data (scripts/vtu-data), takes them.
+ * hodge-vtk writes it, or "base64"), uncompressed or compressed by
+ * vtkZLibDataCompressor (VTK's default), either byte order, UInt32 or
+ * UInt64 block headers, every numeric type.  The other compressors
+ * (LZ4, LZMA) are refused by name: VTK's own reader, through
+ * hodge-vtu-data (scripts/vtu-data), takes them.
  */
 #include <errno.h>
 #include <limits.h>
@@ -16,6 +17,8 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include <zlib.h>
 
 #include "xml.h"
 
@@ -25,6 +28,7 @@ struct vtu {
 	int swap;          /* the file's byte order is not the machine's */
 	int hsize;         /* 4 or 8: the UInt32 or UInt64 block headers */
 	const char *compressor; /* NULL or "": none */
+	int zlib;          /* compressor is vtkZLibDataCompressor */
 	const char *encoding;   /* AppendedData's */
 };
 
@@ -275,6 +279,134 @@ appended_at(struct vtu *f, int e, const char *lab, long *off)
 }
 
 /*
+ * The bytes of a binary array: from base64 text (s->p set) or raw
+ * appended data at off + *pos, advancing *pos.
+ */
+static int
+src_read(struct vtu *f, int e, struct b64 *s, long off, size_t *pos,
+    unsigned char *out, size_t n, const char *lab)
+{
+	const char *why = NULL;
+	size_t room;
+
+	if (s->p) {
+		if (b64_read(s, out, n, &why) < 0)
+			return bad(f, e, "%s: %s", lab, why);
+		return 0;
+	}
+	room = f->d.len - (size_t)f->d.appended - (size_t)off - *pos;
+	if (room < n)
+		return bad(f, e, "%s: the file ends inside its block (%zu bytes "
+		    "of %zu at offset %ld)", lab, room, n, off);
+	memcpy(out, f->d.buf + f->d.appended + off + *pos, n);
+	*pos += n;
+	return 0;
+}
+
+/* One header word (UInt32 or UInt64, the file's byte order). */
+static int
+src_word(struct vtu *f, int e, struct b64 *s, long off, size_t *pos,
+    uint64_t *w, const char *lab)
+{
+	unsigned char hb[8];
+	uint32_t h32;
+
+	if (src_read(f, e, s, off, pos, hb, (size_t)f->hsize, lab) < 0)
+		return -1;
+	if (f->swap)
+		swap_bytes(hb, 1, f->hsize);
+	if (f->hsize == 8)
+		memcpy(w, hb, 8);
+	else {
+		memcpy(&h32, hb, 4);
+		*w = h32;
+	}
+	return 0;
+}
+
+/*
+ * want bytes of array e into raw.  Uncompressed: one header word, the
+ * size, then the bytes.  vtkZLibDataCompressor: the words nblocks,
+ * block size, size of the last block (0: a whole one) and the
+ * compressed size of each block, then the blocks, each one zlib stream
+ * that inflates to exactly its size.
+ */
+static int
+bytes_of(struct vtu *f, int e, struct b64 *s, long off, size_t want,
+    unsigned char *raw, const char *lab)
+{
+	uint64_t w[3], nb, bs, last, b, *csz = NULL, cmax = 0;
+	unsigned char *z = NULL;
+	size_t pos = 0, at = 0;
+	int rc = -1;
+
+	if (src_word(f, e, s, off, &pos, &w[0], lab) < 0)
+		return -1;
+	if (!f->zlib) {
+		if (w[0] != want)
+			return bad(f, e, "%s: a block of %llu bytes, but the "
+			    "array's values are %zu", lab,
+			    (unsigned long long)w[0], want);
+		return src_read(f, e, s, off, &pos, raw, want, lab);
+	}
+	if (src_word(f, e, s, off, &pos, &w[1], lab) < 0 ||
+	    src_word(f, e, s, off, &pos, &w[2], lab) < 0)
+		return -1;
+	nb = w[0];
+	bs = w[1];
+	last = w[2] ? w[2] : bs;
+	/* the sizes must add up to the array before anything is allocated */
+	if (nb == 0 ? want != 0 : bs == 0 || last > bs || nb - 1 >
+	    (uint64_t)want / bs || (nb - 1) * bs + last != want)
+		return bad(f, e, "%s: compressed header of %llu blocks of "
+		    "%llu bytes (last %llu), but the array's values are %zu "
+		    "bytes", lab, (unsigned long long)nb,
+		    (unsigned long long)bs, (unsigned long long)w[2], want);
+	if (nb == 0)
+		return 0;
+	if (!(csz = hodge_malloc(f->d.c, (size_t)nb, sizeof *csz)))
+		return -1;
+	for (b = 0; b < nb; b++) {
+		if (src_word(f, e, s, off, &pos, &csz[b], lab) < 0)
+			goto out;
+		if (csz[b] > f->d.len) {
+			bad(f, e, "%s: block %llu of %llu bytes compressed, "
+			    "more than the file", lab,
+			    (unsigned long long)b + 1,
+			    (unsigned long long)csz[b]);
+			goto out;
+		}
+		if (csz[b] > cmax)
+			cmax = csz[b];
+	}
+	if (!(z = hodge_malloc(f->d.c, (size_t)cmax + 1, 1)))
+		goto out;
+	for (b = 0; b < nb; b++) {
+		uLongf got = (uLongf)(b + 1 < nb ? bs : last);
+		size_t size = (size_t)got;
+		int zr;
+
+		if (src_read(f, e, s, off, &pos, z, (size_t)csz[b], lab) < 0)
+			goto out;
+		zr = uncompress(raw + at, &got, z, (uLong)csz[b]);
+		if (zr != Z_OK || got != size) {
+			bad(f, e, "%s: block %llu does not inflate to its %zu "
+			    "bytes (zlib: %s)", lab, (unsigned long long)b + 1,
+			    size, zr == Z_OK ? "short" : zr == Z_BUF_ERROR ?
+			    "too long or cut" : zr == Z_MEM_ERROR ? "out of "
+			    "memory" : "not zlib data");
+			goto out;
+		}
+		at += size;
+	}
+	rc = 0;
+out:
+	free(csz);
+	free(z);
+	return rc;
+}
+
+/*
  * The n values of DataArray e, whatever its format and type, as
  * doubles in its order (tuple by tuple).
  */
@@ -284,11 +416,9 @@ array(struct vtu *f, int e, size_t n, double *out)
 	const char *type = hodge_xml_attr(&f->d, e, "type");
 	const char *format = hodge_xml_attr(&f->d, e, "format");
 	char lab[HODGE_NAMELEN + 64];
-	unsigned char *raw = NULL, hb[8];
-	uint64_t nbytes;
+	unsigned char *raw = NULL;
 	size_t i, want;
 	struct b64 s;
-	const char *why = NULL;
 	long off = 0;
 	int t, rc = -1;
 
@@ -307,11 +437,11 @@ array(struct vtu *f, int e, size_t n, double *out)
 	if (strcmp(format, "binary") && strcmp(format, "appended"))
 		return bad(f, e, "%s: format=\"%s\", not ascii, binary or "
 		    "appended", lab, format);
-	if (f->compressor && *f->compressor)
-		return bad(f, e, "%s is compressed (%s), which hodge-field "
-		    "does not read: take it out with hodge-vtu-data "
-		    "(scripts/vtu-data), or write the file uncompressed", lab,
-		    f->compressor);
+	if (f->compressor && *f->compressor && !f->zlib)
+		return bad(f, e, "%s is compressed with %s, which hodge-field "
+		    "does not read (it reads vtkZLibDataCompressor): take it "
+		    "out with hodge-vtu-data (scripts/vtu-data), or write the "
+		    "file with zlib or uncompressed", lab, f->compressor);
 	if (f->hsize == 0)
 		return bad(f, e, "%s: binary data, and the VTKFile has no "
 		    "byte_order=", lab);
@@ -340,50 +470,14 @@ array(struct vtu *f, int e, size_t n, double *out)
 		    lab, off);
 		goto out;
 	}
-	/* the block header: its size in bytes */
-	if (s.p) {
-		if (b64_read(&s, hb, (size_t)f->hsize, &why) < 0) {
-			bad(f, e, "%s: %s", lab, why);
-			goto out;
-		}
-	} else
-		memcpy(hb, f->d.buf + f->d.appended + off, (size_t)f->hsize);
-	if (f->swap)
-		swap_bytes(hb, 1, f->hsize);
-	if (f->hsize == 8)
-		memcpy(&nbytes, hb, 8);
-	else {
-		uint32_t h32;
-
-		memcpy(&h32, hb, 4);
-		nbytes = h32;
-	}
-	if (nbytes != want) {
-		bad(f, e, "%s: a block of %llu bytes, but %zu values of %s are "
-		    "%zu", lab, (unsigned long long)nbytes, n, types[t].name,
-		    want);
+	if (bytes_of(f, e, &s, off, want, raw, lab) < 0)
 		goto out;
-	}
-	if (s.p) {
-		if (b64_read(&s, raw, want, &why) < 0) {
-			bad(f, e, "%s: %s", lab, why);
-			goto out;
-		}
+	if (format[0] == 'b') {
 		b64_skip(&s);
-		if (format[0] == 'b' && (s.iq < s.nq || s.p < s.end)) {
+		if (s.iq < s.nq || s.p < s.end) {
 			bad(f, e, "%s: more data than its %zu values", lab, n);
 			goto out;
 		}
-	} else {
-		size_t room = f->d.len - (size_t)f->d.appended - (size_t)off -
-		    (size_t)f->hsize;
-
-		if (room < want) {
-			bad(f, e, "%s: the file ends inside its block (%zu "
-			    "bytes of %zu at offset %ld)", lab, room, want, off);
-			goto out;
-		}
-		memcpy(raw, f->d.buf + f->d.appended + off + f->hsize, want);
 	}
 	if (f->swap)
 		swap_bytes(raw, n, types[t].size);
@@ -613,6 +707,8 @@ header(struct vtu *f)
 			f->hsize = ht[4] == '6' ? 8 : 4;
 	}
 	f->compressor = hodge_xml_attr(&f->d, 0, "compressor");
+	f->zlib = f->compressor &&
+	    strcmp(f->compressor, "vtkZLibDataCompressor") == 0;
 	f->encoding = "";
 	if (f->d.appended_el >= 0) {
 		const char *enc = hodge_xml_attr(&f->d, f->d.appended_el,

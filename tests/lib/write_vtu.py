@@ -10,7 +10,10 @@ scalars rho = 1 + 2x - y at the tets' centroids.
 MODE: ascii (with VTK's default compressor= on the VTKFile, which
 ascii arrays ignore), binary (inline base64), appended (base64), raw (appended
 raw), uint64 (appended raw, UInt64 headers), bigendian (inline base64,
-big-endian), zlib (inline base64, zlib-compressed: VTK's default).
+big-endian), zlib (inline base64, zlib-compressed: VTK's default),
+zlib-raw (appended raw, zlib, blocks of 1000 bytes: several a array),
+zlib-appended (appended base64, zlib, UInt64 headers, big-endian),
+lz4 (inline base64, LZ4-compressed).
 EDIT: swap-points (points 1 and 2, the tets renumbered alike: the same
 mesh numbered otherwise), swap-cells (cells 1 and 2), none.
 """
@@ -63,16 +66,20 @@ w.SetInputData(g)
 w.SetFileName(out)
 if mode == "ascii":
     w.SetDataModeToAscii()
-elif mode in ("binary", "bigendian", "zlib"):
+elif mode in ("binary", "bigendian", "zlib", "lz4"):
     w.SetDataModeToBinary()
 else:
     w.SetDataModeToAppended()
-    w.SetEncodeAppendedData(mode == "appended")
-if mode not in ("zlib", "ascii"):   # ascii: the default, as VTK writes it
-    w.SetCompressorTypeToNone()
-if mode == "uint64":
+    w.SetEncodeAppendedData(mode in ("appended", "zlib-appended"))
+if mode == "lz4":
+    w.SetCompressorTypeToLZ4()
+elif not mode.startswith("zlib") and mode != "ascii":
+    w.SetCompressorTypeToNone()   # ascii: the default, as VTK writes it
+if mode == "zlib-raw":
+    w.SetBlockSize(1000)
+if mode in ("uint64", "zlib-appended"):
     w.SetHeaderTypeToUInt64()
-if mode == "bigendian":
+if mode in ("bigendian", "zlib-appended"):
     w.SetByteOrderToBigEndian()
 if not w.Write():
     sys.exit("write_vtu: cannot write " + out)
