@@ -95,6 +95,23 @@ assert len(last) > 2 and last[-1] == b"" and last[-2].strip() == b"", last[-3:]'
 	assert_line --regexp '^hodge-split: alpha_t: solve: '
 }
 
+@test "progress: hodge-ops' read, complex, stars and objects; hodge-vtk's arrays and write" {
+	on_tty "hodge-ops '$MESHES/torus-cavity.msh' > '$T/ops'"
+	split_tty "$T/tty" "$T/lines" "$T/rest"
+	run cat "$T/lines"
+	assert_line --regexp "^hodge-ops: read /.*"   # cut at the width
+	assert_line --regexp '^hodge-ops: complex: [0-9]+ vertices, [0-9]+ tets$'
+	assert_line --regexp '^hodge-ops: stars: auto, [0-9]+ faces, [0-9]+ edges$'
+	assert_line --regexp '^hodge-ops: write: object 1, betti$'
+	hodge-ops "$MESHES/torus-cavity.msh" 2> "$T/err" | cmp - "$T/ops"
+	cmp "$T/rest" "$T/err"
+	on_tty "hodge-split -i '$BATS_FILE_TMPDIR/f' | hodge-vtk -o '$T/s.vtu'"
+	split_tty "$T/tty" "$T/lines" "$T/rest"
+	run cat "$T/lines"
+	assert_line --regexp '^hodge-vtk: reconstruct delta_beta: [0-9]+ x 1$'
+	assert_line --regexp '^hodge-vtk: write: [0-9]+ points, [0-9]+ tets, [0-9]+ arrays$'
+}
+
 @test "progress: into a pipe or a file, no status line from any stage" {
 	F=$BATS_FILE_TMPDIR
 	hodge-harm -N -i "$F/ops" 2> "$T/e1" > /dev/null

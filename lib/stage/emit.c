@@ -28,8 +28,11 @@ static int nput;
 static int
 put(hodge_ctx *c, FILE *f, hodge_obj *o)
 {
-	int rc = hodge_obj_write(c, f, o);
+	int rc;
 
+	/* the 20-odd objects of hodge-ops: a line while each goes out */
+	hodge_progress_update(c, "write: object %d, %s", nput + 1, o->name);
+	rc = hodge_obj_write(c, f, o);
 	nput++;
 	hodge_obj_free(o);
 	return rc;

@@ -67,11 +67,16 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 	c.verbose = o.verbose;
 	c.solver = o.solver;	/* from the first message on */
 	memset(&m, 0, sizeof m);
+	hodge_progress(&c, "read %s", o.mesh ? o.mesh : "<stdin>");
 	if (hodge_mesh_read(&c, o.mesh, o.format, &m) < 0)
 		return hodge_report(&c);
 	hodge_phase(&c, "read", NULL);
-	if (hodge_complex_build(&c, &m, &k) < 0 ||
-	    hodge_star_build(&c, &k, o.star, &s) < 0)
+	hodge_progress(&c, "complex: %d vertices, %d tets", m.nv, m.nt);
+	if (hodge_complex_build(&c, &m, &k) < 0)
+		goto out;
+	hodge_progress(&c, "stars: %s, %d faces, %d edges", o.star ==
+	    HODGE_STAR_AUTO ? "auto" : hodge_star_name(o.star), k.n[2], k.n[1]);
+	if (hodge_star_build(&c, &k, o.star, &s) < 0)
 		goto out;
 	hodge_phase(&c, "assemble", NULL);
 	for (d = 0; d < 4; d++)

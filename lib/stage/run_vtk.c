@@ -318,6 +318,8 @@ add_object(hodge_ctx *c, hodge_set *set, const hodge_obj *o,
 	double *w = NULL, *cell = NULL, *x;
 	long r;
 
+	hodge_progress(c, "reconstruct %s: %ld x %ld", o->name, o->nrows,
+	    o->ncols);
 	if (o->layout != HODGE_MM_ARRAY)
 		return hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld) is "
 		    "a coordinate matrix, not values on simplices", from,
@@ -485,6 +487,8 @@ write_vtu(hodge_ctx *c, FILE *f, const struct mesh *m,
 	int64_t *conn, *offs;
 	uint8_t *types;
 
+	hodge_progress(c, "write: %d points, %d tets, %d arrays", nv, nt,
+	    as->n);
 	conn = hodge_malloc(c, 4 * (size_t)nt, sizeof *conn);
 	offs = hodge_malloc(c, (size_t)nt, sizeof *offs);
 	types = hodge_malloc(c, (size_t)nt, sizeof *types);
