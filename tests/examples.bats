@@ -80,3 +80,35 @@ setup_file() {
 	refute_output --partial hodge-ops
 	refute_output --partial hodge-harm
 }
+
+@test "examples/fig1: the five parts and all their potentials, a .vtu for ParaView and three pictures" {
+	"$PYTHON" -c 'import vtk' 2> /dev/null ||
+		skip "VTK's Python bindings (python3-vtk9) are not installed"
+	O=$T/fig1
+	make -s -C "$TOP/examples/fig1" OUT="$O" BIN="$HODGE_BIN" > "$T/log" 2>&1 ||
+		fail "$(cat "$T/log")"
+	for f in fig1-parts fig1-potentials fig1-more-potentials; do
+		run "$PYTHON" -c 'import sys; sys.stdout.write(repr(open(sys.argv[1], "rb").read(8)))' "$O/$f.png"
+		assert_output "b'\\x89PNG\\r\\n\\x1a\\n'"
+	done
+	run awk '$3 == "max_inner" && $4 + 0 > 1e-12 { print }' "$O/report"
+	assert_output ""
+	# every array the Makefile names, read back by VTK, of the mesh's size
+	"$PYTHON" - "$O/fig1.vtu" <<'PY'
+import sys, vtk
+r = vtk.vtkXMLUnstructuredGridReader()
+r.SetFileName(sys.argv[1]); r.Update()
+g = r.GetOutput()
+assert g.GetNumberOfCells() == 11488, g.GetNumberOfCells()
+pd = g.GetPointData()
+have = {pd.GetArrayName(i) for i in range(pd.GetNumberOfArrays())}
+want = "V d_alpha delta_beta h_t h_n eta alpha beta phi_h_n psi_h_t e_scalar e_vector".split()
+missing = [w for w in want if w not in have]
+assert not missing, missing
+for w in want:
+    a = pd.GetArray(w)
+    assert a.GetNumberOfTuples() == g.GetNumberOfPoints(), w
+    lo, hi = a.GetRange(-1)
+    assert hi > 0, w + ": all zero"
+PY
+}

@@ -1,9 +1,11 @@
 # examples/fig1 - the layout of the paper's Fig. 1 on a torus with a
 # spherical cavity (Betti numbers 1 1 1): a field, its five parts and the
-# potentials alpha (a 0-form) and beta (a 2-form), as pictures; see README.
+# potentials alpha (a 0-form) and beta (a 2-form), those of the harmonic
+# parts and of eta (hodge-solve -p -e), as pictures; see README.
 #
 #   make                 out/fig1-parts.png, out/fig1-potentials.png,
-#                        out/fig1.vtu (for ParaView), out/report
+#                        out/fig1-more-potentials.png, out/fig1.vtu (for
+#                        ParaView), out/report
 #   make MESH=file.msh   another mesh (default: the bundled 11K-tet one)
 #   make FINE=1          a finer mesh by gmsh from the fixture's .geo
 #                        (scripts/fixtures/torus-cavity.geo, -clscale 0.5)
@@ -30,7 +32,8 @@ endif
 
 include field.mk
 
-all: $(OUT)/fig1-parts.png $(OUT)/fig1-potentials.png
+all: $(OUT)/fig1-parts.png $(OUT)/fig1-potentials.png \
+	$(OUT)/fig1-more-potentials.png
 
 .PHONY: all clean
 .DELETE_ON_ERROR:
@@ -51,14 +54,15 @@ $(OUT)/m.field: $(OUT)/m.harm field.mk
 	$(HB)hodge-field -i $< -- '$(VX)' '$(VY)' '$(VZ)' > $@
 
 $(OUT)/m.pot: $(OUT)/m.field
-	$(HB)hodge-solve -q -i $< > $@
+	$(HB)hodge-solve -q -a paper -p -e -i $< > $@
 
 $(OUT)/m.parts: $(OUT)/m.pot
 	$(HB)hodge-split -r $(OUT)/report -i $< > $@
 	grep -v inner $(OUT)/report
 
 $(OUT)/fig1.vtu: $(OUT)/m.parts
-	$(HB)hodge-vtk -q -i $< -o $@ V d_alpha delta_beta h_t h_n eta alpha beta
+	$(HB)hodge-vtk -q -i $< -o $@ V d_alpha delta_beta h_t h_n eta alpha beta \
+		phi_h_n psi_h_t e_scalar e_vector
 
 $(OUT)/fig1-parts.png: $(OUT)/fig1.vtu
 	$(RENDER) -p $(SLICE) -s 1800x1000 -a V,d_alpha,delta_beta,h_t,h_n,eta \
@@ -66,6 +70,13 @@ $(OUT)/fig1-parts.png: $(OUT)/fig1.vtu
 
 $(OUT)/fig1-potentials.png: $(OUT)/fig1.vtu
 	$(RENDER) -p $(SLICE) -s 1600x700 -a alpha,beta -o $@ $<
+
+# h_n = D0 phi_h_n, h_t = S1^-1 D1^T S2 psi_h_t, eta = D0 e_scalar =
+# S1^-1 D1^T S2 e_vector (Sec. 3.8: the harmonic parts and eta have both
+# kinds of potential)
+$(OUT)/fig1-more-potentials.png: $(OUT)/fig1.vtu
+	$(RENDER) -p $(SLICE) -s 1800x1000 \
+		-a phi_h_n,psi_h_t,e_scalar,e_vector -o $@ $<
 
 clean:
 	rm -rf $(OUT)
