@@ -9,6 +9,9 @@
  * and how closed and coclosed eta is.
  */
 #include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <stdlib.h>
 #include <string.h>
 
@@ -50,19 +53,6 @@ project(const double *H, int n, int q, const double *w, const double *x,
 			for (i = 0; i < n; i++)
 				y[(size_t)j * n + i] += s * h[i];
 		}
-}
-
-/* In long double, whose range holds the square of any double: the
- * report of a field of 1e300 or 1e-300 neither overflows nor vanishes. */
-static long double
-wdot(const double *a, const double *b, const double *w, int n)
-{
-	long double s = 0;
-	int i;
-
-	for (i = 0; i < n; i++)
-		s += (long double)a[i] * w[i] * b[i];
-	return s;
 }
 
 /* Sum of squares of x (entries with skip[i] set left out). */
@@ -239,115 +229,132 @@ out:
 	return rc;
 }
 
+/* x . y in long double, whose range holds the square of any double:
+ * the report of a field of 1e300 or 1e-300 neither overflows nor
+ * vanishes (y carries the weight S_k already). */
+static long double
+ldot(const double *x, const double *y, int n)
+{
+	long double s = 0;
+	int i;
+
+	for (i = 0; i < n; i++)
+		s += (long double)x[i] * y[i];
+	return s;
+}
+
+/* The report of column j (see hodge_split_measure); buf holds
+ * (HODGE_NPARTS + 1) n + 2 nk1 + 2 nkm doubles. */
+static void
+measure_column(const hodge_ops *op, int k, const double *V, int j,
+    hodge_split *s, double *buf)
+{
+	int n = op->n[k], nkm = op->n[k - 1], nk1 = op->n[k + 1], a, b, i;
+	const double *w = op->S[k], *v = V + (size_t)j * n, *p[HODGE_NPARTS];
+	double *Sp[HODGE_NPARTS], *Sv = buf + (size_t)HODGE_NPARTS * n;
+	double *dv = Sv + n, *de = dv + nk1, *gv = de + nk1, *ge = gv + nkm;
+	long double e, G[HODGE_NPARTS][HODGE_NPARTS], nrm[HODGE_NPARTS];
+	long double a1, a2, b1, b2, vv = 0, svv = 0, fl;
+
+	/* S_k applied once to V and to each part; then the Gram matrix of
+	 * the parts, its upper triangle */
+	for (i = 0; i < n; i++)
+		Sv[i] = w[i] * v[i];
+	for (a = 0; a < HODGE_NPARTS; a++) {
+		p[a] = s->part[a] + (size_t)j * n;
+		Sp[a] = buf + (size_t)a * n;
+		for (i = 0; i < n; i++)
+			Sp[a][i] = w[i] * p[a][i];
+	}
+	e = ldot(v, Sv, n);
+	for (a = 0; a < HODGE_NPARTS; a++)
+		for (b = a; b < HODGE_NPARTS; b++)
+			G[a][b] = G[b][a] = ldot(p[a], Sp[b], n);
+	for (a = 0; a < HODGE_NPARTS; a++) {
+		nrm[a] = sqrtl(G[a][a]);
+		s->energy[j * HODGE_NPARTS + a] = e > 0 ?
+		    (double)(nrm[a] * nrm[a] / e) : 0;
+		/* a part at round-off level has no direction */
+		if (nrm[a] * nrm[a] <= 1e-20 * e)
+			nrm[a] = 0;
+	}
+	for (a = 0; a < HODGE_NPARTS; a++)
+		for (b = 0; b < HODGE_NPARTS; b++)
+			s->inner[(j * HODGE_NPARTS + a) * HODGE_NPARTS + b] =
+			    nrm[a] > 0 && nrm[b] > 0 ?
+			    (double)(G[a][b] / (nrm[a] * nrm[b])) : 0;
+
+	/* eta is closed (D_k eta = 0) and coclosed at the interior:
+	 * sizes relative to the same operators applied to V */
+	hodge_csr_mul(&op->D[k], v, 1, dv);
+	hodge_csr_mul(&op->D[k], p[4], 1, de);
+	hodge_csr_tmul(&op->D[k - 1], Sv, 1, gv);
+	hodge_csr_tmul(&op->D[k - 1], Sp[4], 1, ge);
+	for (i = 0; i < n; i++) {
+		vv += (long double)v[i] * v[i];
+		svv += (long double)Sv[i] * Sv[i];
+	}
+	a1 = sumsq(dv, nk1, NULL);
+	a2 = sumsq(de, nk1, NULL);
+	b1 = sumsq(gv, nkm, op->bnd[k - 1]);
+	b2 = sumsq(ge, nkm, op->bnd[k - 1]);
+	/* relative to D V, but no less than the round-off of V: a field
+	 * without curl has D V at round-off, and the ratio of two
+	 * round-offs means nothing */
+	fl = 1e-28L * vv;
+	s->eta_curl[j] = (double)sqrtl(a2 / (a1 > fl ? a1 : fl > 0 ? fl : 1));
+	fl = 1e-28L * svv;
+	s->eta_div[j] = (double)sqrtl(b2 / (b1 > fl ? b1 : fl > 0 ? fl : 1));
+}
+
 /*
  * The report of a split: energies, normalized inner products, and how
  * closed and coclosed (at the interior) eta is.  Separate from the
  * parts, so every variant reports alike.  s->resid is left 0: the sum of
  * the parts is V by construction (eta is the rest), the figure that
  * means something is the residual of the potentials' systems, which the
- * caller has.
+ * caller has.  Column by column, in parallel over columns: temporaries
+ * of one column a thread, not of all m (16 fields at 1M tets: 11 s and
+ * 1.6 GB of temporaries before).
  */
 int
 hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, hodge_split *s)
 {
-	int n = op->n[k], nkm = op->n[k - 1], j, i, a, b, rc = -1;
-	const double *w = op->S[k];
-	double *tmp;
+	int n = op->n[k], nkm = op->n[k - 1], nk1 = op->n[k + 1], j, nth = 1;
+	size_t per = (size_t)(HODGE_NPARTS + 1) * n + 2 * (size_t)nk1 +
+	    2 * (size_t)nkm;
+	double *buf;
 
+#ifdef _OPENMP
+	nth = omp_get_max_threads();
+	if (nth > m)
+		nth = m;
+	if (nth < 1)
+		nth = 1;
+#endif
 	s->energy = hodge_calloc(c, (size_t)m * HODGE_NPARTS, sizeof *s->energy);
 	s->inner = hodge_calloc(c, (size_t)m * HODGE_NPARTS * HODGE_NPARTS,
 	    sizeof *s->inner);
 	s->eta_curl = hodge_calloc(c, m, sizeof *s->eta_curl);
 	s->eta_div = hodge_calloc(c, m, sizeof *s->eta_div);
 	s->resid = hodge_calloc(c, m, sizeof *s->resid);
-	tmp = hodge_malloc(c, (size_t)n * m + 1, sizeof *tmp);
-	if (!tmp || !s->energy || !s->inner || !s->eta_curl || !s->eta_div ||
-	    !s->resid)
-		goto out;
-	/* report: energies and normalized inner products per column */
+	buf = hodge_malloc(c, per * nth + 1, sizeof *buf);
+	if (!buf || !s->energy || !s->inner || !s->eta_curl || !s->eta_div ||
+	    !s->resid) {
+		free(buf);
+		return -1;
+	}
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nth) if (nth > 1)
 	for (j = 0; j < m; j++) {
-		const double *v = V + (size_t)j * n;
-		long double e = wdot(v, v, w, n);
-		for (a = 0; a < HODGE_NPARTS; a++) {
-			const double *pa = s->part[a] + (size_t)j * n;
-			long double na = sqrtl(wdot(pa, pa, w, n));
-			s->energy[j * HODGE_NPARTS + a] = e > 0 ?
-			    (double)(na * na / e) : 0;
-			/* a part at round-off level has no direction */
-			if (na * na <= 1e-20 * e)
-				na = 0;
-			for (b = 0; b < HODGE_NPARTS; b++) {
-				const double *pb = s->part[b] + (size_t)j * n;
-				long double nb = sqrtl(wdot(pb, pb, w, n));
-				if (nb * nb <= 1e-20 * e)
-					nb = 0;
-				s->inner[(j * HODGE_NPARTS + a) * HODGE_NPARTS +
-				    b] = na > 0 && nb > 0 ?
-				    (double)(wdot(pa, pb, w, n) / (na * nb)) : 0;
-			}
-		}
+		int t = 0;
+#ifdef _OPENMP
+		t = omp_get_thread_num();
+#endif
+		measure_column(op, k, V, j, s, buf + per * t);
 	}
-	/* eta is closed (D_k eta = 0) and coclosed at the interior:
-	 * sizes relative to the same operators applied to V */
-	{
-		int nk1 = op->n[k + 1];
-		double *dv = hodge_malloc(c, (size_t)nk1 * m + 1, sizeof *dv);
-		double *de = hodge_malloc(c, (size_t)nk1 * m + 1, sizeof *de);
-		double *gv = hodge_malloc(c, (size_t)nkm * m + 1, sizeof *gv);
-		double *ge = hodge_malloc(c, (size_t)nkm * m + 1, sizeof *ge);
-		if (!dv || !de || !gv || !ge) {
-			free(dv);
-			free(de);
-			free(gv);
-			free(ge);
-			goto out;
-		}
-		hodge_csr_mul(&op->D[k], V, m, dv);
-		hodge_csr_mul(&op->D[k], s->part[4], m, de);
-		for (j = 0; j < m; j++)
-			for (i = 0; i < n; i++) {
-				size_t x = (size_t)j * n + i;
-				tmp[x] = w[i] * V[x];
-			}
-		hodge_csr_tmul(&op->D[k - 1], tmp, m, gv);
-		for (j = 0; j < m; j++)
-			for (i = 0; i < n; i++) {
-				size_t x = (size_t)j * n + i;
-				tmp[x] = w[i] * s->part[4][x];
-			}
-		hodge_csr_tmul(&op->D[k - 1], tmp, m, ge);
-		for (j = 0; j < m; j++) {
-			long double a1, a2, b1, b2, vv = 0, svv = 0, fl;
-
-			for (i = 0; i < n; i++) {
-				long double x = V[(size_t)j * n + i];
-				vv += x * x;
-				svv += x * w[i] * x * w[i];
-			}
-			a1 = sumsq(dv + (size_t)j * nk1, nk1, NULL);
-			a2 = sumsq(de + (size_t)j * nk1, nk1, NULL);
-			b1 = sumsq(gv + (size_t)j * nkm, nkm, op->bnd[k - 1]);
-			b2 = sumsq(ge + (size_t)j * nkm, nkm, op->bnd[k - 1]);
-			/* relative to D V, but no less than the round-off of
-			 * V: a field without curl has D V at round-off, and
-			 * the ratio of two round-offs means nothing */
-			fl = 1e-28L * vv;
-			s->eta_curl[j] = (double)sqrtl(a2 / (a1 > fl ? a1 :
-			    fl > 0 ? fl : 1));
-			fl = 1e-28L * svv;
-			s->eta_div[j] = (double)sqrtl(b2 / (b1 > fl ? b1 :
-			    fl > 0 ? fl : 1));
-		}
-		free(dv);
-		free(de);
-		free(gv);
-		free(ge);
-	}
-	rc = 0;
-out:
-	free(tmp);
-	return rc;
+	free(buf);
+	return 0;
 }
 
 /*
