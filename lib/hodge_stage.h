@@ -366,12 +366,18 @@ void hodge_regions_describe(const hodge_regions *r, char *buf, size_t n);
  * The main of command NAME: its parse() fills a hodge_NAME_args (or
  * returns the status to exit with), then hodge_run_NAME does the work.
  */
+/* The allocator's settings (util/tune.c): may start the command again. */
+void hodge_tune(char **argv);
+
 #define HODGE_MAIN(NAME)						\
 int									\
 main(int argc, char **argv)						\
 {									\
 	hodge_##NAME##_args o;						\
-	int rc = parse(argc, argv, &o);					\
+	int rc;								\
+									\
+	hodge_tune(argv);						\
+	rc = parse(argc, argv, &o);					\
 									\
 	return rc >= 0 ? rc : hodge_run_##NAME(prog, &o);		\
 }

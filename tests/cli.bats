@@ -90,3 +90,34 @@ CMDS="hodge-ops hodge-lap hodge-harm hodge-field hodge-solve hodge-split hodge-g
 	cmp - "$T/b" <<< "$output"
 	[[ "$stderr" == *"hodge-harm: warning: -r is an old spelling"* ]] || fail "$stderr"
 }
+
+# env_of VAR...: start hodge-get on a fifo that stays open, print
+# GLIBC_TUNABLES as the running command has it ("(unset)" if it has none)
+env_of() {
+	local pid
+	rm -f "$T/fifo"
+	mkfifo "$T/fifo"
+	env "$@" hodge-get -l -i "$T/fifo" > /dev/null 2>&1 &
+	pid=$!
+	exec 7> "$T/fifo"
+	sleep 0.5
+	tr '\0' '\n' < "/proc/$pid/environ" | sed -n 's/^GLIBC_TUNABLES=//p' | grep . || echo "(unset)"
+	exec 7>&-
+	wait "$pid" || true
+}
+
+@test "cli: commands run with glibc's malloc in huge pages, unless HODGE_THP=0 or the user set GLIBC_TUNABLES" {
+	[ "${HODGE_SANITIZE-}" != 1 ] || skip "sanitizer build: ASan's allocator, no retune"
+	[ -r /proc/self/environ ] || skip "no /proc"
+	run env_of -u GLIBC_TUNABLES -u HODGE_THP
+	assert_output "glibc.malloc.hugetlb=1"
+	run env_of -u GLIBC_TUNABLES HODGE_THP=0
+	assert_output "(unset)"
+	run env_of GLIBC_TUNABLES=glibc.malloc.arena_max=2
+	assert_output "glibc.malloc.arena_max=2"
+	# and started again, a command reads the same stdin and argv
+	hodge-ops -q "$MESHES/torus.msh" | env -u GLIBC_TUNABLES hodge-get -l > "$T/a"
+	hodge-ops -q "$MESHES/torus.msh" | HODGE_THP=0 hodge-get -l > "$T/b"
+	cmp "$T/a" "$T/b"
+	grep -q '^D1' "$T/a"
+}
