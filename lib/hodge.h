@@ -376,6 +376,19 @@ void hodge_cache_end(hodge_ctx *c);
 int hodge_eig_near(hodge_ctx *c, const hodge_csr *A, const double *m,
     int nev, double sigma, double *vals, double *vecs);
 
+/* ---- relative Betti numbers (solve/relbetti.c) ---------------------- */
+
+/*
+ * beta_k(M, A), k = 0..3, exactly (ranks of the relative incidence
+ * matrices, no tolerance, no star): A is the closure of the boundary
+ * faces flagged in region (NULL or none flagged: the Betti numbers;
+ * every boundary face: beta_k(M, dM) = beta_{3-k}(M)).  For a positive
+ * star it is dim ker L_{k,A} (form convention: forms normal on A,
+ * tangential on the rest of the boundary).
+ */
+int hodge_betti_relative(hodge_ctx *c, const hodge_ops *op,
+    const unsigned char *region, int betti[4]);
+
 /* ---- cohomology generators (solve/cohom.c) --------------------------- */
 
 /* ---- harmonic bases (solve/harm.c) ----------------------------------- */
@@ -513,6 +526,8 @@ typedef struct hodge_mixed_info {
 	double tn_inner;     /* largest |<h_t, h_n>| of the two bases */
 	double resid[2];     /* worst relative residual, alpha's and beta's */
 	int steps[2];        /* refinement solves of alpha's and beta's */
+	int betti_n[4];      /* beta_k(M, N): dim ker L_{k,N}, exact */
+	int betti_nu[4];     /* beta_k(M, N+U): dim ker L_{k,N+U}, exact */
 } hodge_mixed_info;
 
 /* The five parts with regions N (nfaces) and U (ufaces) flagged among

@@ -88,6 +88,10 @@ int hodge_spanning_forest(hodge_ctx *c, int nnodes, int nedges,
  */
 int hodge_null_basis(hodge_ctx *c, const hodge_csr *A,
     const unsigned char *fixed, int expect, double *Z);
+/* The dimension of that null space, decided exactly (no expected
+ * count); -1 on an error. */
+int hodge_null_dim(hodge_ctx *c, const hodge_csr *A,
+    const unsigned char *fixed);
 
 /* Pick q of n unknowns whose rows of K (n x q) form a well-conditioned
  * block: greedy pivoting on the entries of K (largest first). */
@@ -116,6 +120,12 @@ int hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 /* ker L_{k,r} by the eigen route, its dimension found by the gap. */
 int hodge_kernel_basis(hodge_ctx *c, const hodge_ops *op,
     const hodge_restrict *r, int k, double **K, int *dim);
+/* The same of a known dimension (a relative Betti number, what names
+ * the region in messages): the eigen count must agree, else
+ * HODGE_ENUM naming both. */
+int hodge_kernel_basis_exact(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int k, int expect, const char *what,
+    double **K);
 
 
 /* A key with its payload, sorted by key (radix sort, stable). */

@@ -816,3 +816,78 @@ out:
 	free(lead);
 	return rc;
 }
+
+/* Free parameters beyond which hodge_null_dim gives up: each costs a
+ * propagation through A, and their dense system nslot x nf words. */
+enum { MAXDIM = 4096 };
+
+/*
+ * The dimension of the null space of A among the vectors that vanish on
+ * the fixed columns, exactly: the peeling of hodge_null_basis, then the
+ * rank of what is left on its free parameters modulo the prime.  No
+ * expected count: this is where the count comes from (relbetti.c).
+ */
+int
+hodge_null_dim(hodge_ctx *c, const hodge_csr *A, const unsigned char *fixed)
+{
+	struct peel pl;
+	double *S = NULL;
+	uint32_t *Sm = NULL;
+	unsigned char *lead = NULL;
+	int nc = A->ncols, nr = A->nrows, nslot = 0, rank, r, rc = -1;
+	long k;
+
+	memset(&pl, 0, sizeof pl);
+	for (r = 0; r < nr; r++) {
+		double s = 0;
+
+		for (k = A->p[r]; k < A->p[r + 1]; k++) {
+			double x = A->x[k];
+
+			s += fabs(x);
+			if (A->j[k] < 0 || A->j[k] >= nc || x != floor(x) ||
+			    fabs(x) >= 2147483647.0)
+				return hodge_fail(c, HODGE_EDATA, "null space: "
+				    "row %d has entry %g in column %d of %d, "
+				    "expected an integer", r, x, A->j[k], nc);
+		}
+		if (s > pl.anorm)
+			pl.anorm = s;
+	}
+	pl.st = hodge_malloc(c, nc + 1, 1);
+	pl.piv = hodge_malloc(c, nc + 1, sizeof *pl.piv);
+	pl.ord = hodge_malloc(c, nc + 1, sizeof *pl.ord);
+	pl.pos = hodge_malloc(c, nc + 1, sizeof *pl.pos);
+	pl.rord = hodge_malloc(c, nr + 1, sizeof *pl.rord);
+	pl.used = hodge_calloc(c, nr + 1, 1);
+	if (!pl.st || !pl.piv || !pl.ord || !pl.pos || !pl.rord || !pl.used)
+		goto out;
+	if (peel_order(c, A, fixed, &pl) < 0)
+		goto out;
+	if (pl.nf == 0) {
+		rc = 0;
+		goto out;
+	}
+	if (pl.nf > MAXDIM) {
+		hodge_fail(c, HODGE_ENUM, "null space: the elimination left "
+		    "%d free parameters, more than the %d this count takes",
+		    pl.nf, MAXDIM);
+		goto out;
+	}
+	if (!(lead = hodge_malloc(c, pl.nf, 1)) ||
+	    residual_rows(c, A, &pl, &S, &Sm, &nslot) < 0 ||
+	    (rank = exact_rank(c, Sm, nslot, pl.nf, lead)) < 0)
+		goto out;
+	rc = pl.nf - rank;
+out:
+	free(pl.st);
+	free(pl.piv);
+	free(pl.ord);
+	free(pl.pos);
+	free(pl.rord);
+	free(pl.used);
+	free(S);
+	free(Sm);
+	free(lead);
+	return rc;
+}

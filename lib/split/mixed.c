@@ -8,9 +8,10 @@
  *   h_n in ker L_{k,N+U},    h_t in ker L_{k,N},   eta the rest.
  * h_t and h_n need not be orthogonal any more: h_n is taken in the
  * S-orthogonal complement of h_t within their span, so the five parts
- * stay orthogonal.  The kernels' dimensions are relative Betti numbers
- * the stream does not carry: they are found by the eigen route, with a
- * gap test instead of an expected count.
+ * stay orthogonal.  The kernels' dimensions are the relative Betti
+ * numbers beta_k(M, N) and beta_k(M, N+U), known exactly from the
+ * complex (relbetti.c); the eigen route must find as many near-zero
+ * eigenvalues, and a disagreement is an error naming both numbers.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -93,6 +94,73 @@ out:
 	return rc;
 }
 
+/*
+ * ker L_{k,r} by the eigen route when its dimension is known exactly
+ * (expect, the relative Betti number; what names the region, "N" or
+ * "N+U"): expect + HODGE_HARM_EXTRA eigenpairs, and the count below
+ * ZERO_TOL of the largest must be expect.
+ */
+int
+hodge_kernel_basis_exact(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int k, int expect, const char *what,
+    double **K)
+{
+	hodge_csr L;
+	double *w = NULL, *vals = NULL, *vecs = NULL, trl = 0, trs = 0;
+	int n = r->n[k], nev = expect + HODGE_HARM_EXTRA, i, nz, rc = -1;
+	long q;
+
+	*K = NULL;
+	memset(&L, 0, sizeof L);
+	if (expect < 0 || expect > n)
+		return hodge_fail(c, HODGE_ENUM, "ker L_{%d,%s}: relative "
+		    "Betti number %d for %d unknowns", k, what, expect, n);
+	if (expect == 0 && n == 0) {
+		*K = hodge_malloc(c, 1, sizeof **K);
+		return *K ? 0 : -1;
+	}
+	if (nev > n)
+		nev = n;
+	if (!(w = hodge_star_kept(c, op, r, k, 0)) ||
+	    hodge_laplacian(c, op, r, k, &L) < 0)
+		goto out;
+	for (i = 0; i < n; i++) {
+		trs += w[i];
+		for (q = L.p[i]; q < L.p[i + 1]; q++)
+			if (L.j[q] == i)
+				trl += L.x[q];
+	}
+	vals = hodge_malloc(c, nev, sizeof *vals);
+	vecs = hodge_malloc(c, (size_t)n * nev, sizeof *vecs);
+	if (!vals || !vecs || hodge_eig_near(c, &L, w, nev,
+	    -1e-6 * (trs > 0 ? trl / trs : 1), vals, vecs) < 0)
+		goto out;
+	for (nz = 0; nz < nev; nz++)
+		if (fabs(vals[nz]) > ZERO_TOL * fabs(vals[nev - 1]))
+			break;
+	if (nz != expect) {
+		hodge_fail(c, HODGE_ENUM, "ker L_{%d,%s}: %d of the %d lowest "
+		    "eigenvalues are below %g of the largest (%.3g), but the "
+		    "relative Betti number beta_%d(M, %s) is %d", k, what,
+		    nz, nev, ZERO_TOL, fabs(vals[nev - 1]), k, what, expect);
+		goto out;
+	}
+	if (!(*K = hodge_malloc(c, (size_t)n * expect + 1, sizeof **K)))
+		goto out;
+	memcpy(*K, vecs, (size_t)n * expect * sizeof **K);
+	rc = hodge_orthonormalize(c, *K, n, expect, w);
+out:
+	if (rc < 0) {
+		free(*K);
+		*K = NULL;
+	}
+	hodge_csr_free(&L);
+	free(w);
+	free(vals);
+	free(vecs);
+	return rc;
+}
+
 /* Restriction for region A (faces flagged), or none when A is empty. */
 static int
 region(hodge_ctx *c, const hodge_ops *op, const unsigned char *faces,
@@ -133,12 +201,14 @@ gather(const hodge_restrict *r, int d, int nfull, const double *y, int m,
 			    y[(size_t)j * nfull + r->idx[d][i]];
 }
 
-/* Solve L_{d,r} x = b (b gathered, m columns), its kernel found first;
- * the relative residual of each column in resid (m), the refinement
- * solves in *steps. */
+/* Solve L_{d,r} x = b (b gathered, m columns), its kernel (of the
+ * exact dimension expect, region what) found first; the relative
+ * residual of each column in resid (m), the refinement solves in
+ * *steps. */
 static int
 solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int d,
-    double *b, int m, int *qout, double *resid, int *steps)
+    int expect, const char *what, double *b, int m, int *qout,
+    double *resid, int *steps)
 {
 	hodge_csr L;
 	double *K = NULL, *w = NULL;
@@ -149,7 +219,8 @@ solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int d,
 	*steps = 0;
 	if (r->n[d] == 0)
 		return 0;
-	if (hodge_kernel_basis(c, op, r, d, &K, &q) < 0 ||
+	q = expect;
+	if (hodge_kernel_basis_exact(c, op, r, d, expect, what, &K) < 0 ||
 	    !(w = hodge_star_kept(c, op, r, d, 0)) ||
 	    hodge_laplacian(c, op, r, d, &L) < 0 ||
 	    hodge_solve_refined(c, &L, K, q, w, b, m, resid, steps) < 0)
@@ -187,7 +258,9 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	for (i = 0; i < op->n[2]; i++)
 		nu[i] = nfaces[i] | ufaces[i];
 	/* ra: normal on N+U (alpha, h_n); rb: normal on N (beta, h_t) */
-	if (region(c, op, nu, &ra) < 0 || region(c, op, nfaces, &rb) < 0)
+	if (region(c, op, nu, &ra) < 0 || region(c, op, nfaces, &rb) < 0 ||
+	    hodge_betti_relative(c, op, nfaces, info->betti_n) < 0 ||
+	    hodge_betti_relative(c, op, nu, info->betti_nu) < 0)
 		goto out;
 	for (i = 0; i < HODGE_NPARTS; i++)
 		if (!(s->part[i] = hodge_calloc(c, (size_t)n * m + 1,
@@ -211,8 +284,8 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			    op->S[k][i] * V[(size_t)j * n + i] : 0;
 	hodge_csr_tmul(&op->D[k - 1], t1, m, full);
 	gather(&ra, k - 1, op->n[k - 1], full, m, x);
-	if (solve(c, op, &ra, k - 1, x, m, &info->qalpha, res,
-	    &info->steps[0]) < 0)
+	if (solve(c, op, &ra, k - 1, info->betti_nu[k - 1], "N+U", x, m,
+	    &info->qalpha, res, &info->steps[0]) < 0)
 		goto out;
 	scatter(&ra, k - 1, op->n[k - 1], x, m, full);
 	hodge_csr_mul(&op->D[k - 1], full, m, s->part[0]);
@@ -228,8 +301,8 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		for (i = 0; i < rb.n[k + 1]; i++)
 			x[(size_t)j * rb.n[k + 1] + i] *=
 			    op->S[k + 1][rb.idx[k + 1][i]];
-	if (solve(c, op, &rb, k + 1, x, m, &info->qbeta, res + m,
-	    &info->steps[1]) < 0)
+	if (solve(c, op, &rb, k + 1, info->betti_n[k + 1], "N", x, m,
+	    &info->qbeta, res + m, &info->steps[1]) < 0)
 		goto out;
 	/* delta beta = S_k^{-1} P_{k,N}^T D_{k,N}^T S_{k+1,N} beta */
 	for (j = 0; j < m; j++)
@@ -246,9 +319,12 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	/* harmonic parts: bases scattered to all k-simplices */
 	{
 		double *Kt, *Kn;
-		if (hodge_kernel_basis(c, op, &rb, k, &Kt, &qt) < 0)
+		qt = info->betti_n[k];
+		qn = info->betti_nu[k];
+		if (hodge_kernel_basis_exact(c, op, &rb, k, qt, "N", &Kt) < 0)
 			goto out;
-		if (hodge_kernel_basis(c, op, &ra, k, &Kn, &qn) < 0) {
+		if (hodge_kernel_basis_exact(c, op, &ra, k, qn, "N+U",
+		    &Kn) < 0) {
 			free(Kt);
 			goto out;
 		}

@@ -57,6 +57,52 @@ group(const hodge_split_args *o, int k, const char **names, unsigned *masks)
 	}
 }
 
+/*
+ * betti_mixed: the exact relative Betti numbers of the mixed setting,
+ * 4 x 2, column 1 beta_k(M, N) (the dimensions of ker L_{k,N}: h_t,
+ * beta's kernel), column 2 beta_k(M, N+U) (h_n, alpha's kernel).
+ */
+static int
+betti_object(hodge_ctx *c, const hodge_split_args *o, const hodge_ops *op,
+    const hodge_mixed_info *mix, hodge_set *out)
+{
+	hodge_obj ob;
+	char d[256], *p;
+	int i;
+
+	hodge_obj_init(&ob);
+	snprintf(ob.name, sizeof ob.name, "betti_mixed");
+	snprintf(ob.mesh, sizeof ob.mesh, "%s", op->mesh);
+	snprintf(ob.rows, sizeof ob.rows, "betti");
+	snprintf(ob.cols, sizeof ob.cols, "N,N+U");
+	/* the regions as one metadata word, T=1;N=-;U=2,3 or B=OBJECT;
+	 * "mixed" when that does not fit (hodge.5) */
+	if (o->reg.object)
+		snprintf(d, sizeof d, "B=%s", o->reg.object);
+	else
+		snprintf(d, sizeof d, "T=%s;N=%s;U=%s", o->reg.tags[0] ?
+		    o->reg.tags[0] : "-", o->reg.tags[1] ? o->reg.tags[1] :
+		    "-", o->reg.tags[2] ? o->reg.tags[2] : "-");
+	for (p = d; *p; p++)
+		if (*p == ' ' || *p == '\t')
+			*p = '_';
+	if (strlen(d) >= sizeof ob.kind)
+		snprintf(d, sizeof d, "mixed");
+	memcpy(ob.kind, d, strlen(d) + 1);
+	ob.layout = HODGE_MM_ARRAY;
+	ob.field = HODGE_MM_INTEGER;
+	ob.nrows = 4;
+	ob.ncols = 2;
+	ob.nnz = 8;
+	if (hodge_obj_alloc(c, &ob) < 0)
+		return -1;
+	for (i = 0; i < 4; i++) {
+		ob.v[i] = mix->betti_n[i];
+		ob.v[4 + i] = mix->betti_nu[i];
+	}
+	return hodge_set_add(c, out, &ob);
+}
+
 static void
 report(FILE *f, const char *pre, const hodge_split_args *o, const hodge_ops *op,
     const hodge_split *s, int qt, int qn, const char *hfrom,
@@ -139,9 +185,10 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	const char *hf1, *hf2, *pfrom, *names[HODGE_NPARTS];
 	const char *pn[HODGE_NPARTS];
 	unsigned masks[HODGE_NPARTS];
-	char tag[HODGE_NAMELEN], hfrom[160];
+	char tag[HODGE_NAMELEN], hfrom[320];
 	unsigned char *reg = NULL, *nf = NULL, *uf = NULL;
 	hodge_mixed_info mix;
+	int mixed = 0;
 	hodge_atomic rep;
 	int rc = -1;
 
@@ -196,6 +243,7 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 			goto out;
 		qt = mix.qt;
 		qn = mix.qn_kept;
+		mixed = 1;
 		/* the worst of each system: one column */
 		if (!(pot.resid = hodge_malloc(&c, 2, sizeof *pot.resid)))
 			goto out;
@@ -205,8 +253,12 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		pot.steps[1] = mix.steps[1];
 		pfrom = "computed";
 		snprintf(hfrom, sizeof hfrom, "mixed: dim ker L%dN %d, "
-		    "ker L%dNU %d, max |<h_t,h_n>| before orthogonalizing %.3g",
-		    k, mix.qt, k, mix.qn, mix.tn_inner);
+		    "ker L%dNU %d, max |<h_t,h_n>| before orthogonalizing %.3g; "
+		    "relative Betti numbers N %d %d %d %d, N+U %d %d %d %d",
+		    k, mix.qt, k, mix.qn, mix.tn_inner, mix.betti_n[0],
+		    mix.betti_n[1], mix.betti_n[2], mix.betti_n[3],
+		    mix.betti_nu[0], mix.betti_nu[1], mix.betti_nu[2],
+		    mix.betti_nu[3]);
 	} else {
 		int bad;
 
@@ -267,6 +319,8 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		if (hodge_set_add(&c, &out, &ob) < 0)
 			goto out;
 	}
+	if (mixed && betti_object(&c, &o, &op, &mix, &out) < 0)
+		goto out;
 	/* the report complete and checked before the stream goes out, in
 	 * place (renamed over the old one) only once the stream is out */
 	if (o.report) {
