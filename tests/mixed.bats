@@ -1,0 +1,118 @@
+#!/usr/bin/env bats
+# Mixed boundary conditions (paper Sec. 5.3): exact relative Betti
+# numbers, and the stages under T, N, U regions.
+
+load common
+
+field() { "$PYTHON" "$TESTS/lib/make_field.py" "$@"; }
+splitcheck() { "$PYTHON" "$TESTS/lib/check_split.py" "$@"; }
+relbetti() { "$PYTHON" "$TESTS/lib/relbetti.py" "$@"; }
+
+# ops MESH: the operators of tests/meshes/MESH.msh in $T/MESH.ops
+ops() {
+	[ -f "$T/$1.ops" ] || hodge-ops -q "$MESHES/$1.msh" > "$T/$1.ops"
+}
+
+# betti MESH K REGION...: the mixed split of a random K-form with the
+# regions given (-b words); prints betti_mixed as "N: b0 b1 b2 b3 NU: ...",
+# the stream in $T/out, the report in $T/rep
+betti() {
+	local m=$1 k=$2
+	shift 2
+	ops "$m"
+	field random "$T/$m.ops" "$T/V.mtx" 2 "$k"
+	local args=()
+	for r in "$@"; do args+=(-b "$r"); done
+	hodge-split -N -F "$T/V.mtx" "${args[@]}" -r "$T/rep" -i "$T/$m.ops" > "$T/out"
+	hodge-get -i "$T/out" betti_mixed | grep -v '^%' | tail -n +2 |
+		paste -sd ' ' - | awk '{ print "N:", $1, $2, $3, $4, "NU:", $5, $6, $7, $8 }'
+}
+
+# the five parts orthogonal to 1e-12 in every column of $T/rep
+orthogonal() {
+	awk '$3 == "max_inner" { n++; if (!($4 <= 1e-12)) bad = 1 }
+		END { exit bad || !n }' "$T/rep" || fail "not orthogonal: $(grep max_inner "$T/rep")"
+}
+
+@test "relative Betti numbers: equal to an independent rank computation (tube, torus with a cut, shell)" {
+	# A = tags; the C numbers come with N = A (both columns) and with
+	# U = A (the second), the rest T
+	for c in tube:2,3 torus-cut:2 torus-cut:1 shell2:2; do
+		IFS=: read -r m a <<< "$c"
+		ops "$m"
+		want=$(relbetti "$T/$m.ops" "$a")
+		abs=$(relbetti "$T/$m.ops" -)
+		got=$(betti "$m" 1 n="$a" t=rest)
+		[ "$got" = "N: $want NU: $want" ] || fail "$m A=$a: got $got, numpy $want"
+		orthogonal
+		got=$(betti "$m" 2 u="$a" t=rest)
+		[ "$got" = "N: $abs NU: $want" ] || fail "$m U=$a: got $got, numpy $abs / $want"
+		orthogonal
+	done
+}
+
+@test "relative Betti numbers: a tube with k openings, ends unconstrained and wall tangential, has k - 1" {
+	for c in tube:2,3:1 tee:2,3,4:2 tee:2,3:1; do
+		IFS=: read -r m open want <<< "$c"
+		got=$(betti "$m" 1 t=rest u="$open")
+		[ "$got" = "N: 1 0 0 0 NU: 0 $want 0 0" ] || fail "$m U=$open: $got"
+		grep -q "^dims h_t 0 h_n $want " "$T/rep" || fail "$(cat "$T/rep")"
+		orthogonal
+	done
+}
+
+@test "relative Betti numbers: U, T or N everywhere are the standard settings' Betti numbers" {
+	for m in torus-cut shell2; do
+		ops "$m"
+		b=$(hodge-get -i "$T/$m.ops" betti | grep -v '^%' | tail -n +2 | paste -sd ' ' -)
+		r=$(echo "$b" | awk '{ print $4, $3, $2, $1 }')	# beta_{3-k}
+		for k in 1 2; do
+			got=$(betti "$m" "$k" u=rest)
+			[ "$got" = "N: $b NU: $r" ] || fail "$m U: $got, betti $b"
+			orthogonal
+			got=$(betti "$m" "$k" t=rest)
+			[ "$got" = "N: $b NU: $b" ] || fail "$m T: $got, betti $b"
+			orthogonal
+			got=$(betti "$m" "$k" n=rest)
+			[ "$got" = "N: $r NU: $r" ] || fail "$m N: $got, betti $b"
+			orthogonal
+		done
+	done
+}
+
+@test "mixed split: a shell with the inner sphere normal and the outer tangential" {
+	for k in 1 2; do
+		got=$(betti shell2 "$k" n=2 t=1)
+		[ "$got" = "N: 0 0 0 0 NU: 0 0 0 0" ] || fail "$got"
+		grep -q '^dims h_t 0 h_n 0 ' "$T/rep" || fail "$(cat "$T/rep")"
+		orthogonal
+		cat "$T/shell2.ops" "$T/out" > "$T/all"
+		splitcheck parts "$T/all" "$T/V.mtx"
+	done
+	# tangential everywhere keeps the cavity's harmonic field
+	betti shell2 2 t=rest > /dev/null
+	grep -q '^dims h_t 1 h_n 0 ' "$T/rep" || fail "$(cat "$T/rep")"
+}
+
+@test "mixed split: T everywhere and N everywhere give the standard h_t and h_n" {
+	ops torus-cut
+	for k in 1 2; do
+		field random "$T/torus-cut.ops" "$T/V.mtx" 2 "$k"
+		hodge-split -q -N -F "$T/V.mtx" -i "$T/torus-cut.ops" > "$T/std"
+		hodge-split -q -N -F "$T/V.mtx" -b t=rest -i "$T/torus-cut.ops" > "$T/t"
+		hodge-split -q -N -F "$T/V.mtx" -b n=rest -i "$T/torus-cut.ops" > "$T/n"
+		"$PYTHON" - "$T/std" "$T/t" "$T/n" <<-'EOF'
+		import sys, numpy as np, hodgeio
+		std, t, n = (hodgeio.load(p) for p in sys.argv[1:])
+		part = lambda o, p: np.asarray(o[p][1], float)
+		scale = abs(part(std, "h_t")).max() + abs(part(std, "h_n")).max()
+		for got, want in ((part(t, "h_t"), part(std, "h_t")),
+		                  (part(n, "h_t"), part(std, "h_n")),
+		                  (part(t, "h_n"), 0 * part(std, "h_n")),
+		                  (part(n, "h_n"), 0 * part(std, "h_n"))):
+		    d = abs(got - want).max()
+		    if not d <= 1e-10 * scale:
+		        sys.exit("harmonic parts differ by %g of %g" % (d, scale))
+		EOF
+	done
+}
