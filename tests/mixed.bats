@@ -116,3 +116,30 @@ orthogonal() {
 		EOF
 	done
 }
+
+@test "mixed split: an eigen count that disagrees with the exact relative Betti number is an error naming both" {
+	ops tube
+	field random "$T/tube.ops" "$T/V.mtx" 1 1
+	# S0 times 1e10 on a third of the vertices: L_{1,N+U}'s eigenvalues
+	# span so many orders that the gap test no longer sees its kernel
+	"$PYTHON" - "$T/tube.ops" "$T/bad" <<-'EOF2'
+	import sys
+	lines = open(sys.argv[1]).read().split("\n")
+	out, i = [], 0
+	while i < len(lines):
+	    out.append(lines[i])
+	    if lines[i].startswith("%hodge name=S0 "):
+	        n = int(lines[i + 1].split()[0])
+	        out.append(lines[i + 1])
+	        for j in range(n):
+	            a, b, v = lines[i + 2 + j].split()
+	            out.append("%s %s %r" % (a, b, float(v) * (1e10 if int(a) <= n // 3 else 1)))
+	        i += 2 + n
+	        continue
+	    i += 1
+	open(sys.argv[2], "w").write("\n".join(out))
+	EOF2
+	hodge-split -q -N -F "$T/V.mtx" -b t=1 -b u=2,3 -i "$T/tube.ops" > /dev/null
+	fails_cleanly 3 hodge-split -q -N -F "$T/V.mtx" -b t=1 -b u=2,3 -i "$T/bad"
+	[[ "$stderr" == *"ker L_{1,N+U}: 0 of the 5 lowest eigenvalues"*"relative Betti number beta_1(M, N+U) is 1"* ]] || fail "$stderr"
+}
