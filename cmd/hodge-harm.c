@@ -1,6 +1,7 @@
 /*
  * hodge-harm - S-orthonormal bases of the harmonic spaces ker L_{k,t},
- * ker L_{k,n}, by eigensolves or without them; and low spectra.
+ * ker L_{k,n} (or, with mixed regions, ker L_{k,N} and ker L_{k,N+U}),
+ * by eigensolves or without them; and low spectra.
  */
 #include <errno.h>
 #include <stdlib.h>
@@ -18,6 +19,11 @@ static const hodge_opt table[] = {
 	    "eigensolve)"},
 	{'S', "spectrum", "N", "write the N lowest eigenpairs of each L_kX "
 	    "instead"},
+	{'b', "boundary", "X=tags", "mixed conditions: the boundary faces with "
+	    "these tags (comma-separated, or 'rest') are X = t (tangential), "
+	    "n (normal) or u (unconstrained); once per region"},
+	{'B', "boundary-object", "object", "the regions from an object: per "
+	    "face 1 = T, 2 = N, 3 = U on boundary faces, 0 inside"},
 	{'r', NULL, "route", "", "the route is -a now (-r is a report file "
 	    "everywhere)"},
 	{'s', NULL, "N", "", "the spectrum is -S now (-s is the star "
@@ -29,9 +35,11 @@ static int
 parse(int argc, char **argv, hodge_harm_args *o)
 {
 	static const char *const routes[] = {"eigen", "free"};
-	hodge_cli cl = {prog, "[-Nq] [-a eigen|free] [-S N] [-i file] "
-	    "[spec ...]", "  spec  kX, k = 0..3, X = t or n; default: 1t 1n "
-	    "2t 2n\n", table, 0, -1, NULL, 0};
+	hodge_cli cl = {prog, "[-Nq] [-a eigen|free] [-S N] "
+	    "[-b X=tags ... | -B object]\n       [-i file] [spec ...]",
+	    "  spec  kX, k = 0..3, X = t or n; default: 1t 1n 2t 2n; with "
+	    "-b or -B, k = 1, 2\n        and kt is ker L_{k,N} (h_t), kn "
+	    "ker L_{k,N+U} (h_n)\n", table, 0, -1, NULL, 0};
 	const char *arg;
 	int ch, i, k, x;
 
@@ -45,6 +53,13 @@ parse(int argc, char **argv, hodge_harm_args *o)
 			if ((i = hodge_cli_word(&cl, "-a", arg, routes, 2)) < 0)
 				return HODGE_EUSAGE;
 			o->route = i ? HODGE_HARM_FREE : HODGE_HARM_EIGEN;
+			break;
+		case 'b':
+			if (hodge_regions_add(&cl, &o->reg, arg) < 0)
+				return HODGE_EUSAGE;
+			break;
+		case 'B':
+			o->reg.object = arg;
 			break;
 		case 'S':
 		case 's':
@@ -74,6 +89,17 @@ parse(int argc, char **argv, hodge_harm_args *o)
 	}
 	if (o->spectrum && o->route == HODGE_HARM_FREE)
 		return hodge_cli_usage(&cl, "-S needs the eigen route");
+	if (o->reg.object && (o->reg.tags[0] || o->reg.tags[1] ||
+	    o->reg.tags[2]))
+		return hodge_cli_usage(&cl, "-B and -b exclude each other");
+	if (hodge_regions_any(&o->reg) && o->spectrum)
+		return hodge_cli_usage(&cl, "-S and mixed regions exclude "
+		    "each other");
+	for (i = 0; hodge_regions_any(&o->reg) && i < o->sp.n; i++)
+		if (o->sp.k[i] == 0 || o->sp.k[i] == 3)
+			return hodge_cli_usage(&cl, "mixed bases are of 1- and "
+			    "2-forms: %d%c", o->sp.k[i],
+			    o->sp.bc[i] == HODGE_BC_TANGENTIAL ? 't' : 'n');
 	return -1;
 }
 

@@ -415,6 +415,21 @@ int hodge_harm_dim(const hodge_ops *op, int k, hodge_bc bc);
 int hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
     hodge_harm_route route, hodge_harm_info *info, double **H);
 void hodge_harm_info_free(hodge_harm_info *info);
+/* The restriction of region A (faces flagged; NULL or none flagged:
+ * tangential, all kept). */
+int hodge_region_restrict(hodge_ctx *c, const hodge_ops *op,
+    const unsigned char *faces, hodge_restrict *r);
+/*
+ * An S_k-orthonormal basis H (kept k-simplices of A x *dim, column-
+ * major) of ker L_{k,A}, k = 1, 2, A the boundary faces flagged in
+ * faces (what names it in messages: "N", "N+U"); *dim = beta_k(M, A),
+ * exact (betti gets all four).  Eigen route: the eigen count must agree;
+ * free route: relative cocycles made harmonic by one scalar solve
+ * (solve/mixharm.c).  Mixed split: A = N for h_t, A = N+U for h_n.
+ */
+int hodge_harm_mixed(hodge_ctx *c, const hodge_ops *op, int k,
+    const unsigned char *faces, const char *what, hodge_harm_route route,
+    double **H, int *dim, int betti[4]);
 /* Modified Gram-Schmidt of the m columns of H (n rows) in diag(w). */
 int hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m,
     const double *w);
@@ -530,11 +545,22 @@ typedef struct hodge_mixed_info {
 	int betti_nu[4];     /* beta_k(M, N+U): dim ker L_{k,N+U}, exact */
 } hodge_mixed_info;
 
+/* What a mixed split may take instead of computing it (NULL: all
+ * computed): the bases of ker L_{k,N} (h_t) and ker L_{k,N+U} (h_n)
+ * on their kept rows, beta_k(M, N) and beta_k(M, N+U) columns, as
+ * hodge_harm_mixed makes them; the potentials alpha (kept (k-1)-
+ * simplices of N+U x m) and beta (kept (k+1)-simplices of N x m). */
+typedef struct hodge_mixed_given {
+	const double *Ht, *Hn;
+	const double *alpha, *beta;
+} hodge_mixed_given;
+
 /* The five parts with regions N (nfaces) and U (ufaces) flagged among
  * the faces; the other boundary faces are T.  Paper Sec. 5.3. */
 int hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, const unsigned char *nfaces,
-    const unsigned char *ufaces, hodge_split *s, hodge_mixed_info *info);
+    const unsigned char *ufaces, const hodge_mixed_given *given,
+    hodge_split *s, hodge_mixed_info *info);
 
 /* Specialized inputs (Sec. 5.2): d delta w, delta d w and the harmonic
  * part in part[0..2] of a tangential (normal = 0) or normal input;

@@ -359,6 +359,29 @@ int hodge_regions_faces(hodge_ctx *c, const hodge_regions *r, hodge_set *s,
     const hodge_ops *op, int dflt, unsigned char *reg);
 /* "T 1,2, N 3, U -" or "from OBJECT", for reports. */
 void hodge_regions_describe(const hodge_regions *r, char *buf, size_t n);
+/* The regions as one metadata word, "T=1,2;N=3;U=-" or "B=OBJECT"
+ * ("mixed" if longer than a metadata value holds): the kind= of the
+ * objects made under them, by which later stages match them. */
+void hodge_regions_kind(const hodge_regions *r, char *buf, size_t n);
+/* The two regions A of the mixed setting as face flags (new arrays):
+ * nf = N (h_t, beta), nuf = N+U (h_n, alpha). */
+int hodge_regions_masks(hodge_ctx *c, const hodge_regions *r, hodge_set *s,
+    const hodge_ops *op, unsigned char **nf, unsigned char **nuf);
+/* H<k>t_mixed (normal 0: ker L_{k,N}, faces = N) or H<k>n_mixed (1:
+ * ker L_{k,N+U}) with its _rows, kind=ROUTE:REGIONS, into out. */
+int hodge_mixed_basis_add(hodge_ctx *c, const hodge_regions *reg,
+    const hodge_ops *op, int k, int normal, const unsigned char *faces,
+    const char *route, const double *H, int dim, hodge_set *out);
+/* That object of s when it is of these regions (kind) and rows, dim
+ * columns; NULL if absent or of other regions (c untouched), or NULL
+ * with an error recorded (c->status) when it is of these regions but
+ * does not fit. */
+const double *hodge_mixed_basis_find(hodge_ctx *c, hodge_set *s,
+    const hodge_regions *reg, const hodge_ops *op, int k, int normal,
+    const unsigned char *faces, int dim);
+/* betti_mixed (hodge.5): 4 x 2, beta_k(M, N) then beta_k(M, N+U). */
+int hodge_betti_mixed_add(hodge_ctx *c, const hodge_regions *r,
+    const hodge_ops *op, const int bn[4], const int bnu[4], hodge_set *out);
 
 /* ---- the commands' work (stage/run_*.c) --------------------------- */
 
@@ -409,6 +432,7 @@ typedef struct hodge_harm_args {
 	int only_new;              /* -N */
 	hodge_harm_route route;    /* -a */
 	long spectrum;             /* -S N: the N lowest eigenpairs instead */
+	hodge_regions reg;         /* -b, -B: mixed conditions */
 	int quiet;                 /* -q */
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */

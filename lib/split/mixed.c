@@ -234,10 +234,23 @@ out:
 	return rc;
 }
 
+/* A kernel basis given (copied) or computed (exact dimension q). */
+static int
+basis(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k,
+    int q, const char *what, const double *in, double **K)
+{
+	if (!in)
+		return hodge_kernel_basis_exact(c, op, r, k, q, what, K);
+	if (!(*K = hodge_malloc(c, (size_t)r->n[k] * q + 1, sizeof **K)))
+		return -1;
+	memcpy(*K, in, (size_t)r->n[k] * q * sizeof **K);
+	return 0;
+}
+
 int
 hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
     int m, const unsigned char *nfaces, const unsigned char *ufaces,
-    hodge_split *s, hodge_mixed_info *info)
+    const hodge_mixed_given *given, hodge_split *s, hodge_mixed_info *info)
 {
 	hodge_restrict ra, rb;
 	unsigned char *nu = NULL;
@@ -321,9 +334,10 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		double *Kt, *Kn;
 		qt = info->betti_n[k];
 		qn = info->betti_nu[k];
-		if (hodge_kernel_basis_exact(c, op, &rb, k, qt, "N", &Kt) < 0)
+		if (basis(c, op, &rb, k, qt, "N", given ? given->Ht : NULL,
+		    &Kt) < 0)
 			goto out;
-		if (hodge_kernel_basis_exact(c, op, &ra, k, qn, "N+U",
+		if (basis(c, op, &ra, k, qn, "N+U", given ? given->Hn : NULL,
 		    &Kn) < 0) {
 			free(Kt);
 			goto out;

@@ -153,3 +153,170 @@ hodge_regions_faces(hodge_ctx *c, const hodge_regions *r, hodge_set *s,
 		}
 	return 0;
 }
+
+void
+hodge_regions_kind(const hodge_regions *r, char *buf, size_t n)
+{
+	char *p;
+
+	if (r->object)
+		snprintf(buf, n, "B=%s", r->object);
+	else
+		snprintf(buf, n, "T=%s;N=%s;U=%s", r->tags[0] ? r->tags[0] :
+		    "-", r->tags[1] ? r->tags[1] : "-", r->tags[2] ?
+		    r->tags[2] : "-");
+	for (p = buf; *p; p++)
+		if (*p == ' ' || *p == '\t')
+			*p = '_';
+	/* a metadata value holds HODGE_NAMELEN - 1 characters (hodge.5) */
+	if (strlen(buf) >= HODGE_NAMELEN - 8)
+		snprintf(buf, n, "mixed");
+}
+
+int
+hodge_regions_masks(hodge_ctx *c, const hodge_regions *r, hodge_set *s,
+    const hodge_ops *op, unsigned char **nf, unsigned char **nuf)
+{
+	unsigned char *reg = hodge_malloc(c, op->n[2] + 1, 1);
+	int f;
+
+	*nf = hodge_calloc(c, op->n[2] + 1, 1);
+	*nuf = hodge_calloc(c, op->n[2] + 1, 1);
+	if (!reg || !*nf || !*nuf || hodge_regions_faces(c, r, s, op, -1,
+	    reg) < 0) {
+		free(reg);
+		free(*nf);
+		free(*nuf);
+		*nf = *nuf = NULL;
+		return -1;
+	}
+	for (f = 0; f < op->n[2]; f++) {
+		(*nf)[f] = op->bnd[2][f] && reg[f] == HODGE_REGION_N;
+		(*nuf)[f] = op->bnd[2][f] && (reg[f] == HODGE_REGION_N ||
+		    reg[f] == HODGE_REGION_U);
+	}
+	free(reg);
+	return 0;
+}
+
+int
+hodge_betti_mixed_add(hodge_ctx *c, const hodge_regions *r,
+    const hodge_ops *op, const int bn[4], const int bnu[4], hodge_set *out)
+{
+	hodge_obj ob;
+	int i;
+
+	hodge_obj_init(&ob);
+	snprintf(ob.name, sizeof ob.name, "betti_mixed");
+	snprintf(ob.mesh, sizeof ob.mesh, "%s", op->mesh);
+	snprintf(ob.rows, sizeof ob.rows, "betti");
+	snprintf(ob.cols, sizeof ob.cols, "N,N+U");
+	hodge_regions_kind(r, ob.kind, sizeof ob.kind);
+	ob.layout = HODGE_MM_ARRAY;
+	ob.field = HODGE_MM_INTEGER;
+	ob.nrows = 4;
+	ob.ncols = 2;
+	ob.nnz = 8;
+	if (hodge_obj_alloc(c, &ob) < 0)
+		return -1;
+	for (i = 0; i < 4; i++) {
+		ob.v[i] = bn[i];
+		ob.v[4 + i] = bnu[i];
+	}
+	return hodge_set_add(c, out, &ob);
+}
+
+static const char *const setname[4] = {"vertices", "edges", "faces", "tets"};
+
+int
+hodge_mixed_basis_add(hodge_ctx *c, const hodge_regions *reg,
+    const hodge_ops *op, int k, int normal, const unsigned char *faces,
+    const char *route, const double *H, int dim, hodge_set *out)
+{
+	hodge_restrict r;
+	hodge_obj o;
+	char word[HODGE_NAMELEN];
+	int i, rc = -1;
+
+	if (hodge_region_restrict(c, op, faces, &r) < 0)
+		return -1;
+	hodge_regions_kind(reg, word, sizeof word);
+	hodge_obj_init(&o);
+	snprintf(o.name, sizeof o.name, "H%d%c_mixed", k, normal ? 'n' : 't');
+	snprintf(o.mesh, sizeof o.mesh, "%s", op->mesh);
+	snprintf(o.rows, sizeof o.rows, "%s:off-%s", setname[k],
+	    normal ? "N+U" : "N");
+	snprintf(o.cols, sizeof o.cols, "harmonic");
+	if ((size_t)snprintf(o.kind, sizeof o.kind, "%s:%s", route, word) >=
+	    sizeof o.kind)
+		snprintf(o.kind, sizeof o.kind, "%s:mixed", route);
+	o.layout = HODGE_MM_ARRAY;
+	o.field = HODGE_MM_REAL;
+	o.nrows = r.n[k];
+	o.ncols = dim;
+	o.nnz = (long)r.n[k] * dim;
+	if (hodge_obj_alloc(c, &o) < 0)
+		goto out;
+	memcpy(o.v, H, (size_t)o.nnz * sizeof *H);
+	if (hodge_set_add(c, out, &o) < 0)
+		goto out;
+	hodge_obj_init(&o);
+	snprintf(o.name, sizeof o.name, "H%d%c_mixed_rows", k,
+	    normal ? 'n' : 't');
+	snprintf(o.mesh, sizeof o.mesh, "%s", op->mesh);
+	snprintf(o.rows, sizeof o.rows, "%s:off-%s", setname[k],
+	    normal ? "N+U" : "N");
+	snprintf(o.cols, sizeof o.cols, "%s", setname[k]);
+	o.layout = HODGE_MM_ARRAY;
+	o.field = HODGE_MM_INTEGER;
+	o.nrows = o.nnz = r.n[k];
+	o.ncols = 1;
+	if (hodge_obj_alloc(c, &o) < 0)
+		goto out;
+	for (i = 0; i < r.n[k]; i++)
+		o.v[i] = r.idx[k][i] + 1;
+	rc = hodge_set_add(c, out, &o);
+out:
+	hodge_restrict_free(&r);
+	return rc;
+}
+
+const double *
+hodge_mixed_basis_find(hodge_ctx *c, hodge_set *s, const hodge_regions *reg,
+    const hodge_ops *op, int k, int normal, const unsigned char *faces,
+    int dim)
+{
+	hodge_restrict r;
+	hodge_obj *o, *ro;
+	char name[32], word[HODGE_NAMELEN];
+	const char *p;
+	int i, ok;
+
+	snprintf(name, sizeof name, "H%d%c_mixed", k, normal ? 'n' : 't');
+	if (!(o = hodge_set_find(s, name)))
+		return NULL;
+	hodge_regions_kind(reg, word, sizeof word);
+	p = strchr(o->kind, ':');
+	/* another setting's basis is not this one's: computed instead */
+	if (!p || strcmp(p + 1, word) != 0 || strcmp(word, "mixed") == 0)
+		return NULL;
+	if (hodge_region_restrict(c, op, faces, &r) < 0)
+		return NULL;
+	snprintf(name, sizeof name, "H%d%c_mixed_rows", k, normal ? 'n' : 't');
+	ro = hodge_set_find(s, name);
+	ok = o->layout == HODGE_MM_ARRAY && o->nrows == r.n[k] &&
+	    o->ncols == dim && ro && ro->layout == HODGE_MM_ARRAY &&
+	    ro->nrows == r.n[k] && ro->ncols == 1;
+	for (i = 0; ok && i < r.n[k]; i++)
+		ok = ro->v[i] == r.idx[k][i] + 1;
+	hodge_restrict_free(&r);
+	if (!ok) {
+		hodge_fail(c, HODGE_EDATA, "object '%s' (line %ld, kind=%s) is "
+		    "%ld x %ld on other rows than ker L_{%d,%s} of these "
+		    "regions (%d columns, beta_%d exact)", o->name, o->line,
+		    o->kind, o->nrows, o->ncols, k, normal ? "N+U" : "N", dim,
+		    k);
+		return NULL;
+	}
+	return o->v;
+}

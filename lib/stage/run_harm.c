@@ -194,6 +194,57 @@ done:
 	return rc;
 }
 
+/*
+ * With mixed regions: kt is ker L_{k,N} (the h_t space), kn ker
+ * L_{k,N+U} (h_n), written as H<k>t_mixed and H<k>n_mixed with their
+ * rows, and betti_mixed, the exact dimensions.
+ */
+static int
+mixed(hodge_ctx *c, const hodge_harm_args *o, hodge_set *set,
+    const hodge_ops *op)
+{
+	unsigned char *nf = NULL, *nuf = NULL;
+	double *H = NULL;
+	int bn[4], bnu[4], i, dim, rc = -1;
+
+	if (hodge_regions_masks(c, &o->reg, set, op, &nf, &nuf) < 0 ||
+	    hodge_betti_relative(c, op, nf, bn) < 0 ||
+	    hodge_betti_relative(c, op, nuf, bnu) < 0)
+		goto out;
+	for (i = 0; i < o->sp.n; i++) {
+		int k = o->sp.k[i], nrm = o->sp.bc[i] == HODGE_BC_NORMAL;
+		int betti[4];
+		double t0 = now();
+		char name[32];
+
+		snprintf(name, sizeof name, "H%d%c_mixed", k, nrm ? 'n' : 't');
+		if (check_stars(c, op, k, o->sp.bc[i], o->input ? o->input : "<stdin>") < 0 ||
+		    hodge_harm_mixed(c, op, k, nrm ? nuf : nf, nrm ? "N+U" :
+		    "N", o->route, &H, &dim, betti) < 0)
+			goto out;
+		hodge_phase(c, o->route == HODGE_HARM_FREE ? "harmonic" :
+		    "eigen", NULL);
+		if (!o->quiet)
+			hodge_warn(c, "%s: ker L_{%d,%s}, dim %d (beta_%d(M, %s) "
+			    "exact), %s; %.2f s", name, k, nrm ? "N+U" : "N",
+			    dim, k, nrm ? "N+U" : "N", o->route ==
+			    HODGE_HARM_FREE ? "eigen-free" : "eigen count "
+			    "agrees", now() - t0);
+		if (hodge_mixed_basis_add(c, &o->reg, op, k, nrm, nrm ? nuf :
+		    nf, o->route == HODGE_HARM_FREE ? "free" : "eigen", H,
+		    dim, &out) < 0)
+			goto out;
+		free(H);
+		H = NULL;
+	}
+	rc = hodge_betti_mixed_add(c, &o->reg, op, bn, bnu, &out);
+out:
+	free(H);
+	free(nf);
+	free(nuf);
+	return rc;
+}
+
 int
 hodge_run_harm(const char *progname, const hodge_harm_args *args)
 {
@@ -221,6 +272,11 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 	    hodge_ops_load(&c, &set, from, &op) < 0)
 		goto out;
 	hodge_phase(&c, "read", NULL);
+	if (hodge_regions_any(&o.reg)) {
+		if (mixed(&c, &o, &set, &op) < 0)
+			goto out;
+		o.sp.n = 0;
+	}
 	for (i = 0; i < o.sp.n; i++)
 		if (check_stars(&c, &op, o.sp.k[i], o.sp.bc[i], from) < 0)
 			goto out;

@@ -57,52 +57,6 @@ group(const hodge_split_args *o, int k, const char **names, unsigned *masks)
 	}
 }
 
-/*
- * betti_mixed: the exact relative Betti numbers of the mixed setting,
- * 4 x 2, column 1 beta_k(M, N) (the dimensions of ker L_{k,N}: h_t,
- * beta's kernel), column 2 beta_k(M, N+U) (h_n, alpha's kernel).
- */
-static int
-betti_object(hodge_ctx *c, const hodge_split_args *o, const hodge_ops *op,
-    const hodge_mixed_info *mix, hodge_set *out)
-{
-	hodge_obj ob;
-	char d[256], *p;
-	int i;
-
-	hodge_obj_init(&ob);
-	snprintf(ob.name, sizeof ob.name, "betti_mixed");
-	snprintf(ob.mesh, sizeof ob.mesh, "%s", op->mesh);
-	snprintf(ob.rows, sizeof ob.rows, "betti");
-	snprintf(ob.cols, sizeof ob.cols, "N,N+U");
-	/* the regions as one metadata word, T=1;N=-;U=2,3 or B=OBJECT;
-	 * "mixed" when that does not fit (hodge.5) */
-	if (o->reg.object)
-		snprintf(d, sizeof d, "B=%s", o->reg.object);
-	else
-		snprintf(d, sizeof d, "T=%s;N=%s;U=%s", o->reg.tags[0] ?
-		    o->reg.tags[0] : "-", o->reg.tags[1] ? o->reg.tags[1] :
-		    "-", o->reg.tags[2] ? o->reg.tags[2] : "-");
-	for (p = d; *p; p++)
-		if (*p == ' ' || *p == '\t')
-			*p = '_';
-	if (strlen(d) >= sizeof ob.kind)
-		snprintf(d, sizeof d, "mixed");
-	memcpy(ob.kind, d, strlen(d) + 1);
-	ob.layout = HODGE_MM_ARRAY;
-	ob.field = HODGE_MM_INTEGER;
-	ob.nrows = 4;
-	ob.ncols = 2;
-	ob.nnz = 8;
-	if (hodge_obj_alloc(c, &ob) < 0)
-		return -1;
-	for (i = 0; i < 4; i++) {
-		ob.v[i] = mix->betti_n[i];
-		ob.v[4 + i] = mix->betti_nu[i];
-	}
-	return hodge_set_add(c, out, &ob);
-}
-
 static void
 report(FILE *f, const char *pre, const hodge_split_args *o, const hodge_ops *op,
     const hodge_split *s, int qt, int qn, const char *hfrom,
@@ -188,7 +142,7 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	char tag[HODGE_NAMELEN], hfrom[320];
 	unsigned char *reg = NULL, *nf = NULL, *uf = NULL;
 	hodge_mixed_info mix;
-	int mixed = 0;
+	int mixed = 0, hstream = 0;
 	hodge_atomic rep;
 	int rc = -1;
 
@@ -239,8 +193,32 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 			nf[i] = op.bnd[2][i] && reg[i] == HODGE_REGION_N;
 			uf[i] = op.bnd[2][i] && reg[i] == HODGE_REGION_U;
 		}
-		if (hodge_split_mixed(&c, &op, k, V, m, nf, uf, &sp, &mix) < 0)
-			goto out;
+		/* bases of the stream made under these regions (hodge-harm
+		 * -b), else computed; their sizes are the exact numbers */
+		{
+			hodge_mixed_given g = {NULL, NULL, NULL, NULL};
+			unsigned char *a1 = NULL, *a2 = NULL;
+			int bn[4], bnu[4], bad;
+
+			bad = hodge_regions_masks(&c, &o.reg, &in, &op, &a1,
+			    &a2) < 0 ||
+			    hodge_betti_relative(&c, &op, a1, bn) < 0 ||
+			    hodge_betti_relative(&c, &op, a2, bnu) < 0;
+			if (!bad) {
+				g.Ht = hodge_mixed_basis_find(&c, &in, &o.reg,
+				    &op, k, 0, a1, bn[k]);
+				g.Hn = hodge_mixed_basis_find(&c, &in, &o.reg,
+				    &op, k, 1, a2, bnu[k]);
+				bad = c.status != HODGE_OK;
+			}
+			free(a1);
+			free(a2);
+			if (bad || hodge_split_mixed(&c, &op, k, V, m, nf, uf,
+			    &g, &sp, &mix) < 0)
+				goto out;
+			hstream = (g.Ht || bn[k] == 0) && (g.Hn || bnu[k] == 0) &&
+			    (g.Ht || g.Hn);
+		}
 		qt = mix.qt;
 		qn = mix.qn_kept;
 		mixed = 1;
@@ -252,10 +230,11 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		pot.steps[0] = mix.steps[0];
 		pot.steps[1] = mix.steps[1];
 		pfrom = "computed";
-		snprintf(hfrom, sizeof hfrom, "mixed: dim ker L%dN %d, "
+		snprintf(hfrom, sizeof hfrom, "mixed, %s: dim ker L%dN %d, "
 		    "ker L%dNU %d, max |<h_t,h_n>| before orthogonalizing %.3g; "
 		    "relative Betti numbers N %d %d %d %d, N+U %d %d %d %d",
-		    k, mix.qt, k, mix.qn, mix.tn_inner, mix.betti_n[0],
+		    hstream ? "stream" : "computed", k, mix.qt, k, mix.qn,
+		    mix.tn_inner, mix.betti_n[0],
 		    mix.betti_n[1], mix.betti_n[2], mix.betti_n[3],
 		    mix.betti_nu[0], mix.betti_nu[1], mix.betti_nu[2],
 		    mix.betti_nu[3]);
@@ -319,7 +298,8 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		if (hodge_set_add(&c, &out, &ob) < 0)
 			goto out;
 	}
-	if (mixed && betti_object(&c, &o, &op, &mix, &out) < 0)
+	if (mixed && hodge_betti_mixed_add(&c, &o.reg, &op, mix.betti_n,
+	    mix.betti_nu, &out) < 0)
 		goto out;
 	/* the report complete and checked before the stream goes out, in
 	 * place (renamed over the old one) only once the stream is out */
