@@ -143,3 +143,65 @@ orthogonal() {
 	fails_cleanly 3 hodge-split -q -N -F "$T/V.mtx" -b t=1 -b u=2,3 -i "$T/bad"
 	[[ "$stderr" == *"ker L_{1,N+U}: 0 of the 5 lowest eigenvalues"*"relative Betti number beta_1(M, N+U) is 1"* ]] || fail "$stderr"
 }
+
+@test "hodge-harm -b: both routes give bases of ker L_{k,A} of the exact dimension, the same spaces (principal angles)" {
+	mixcheck() { "$PYTHON" "$TESTS/lib/check_mixed.py" "$@"; }
+	# mesh : regions : tags of N : tags of N+U : dims 1t 1n 2t 2n
+	for c in "tube:t=1 u=2,3:-:2,3:0 1 0 0" "tee:t=rest u=2,3,4:-:2,3,4:0 2 0 0" \
+	    "torus-cut:t=1 u=2:-:2:1 1 0 1" "torus-cut:n=2 t=1:2:2:1 1 1 1" \
+	    "shell2:t=1 u=2:-:2:0 0 1 0"; do
+		IFS=: read -r m regs an anu dims <<< "$c"
+		ops "$m"
+		args=()
+		for r in $regs; do args+=(-b "$r"); done
+		for a in eigen free; do
+			hodge-harm -q -N -a "$a" "${args[@]}" -i "$T/$m.ops" > "$T/$a"
+		done
+		read -r d1t d1n d2t d2n <<< "$dims"
+		for a in eigen free; do
+			mixcheck basis "$T/$m.ops" "$T/$a" H1t_mixed "$an" "$d1t"
+			mixcheck basis "$T/$m.ops" "$T/$a" H1n_mixed "$anu" "$d1n"
+			mixcheck basis "$T/$m.ops" "$T/$a" H2t_mixed "$an" "$d2t"
+			mixcheck basis "$T/$m.ops" "$T/$a" H2n_mixed "$anu" "$d2n"
+		done
+		for h in H1t_mixed H1n_mixed H2t_mixed H2n_mixed; do
+			mixcheck angles "$T/$m.ops" "$T/eigen" "$T/free" "$h" 1e-8
+		done
+	done
+	# the checks can fail: a basis of another region is not this one
+	hodge-harm -q -N -b t=1 -b u=2 -i "$T/torus-cut.ops" 1n > "$T/x"
+	hodge-harm -q -N -b t=1 -b n=2 -i "$T/torus-cut.ops" 1n > "$T/y"
+	run mixcheck basis "$T/torus-cut.ops" "$T/x" H1n_mixed - 1
+	assert_failure
+	run mixcheck basis "$T/torus-cut.ops" "$T/y" H1n_mixed 1 1
+	assert_failure
+}
+
+@test "hodge-harm -b: usage" {
+	ops tube
+	fails_cleanly 2 hodge-harm -b t=1 -b u=2,3 -i "$T/tube.ops" 0t
+	fails_cleanly 2 hodge-harm -b t=1 -S 3 -i "$T/tube.ops"
+	fails_cleanly 2 hodge-harm -b t=1 -B x -i "$T/tube.ops"
+	fails_cleanly 1 hodge-harm -b u=2,3 -i "$T/tube.ops"
+	[[ "$stderr" == *"is in no region"* ]] || fail "$stderr"
+}
+
+@test "hodge-split: takes the mixed bases of hodge-harm from the stream, the same split; not those of other regions" {
+	ops torus-cut
+	for k in 1 2; do
+		field random "$T/torus-cut.ops" "$T/V.mtx" 2 "$k"
+		hodge-split -q -N -F "$T/V.mtx" -b t=1 -b u=2 -i "$T/torus-cut.ops" > "$T/a"
+		for a in eigen free; do
+			hodge-harm -q -a "$a" -b t=1 -b u=2 -i "$T/torus-cut.ops" > "$T/h"
+			hodge-split -N -F "$T/V.mtx" -b t=1 -b u=2 -r "$T/rep" -i "$T/h" > "$T/b"
+			grep -q "^bases .*(mixed, stream:" "$T/rep" || fail "$(cat "$T/rep")"
+			orthogonal
+			splitcheck same "$T/a" "$T/b"
+		done
+		# bases of other regions are not these: computed
+		hodge-harm -q -b t=1 -b n=2 -i "$T/torus-cut.ops" > "$T/h"
+		hodge-split -N -F "$T/V.mtx" -b t=1 -b u=2 -r "$T/rep" -i "$T/h" > "$T/b"
+		grep -q "^bases .*(mixed, computed:" "$T/rep" || fail "$(cat "$T/rep")"
+		splitcheck same "$T/a" "$T/b"
+	done
+}
