@@ -1,7 +1,8 @@
 /*
  * hodge-solve - the potentials of a 1- or 2-form field: by the scalar
  * route alpha and alpha_t (1-form) or beta and beta_n (2-form), by the
- * paper's alpha and beta.
+ * paper's alpha and beta; under mixed regions the Sec. 5.3 alpha and
+ * beta.
  */
 #include <string.h>
 
@@ -16,6 +17,11 @@ static const hodge_opt table[] = {
 	    "(scalar) and h_t (vector)"},
 	{'w', "newton", "t|n", "also the Newtonian potential of a tangential "
 	    "or normal input (paper Sec. 5.2)"},
+	{'b', "boundary", "X=tags", "mixed conditions: the boundary faces with "
+	    "these tags (comma-separated, or 'rest') are X = t (tangential), "
+	    "n (normal) or u (unconstrained); once per region"},
+	{'B', "boundary-object", "object", "the regions from an object: per "
+	    "face 1 = T, 2 = N, 3 = U on boundary faces, 0 inside"},
 	HODGE_OPT_FIELD,
 	HODGE_OPT_FIELD_FILE,
 	HODGE_OPT_DEGREE,
@@ -28,7 +34,8 @@ static int
 parse(int argc, char **argv, hodge_solve_args *o)
 {
 	hodge_cli cl = {prog, "[-epNqv] [-a route] [-w t|n] [-f name | -F file]\n"
-	    "       [-k 1|2] [-i file]", NULL, table, 0, 0, NULL, 0};
+	    "       [-k 1|2] [-b X=tags ... | -B object] [-i file]", NULL,
+	    table, 0, 0, NULL, 0};
 	const char *arg;
 	int ch, r;
 
@@ -43,6 +50,13 @@ parse(int argc, char **argv, hodge_solve_args *o)
 			    hodge_route_name, 2)) < 0)
 				return HODGE_EUSAGE;
 			o->route = (hodge_route)r;
+			break;
+		case 'b':
+			if (hodge_regions_add(&cl, &o->reg, arg) < 0)
+				return HODGE_EUSAGE;
+			break;
+		case 'B':
+			o->reg.object = arg;
 			break;
 		case 'e':
 			o->eta = 1;
@@ -63,6 +77,12 @@ parse(int argc, char **argv, hodge_solve_args *o)
 	o->quiet = cl.quiet;
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
+	if (o->reg.object && (o->reg.tags[0] || o->reg.tags[1] ||
+	    o->reg.tags[2]))
+		return hodge_cli_usage(&cl, "-B and -b exclude each other");
+	if (hodge_regions_any(&o->reg) && (o->eta || o->harm || o->newton))
+		return hodge_cli_usage(&cl, "-e, -p and -w are of the standard "
+		    "conditions, not of mixed regions");
 	return -1;
 }
 

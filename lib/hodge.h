@@ -543,6 +543,11 @@ typedef struct hodge_mixed_info {
 	int steps[2];        /* refinement solves of alpha's and beta's */
 	int betti_n[4];      /* beta_k(M, N): dim ker L_{k,N}, exact */
 	int betti_nu[4];     /* beta_k(M, N+U): dim ker L_{k,N+U}, exact */
+	/* given->keep: the potentials (new arrays, the caller frees),
+	 * alpha on the (k-1)-simplices off N+U (na rows), beta on the
+	 * (k+1)-simplices off N (nb rows), m columns */
+	double *alpha, *beta;
+	int na, nb;
 } hodge_mixed_info;
 
 /* What a mixed split may take instead of computing it (NULL: all
@@ -553,6 +558,7 @@ typedef struct hodge_mixed_info {
 typedef struct hodge_mixed_given {
 	const double *Ht, *Hn;
 	const double *alpha, *beta;
+	int keep;	/* return the potentials in info->alpha, beta */
 } hodge_mixed_given;
 
 /* The five parts with regions N (nfaces) and U (ufaces) flagged among

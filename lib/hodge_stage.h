@@ -359,9 +359,9 @@ int hodge_regions_faces(hodge_ctx *c, const hodge_regions *r, hodge_set *s,
     const hodge_ops *op, int dflt, unsigned char *reg);
 /* "T 1,2, N 3, U -" or "from OBJECT", for reports. */
 void hodge_regions_describe(const hodge_regions *r, char *buf, size_t n);
-/* The regions as one metadata word, "T=1,2;N=3;U=-" or "B=OBJECT"
- * ("mixed" if longer than a metadata value holds): the kind= of the
- * objects made under them, by which later stages match them. */
+/* The regions as one word, "T=1,2;N=3;U=-" or "B=OBJECT": in the
+ * kind= of the objects made under them (a hash of it where a metadata
+ * value cannot hold it), by which later stages match them. */
 void hodge_regions_kind(const hodge_regions *r, char *buf, size_t n);
 /* The two regions A of the mixed setting as face flags (new arrays):
  * nf = N (h_t, beta), nuf = N+U (h_n, alpha). */
@@ -379,6 +379,20 @@ int hodge_mixed_basis_add(hodge_ctx *c, const hodge_regions *reg,
 const double *hodge_mixed_basis_find(hodge_ctx *c, hodge_set *s,
     const hodge_regions *reg, const hodge_ops *op, int k, int normal,
     const unsigned char *faces, int dim);
+/* alpha_mixed (on the (k-1)-simplices off N+U) and beta_mixed (the
+ * (k+1)-simplices off N), with their _rows, kind=TAG;REGIONS, into
+ * out; nf, nuf as hodge_regions_masks makes them. */
+int hodge_mixed_pot_add(hodge_ctx *c, const hodge_regions *reg,
+    const hodge_ops *op, int k, const char *tag, const unsigned char *nf,
+    const unsigned char *nuf, const double *alpha, const double *beta,
+    int m, hodge_set *out);
+/* Those of s for this field (tag) and these regions, both or neither
+ * (NULL); -1 with an error when they are of this field and regions but
+ * do not fit. */
+int hodge_mixed_pot_find(hodge_ctx *c, hodge_set *s, const hodge_regions *reg,
+    const hodge_ops *op, int k, const char *tag, const unsigned char *nf,
+    const unsigned char *nuf, int m, const double **alpha,
+    const double **beta);
 /* betti_mixed (hodge.5): 4 x 2, beta_k(M, N) then beta_k(M, N+U). */
 int hodge_betti_mixed_add(hodge_ctx *c, const hodge_regions *r,
     const hodge_ops *op, const int bn[4], const int bnu[4], hodge_set *out);
@@ -487,6 +501,7 @@ typedef struct hodge_solve_args {
 	int harm;            /* -p: potentials of h_t and h_n */
 	char newton;         /* -w t|n: Newtonian potential */
 	hodge_route route;   /* -a: scalar (default) or paper */
+	hodge_regions reg;   /* -b, -B: mixed conditions */
 } hodge_solve_args;
 int hodge_run_solve(const char *prog, const hodge_solve_args *a);
 

@@ -205,3 +205,60 @@ orthogonal() {
 		splitcheck same "$T/a" "$T/b"
 	done
 }
+
+@test "hodge-solve -b: the Sec. 5.3 potentials; hodge-split with them equals the split without" {
+	for c in "torus-cut:t=1 u=2" "tube:t=1 u=2,3" "shell2:n=2 t=1"; do
+		IFS=: read -r m regs <<< "$c"
+		ops "$m"
+		args=()
+		for r in $regs; do args+=(-b "$r"); done
+		for k in 1 2; do
+			field random "$T/$m.ops" "$T/V.mtx" 2 "$k"
+			hodge-split -q -N -F "$T/V.mtx" "${args[@]}" -i "$T/$m.ops" > "$T/a"
+			hodge-solve -q -F "$T/V.mtx" "${args[@]}" -i "$T/$m.ops" > "$T/pot"
+			run hodge-get -l -i "$T/pot"
+			assert_output --partial "alpha_mixed"
+			assert_output --partial "beta_mixed_rows"
+			hodge-split -N -F "$T/V.mtx" "${args[@]}" -r "$T/rep" -i "$T/pot" > "$T/b"
+			grep -q "potentials stream; residual alpha" "$T/rep" || fail "$(cat "$T/rep")"
+			awk '$1 == "bases" { for (i = 1; i < NF; i++) if ($i == "residual") {
+				if (!($(i + 2) <= 1e-12 && $(i + 4) <= 1e-12)) bad = 1 } }
+				END { exit bad }' "$T/rep" || fail "$(cat "$T/rep")"
+			orthogonal
+			splitcheck same "$T/a" "$T/b"
+		done
+	done
+	# the split does use them: potentials made half again as large
+	# show in its residual and its parts
+	"$PYTHON" - "$T/pot" "$T/bad" <<-'EOF2'
+	import sys
+	lines = open(sys.argv[1]).read().split("\n")
+	out, i = [], 0
+	while i < len(lines):
+	    out.append(lines[i])
+	    if lines[i].startswith("%hodge name=alpha_mixed "):
+	        r, c = map(int, lines[i + 1].split())
+	        out.append(lines[i + 1])
+	        out += ["%r" % (1.5 * float(v)) for v in lines[i + 2:i + 2 + r * c]]
+	        i += 2 + r * c
+	        continue
+	    i += 1
+	open(sys.argv[2], "w").write("\n".join(out))
+	EOF2
+	hodge-split -N -F "$T/V.mtx" "${args[@]}" -r "$T/rep" -i "$T/bad" > "$T/b"
+	grep -q "potentials stream" "$T/rep"
+	run splitcheck same "$T/a" "$T/b"
+	assert_failure
+	# potentials of other regions are not these: computed
+	hodge-split -N -F "$T/V.mtx" -b t=rest -r "$T/rep" -i "$T/pot" > /dev/null
+	grep -q "potentials computed" "$T/rep" || fail "$(cat "$T/rep")"
+}
+
+@test "hodge-solve -b: usage" {
+	ops tube
+	field random "$T/tube.ops" "$T/V.mtx" 1 1
+	fails_cleanly 2 hodge-solve -e -b t=1 -b u=2,3 -F "$T/V.mtx" -i "$T/tube.ops"
+	fails_cleanly 2 hodge-solve -b t=1 -B x -F "$T/V.mtx" -i "$T/tube.ops"
+	fails_cleanly 1 hodge-solve -b u=2,3 -F "$T/V.mtx" -i "$T/tube.ops"
+	[[ "$stderr" == *"is in no region"* ]] || fail "$stderr"
+}

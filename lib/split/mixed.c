@@ -234,6 +234,58 @@ out:
 	return rc;
 }
 
+/* solve(), or a given solution x0 taken (b becomes x0) once its
+ * residuals against b are known. */
+static int
+solve_or_take(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int d, int expect, const char *what, const double *x0, double *b,
+    int m, int *qout, double *resid, int *steps)
+{
+	hodge_csr L;
+	double *y = NULL;
+	size_t n = r->n[d];
+	int j, rc = -1;
+
+	if (!x0)
+		return solve(c, op, r, d, expect, what, b, m, qout, resid,
+		    steps);
+	memset(&L, 0, sizeof L);
+	*qout = expect;
+	*steps = 0;
+	memset(resid, 0, m * sizeof *resid);
+	if (n == 0)
+		return 0;
+	if (!(y = hodge_malloc(c, n * m, sizeof *y)) ||
+	    hodge_laplacian(c, op, r, d, &L) < 0 ||
+	    hodge_symv(c, &L, x0, b, m, y) < 0)
+		goto out;
+	for (j = 0; j < m; j++) {
+		double nb = hodge_norm2(b + j * n, (int)n);
+
+		resid[j] = nb > 0 ? hodge_norm2(y + j * n, (int)n) / nb : 0;
+	}
+	memcpy(b, x0, n * m * sizeof *b);
+	rc = 0;
+out:
+	hodge_csr_free(&L);
+	free(y);
+	return rc;
+}
+
+/* A copy of the m columns of x (n rows) in *out, when keep. */
+static int
+keep_copy(hodge_ctx *c, int keep, const double *x, int n, int m,
+    double **out, int *nout)
+{
+	if (!keep)
+		return 0;
+	if (!(*out = hodge_malloc(c, (size_t)n * m + 1, sizeof **out)))
+		return -1;
+	memcpy(*out, x, (size_t)n * m * sizeof **out);
+	*nout = n;
+	return 0;
+}
+
 /* A kernel basis given (copied) or computed (exact dimension q). */
 static int
 basis(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k,
@@ -297,8 +349,10 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			    op->S[k][i] * V[(size_t)j * n + i] : 0;
 	hodge_csr_tmul(&op->D[k - 1], t1, m, full);
 	gather(&ra, k - 1, op->n[k - 1], full, m, x);
-	if (solve(c, op, &ra, k - 1, info->betti_nu[k - 1], "N+U", x, m,
-	    &info->qalpha, res, &info->steps[0]) < 0)
+	if (solve_or_take(c, op, &ra, k - 1, info->betti_nu[k - 1], "N+U",
+	    given ? given->alpha : NULL, x, m, &info->qalpha, res,
+	    &info->steps[0]) < 0 || keep_copy(c, given && given->keep, x,
+	    ra.n[k - 1], m, &info->alpha, &info->na) < 0)
 		goto out;
 	scatter(&ra, k - 1, op->n[k - 1], x, m, full);
 	hodge_csr_mul(&op->D[k - 1], full, m, s->part[0]);
@@ -314,8 +368,10 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		for (i = 0; i < rb.n[k + 1]; i++)
 			x[(size_t)j * rb.n[k + 1] + i] *=
 			    op->S[k + 1][rb.idx[k + 1][i]];
-	if (solve(c, op, &rb, k + 1, info->betti_n[k + 1], "N", x, m,
-	    &info->qbeta, res + m, &info->steps[1]) < 0)
+	if (solve_or_take(c, op, &rb, k + 1, info->betti_n[k + 1], "N",
+	    given ? given->beta : NULL, x, m, &info->qbeta, res + m,
+	    &info->steps[1]) < 0 || keep_copy(c, given && given->keep, x,
+	    rb.n[k + 1], m, &info->beta, &info->nb) < 0)
 		goto out;
 	/* delta beta = S_k^{-1} P_{k,N}^T D_{k,N}^T S_{k+1,N} beta */
 	for (j = 0; j < m; j++)
@@ -435,7 +491,11 @@ out:
 	free(x);
 	free(Ht);
 	free(Hn);
-	if (rc < 0)
+	if (rc < 0) {
 		hodge_split_free(s);
+		free(info->alpha);
+		free(info->beta);
+		info->alpha = info->beta = NULL;
+	}
 	return rc;
 }

@@ -168,9 +168,29 @@ hodge_regions_kind(const hodge_regions *r, char *buf, size_t n)
 	for (p = buf; *p; p++)
 		if (*p == ' ' || *p == '\t')
 			*p = '_';
-	/* a metadata value holds HODGE_NAMELEN - 1 characters (hodge.5) */
-	if (strlen(buf) >= HODGE_NAMELEN - 8)
-		snprintf(buf, n, "mixed");
+}
+
+/*
+ * A kind= value: full when it fits the HODGE_NAMELEN - 1 characters of
+ * a metadata value (hodge.5), else "#" and a 64-bit FNV-1a hash of it,
+ * so that objects made under the same regions and field still match
+ * (and others do not).
+ */
+static void
+fit_kind(char *kind, const char *full)
+{
+	uint64_t h = 0xcbf29ce484222325ULL;
+	const char *p;
+
+	if (strlen(full) < HODGE_NAMELEN) {
+		memcpy(kind, full, strlen(full) + 1);
+		return;
+	}
+	for (p = full; *p; p++) {
+		h ^= (unsigned char)*p;
+		h *= 0x100000001b3ULL;
+	}
+	snprintf(kind, HODGE_NAMELEN, "#%016llx", (unsigned long long)h);
 }
 
 int
@@ -211,7 +231,12 @@ hodge_betti_mixed_add(hodge_ctx *c, const hodge_regions *r,
 	snprintf(ob.mesh, sizeof ob.mesh, "%s", op->mesh);
 	snprintf(ob.rows, sizeof ob.rows, "betti");
 	snprintf(ob.cols, sizeof ob.cols, "N,N+U");
-	hodge_regions_kind(r, ob.kind, sizeof ob.kind);
+	{
+		char word[512];
+
+		hodge_regions_kind(r, word, sizeof word);
+		fit_kind(ob.kind, word);
+	}
 	ob.layout = HODGE_MM_ARRAY;
 	ob.field = HODGE_MM_INTEGER;
 	ob.nrows = 4;
@@ -235,21 +260,20 @@ hodge_mixed_basis_add(hodge_ctx *c, const hodge_regions *reg,
 {
 	hodge_restrict r;
 	hodge_obj o;
-	char word[HODGE_NAMELEN];
+	char word[512], full[600];
 	int i, rc = -1;
 
 	if (hodge_region_restrict(c, op, faces, &r) < 0)
 		return -1;
 	hodge_regions_kind(reg, word, sizeof word);
+	snprintf(full, sizeof full, "%s:%s", route, word);
 	hodge_obj_init(&o);
 	snprintf(o.name, sizeof o.name, "H%d%c_mixed", k, normal ? 'n' : 't');
 	snprintf(o.mesh, sizeof o.mesh, "%s", op->mesh);
 	snprintf(o.rows, sizeof o.rows, "%s:off-%s", setname[k],
 	    normal ? "N+U" : "N");
 	snprintf(o.cols, sizeof o.cols, "harmonic");
-	if ((size_t)snprintf(o.kind, sizeof o.kind, "%s:%s", route, word) >=
-	    sizeof o.kind)
-		snprintf(o.kind, sizeof o.kind, "%s:mixed", route);
+	fit_kind(o.kind, full);
 	o.layout = HODGE_MM_ARRAY;
 	o.field = HODGE_MM_REAL;
 	o.nrows = r.n[k];
@@ -286,19 +310,23 @@ hodge_mixed_basis_find(hodge_ctx *c, hodge_set *s, const hodge_regions *reg,
     const hodge_ops *op, int k, int normal, const unsigned char *faces,
     int dim)
 {
+	static const char *const routes[2] = {"eigen", "free"};
 	hodge_restrict r;
 	hodge_obj *o, *ro;
-	char name[32], word[HODGE_NAMELEN];
-	const char *p;
-	int i, ok;
+	char name[32], word[512], full[600], kind[HODGE_NAMELEN];
+	int i, ok, match = 0;
 
 	snprintf(name, sizeof name, "H%d%c_mixed", k, normal ? 'n' : 't');
 	if (!(o = hodge_set_find(s, name)))
 		return NULL;
 	hodge_regions_kind(reg, word, sizeof word);
-	p = strchr(o->kind, ':');
+	for (i = 0; i < 2; i++) {
+		snprintf(full, sizeof full, "%s:%s", routes[i], word);
+		fit_kind(kind, full);
+		match |= strcmp(o->kind, kind) == 0;
+	}
 	/* another setting's basis is not this one's: computed instead */
-	if (!p || strcmp(p + 1, word) != 0 || strcmp(word, "mixed") == 0)
+	if (!match)
 		return NULL;
 	if (hodge_region_restrict(c, op, faces, &r) < 0)
 		return NULL;
@@ -319,4 +347,142 @@ hodge_mixed_basis_find(hodge_ctx *c, hodge_set *s, const hodge_regions *reg,
 		return NULL;
 	}
 	return o->v;
+}
+
+/* kind= of the mixed potentials: the field's tag and the regions. */
+static void
+pot_kind(const hodge_regions *reg, const char *tag, char *buf, size_t n)
+{
+	char word[512], full[600];
+
+	hodge_regions_kind(reg, word, sizeof word);
+	snprintf(full, sizeof full, "%s;%s", tag, word);
+	(void)n;
+	fit_kind(buf, full);
+}
+
+/* One potential (name, on the d-simplices kept by r) and its rows. */
+static int
+pot_add(hodge_ctx *c, const hodge_ops *op, const char *name,
+    const char *region, const hodge_restrict *r, int d, const char *kind,
+    const double *x, int m, hodge_set *out)
+{
+	hodge_obj o;
+	int i;
+
+	hodge_obj_init(&o);
+	snprintf(o.name, sizeof o.name, "%s", name);
+	snprintf(o.mesh, sizeof o.mesh, "%s", op->mesh);
+	snprintf(o.rows, sizeof o.rows, "%s:off-%s", setname[d], region);
+	snprintf(o.cols, sizeof o.cols, "fields");
+	snprintf(o.kind, sizeof o.kind, "%s", kind);
+	o.layout = HODGE_MM_ARRAY;
+	o.field = HODGE_MM_REAL;
+	o.nrows = r->n[d];
+	o.ncols = m;
+	o.nnz = (long)r->n[d] * m;
+	if (hodge_obj_alloc(c, &o) < 0)
+		return -1;
+	memcpy(o.v, x, (size_t)o.nnz * sizeof *x);
+	if (hodge_set_add(c, out, &o) < 0)
+		return -1;
+	hodge_obj_init(&o);
+	snprintf(o.name, sizeof o.name, "%s_rows", name);
+	snprintf(o.mesh, sizeof o.mesh, "%s", op->mesh);
+	snprintf(o.rows, sizeof o.rows, "%s:off-%s", setname[d], region);
+	snprintf(o.cols, sizeof o.cols, "%s", setname[d]);
+	o.layout = HODGE_MM_ARRAY;
+	o.field = HODGE_MM_INTEGER;
+	o.nrows = o.nnz = r->n[d];
+	o.ncols = 1;
+	if (hodge_obj_alloc(c, &o) < 0)
+		return -1;
+	for (i = 0; i < r->n[d]; i++)
+		o.v[i] = r->idx[d][i] + 1;
+	return hodge_set_add(c, out, &o);
+}
+
+int
+hodge_mixed_pot_add(hodge_ctx *c, const hodge_regions *reg,
+    const hodge_ops *op, int k, const char *tag, const unsigned char *nf,
+    const unsigned char *nuf, const double *alpha, const double *beta,
+    int m, hodge_set *out)
+{
+	hodge_restrict ra, rb;
+	char kind[HODGE_NAMELEN];
+	int rc = -1;
+
+	memset(&rb, 0, sizeof rb);
+	pot_kind(reg, tag, kind, sizeof kind);
+	if (hodge_region_restrict(c, op, nuf, &ra) < 0)
+		return -1;
+	if (hodge_region_restrict(c, op, nf, &rb) == 0 &&
+	    pot_add(c, op, "alpha_mixed", "N+U", &ra, k - 1, kind, alpha, m,
+	    out) == 0 &&
+	    pot_add(c, op, "beta_mixed", "N", &rb, k + 1, kind, beta, m,
+	    out) == 0)
+		rc = 0;
+	hodge_restrict_free(&ra);
+	hodge_restrict_free(&rb);
+	return rc;
+}
+
+/* Object name of s when its kind is kind, n x m, its _rows those of r
+ * in dimension d; NULL if not (an error recorded only when the kind
+ * fits and the rest does not). */
+static const double *
+pot_find(hodge_ctx *c, hodge_set *s, const char *name, const char *kind,
+    const hodge_restrict *r, int d, int m)
+{
+	hodge_obj *o = hodge_set_find(s, name), *ro;
+	char rname[HODGE_NAMELEN];
+	int i, ok;
+
+	if (!o || strcmp(o->kind, kind) != 0)
+		return NULL;
+	snprintf(rname, sizeof rname, "%s_rows", name);
+	ro = hodge_set_find(s, rname);
+	ok = o->layout == HODGE_MM_ARRAY && o->nrows == r->n[d] &&
+	    o->ncols == m && ro && ro->layout == HODGE_MM_ARRAY &&
+	    ro->nrows == r->n[d] && ro->ncols == 1;
+	for (i = 0; ok && i < r->n[d]; i++)
+		ok = ro->v[i] == r->idx[d][i] + 1;
+	if (!ok) {
+		hodge_fail(c, HODGE_EDATA, "object '%s' (line %ld, kind=%s) is "
+		    "%ld x %ld, not on the %d %s off the region with one "
+		    "column a field (%d)", name, o->line, o->kind, o->nrows,
+		    o->ncols, r->n[d], setname[d], m);
+		return NULL;
+	}
+	return o->v;
+}
+
+int
+hodge_mixed_pot_find(hodge_ctx *c, hodge_set *s, const hodge_regions *reg,
+    const hodge_ops *op, int k, const char *tag, const unsigned char *nf,
+    const unsigned char *nuf, int m, const double **alpha,
+    const double **beta)
+{
+	hodge_restrict ra, rb;
+	char kind[HODGE_NAMELEN];
+	int rc = -1;
+
+	*alpha = *beta = NULL;
+	memset(&rb, 0, sizeof rb);
+	pot_kind(reg, tag, kind, sizeof kind);
+	if (hodge_region_restrict(c, op, nuf, &ra) < 0)
+		return -1;
+	if (hodge_region_restrict(c, op, nf, &rb) == 0) {
+		*alpha = pot_find(c, s, "alpha_mixed", kind, &ra, k - 1, m);
+		if (c->status == HODGE_OK)
+			*beta = pot_find(c, s, "beta_mixed", kind, &rb, k + 1,
+			    m);
+		rc = c->status == HODGE_OK ? 0 : -1;
+	}
+	/* both or neither: one alone is of another run */
+	if (!*alpha || !*beta)
+		*alpha = *beta = NULL;
+	hodge_restrict_free(&ra);
+	hodge_restrict_free(&rb);
+	return rc;
 }

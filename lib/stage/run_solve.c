@@ -132,6 +132,60 @@ out:
 	return rc;
 }
 
+/*
+ * Mixed regions: the Sec. 5.3 potentials, alpha from L_{k-1,N+U} and
+ * beta from L_{k+1,N} (their kernels of the exact dimensions), as
+ * alpha_mixed and beta_mixed, with betti_mixed.  They come out of the
+ * mixed split (its harmonic bases from the stream when it has them).
+ */
+static int
+mixed(hodge_ctx *c, const hodge_solve_args *o, hodge_set *in, hodge_set *out,
+    const hodge_ops *op, int k, const double *V, int m, const char *tag)
+{
+	static const char *const set[4] = {"vertices", "edges", "faces",
+	    "tets"};
+	hodge_mixed_given g = {NULL, NULL, NULL, NULL, 1};
+	hodge_mixed_info mix;
+	hodge_split sp;
+	unsigned char *nf = NULL, *nuf = NULL, *uf = NULL;
+	int bn[4], bnu[4], f, rc = -1;
+
+	memset(&mix, 0, sizeof mix);
+	memset(&sp, 0, sizeof sp);
+	if (hodge_regions_masks(c, &o->reg, in, op, &nf, &nuf) < 0 ||
+	    !(uf = hodge_malloc(c, op->n[2] + 1, 1)) ||
+	    hodge_betti_relative(c, op, nf, bn) < 0 ||
+	    hodge_betti_relative(c, op, nuf, bnu) < 0)
+		goto out;
+	for (f = 0; f < op->n[2]; f++)
+		uf[f] = nuf[f] && !nf[f];
+	g.Ht = hodge_mixed_basis_find(c, in, &o->reg, op, k, 0, nf, bn[k]);
+	g.Hn = hodge_mixed_basis_find(c, in, &o->reg, op, k, 1, nuf, bnu[k]);
+	if (c->status != HODGE_OK ||
+	    hodge_split_mixed(c, op, k, V, m, nf, uf, &g, &sp, &mix) < 0 ||
+	    hodge_mixed_pot_add(c, &o->reg, op, k, tag, nf, nuf, mix.alpha,
+	    mix.beta, m, out) < 0 ||
+	    hodge_betti_mixed_add(c, &o->reg, op, bn, bnu, out) < 0)
+		goto out;
+	if (!o->quiet)
+		hodge_warn(c, "%d-form %s, %d column%s, mixed: alpha on %d %s off "
+		    "N+U (kernel %d), beta on %d %s off N (kernel %d); "
+		    "residual alpha %.3g beta %.3g, refinement steps %d %d", k,
+		    o->co.file ? o->co.file : o->co.field, m, m == 1 ? "" : "s",
+		    mix.na, set[k - 1], mix.qalpha, mix.nb, set[k + 1],
+		    mix.qbeta, mix.resid[0], mix.resid[1], mix.steps[0],
+		    mix.steps[1]);
+	rc = 0;
+out:
+	free(mix.alpha);
+	free(mix.beta);
+	hodge_split_free(&sp);
+	free(nf);
+	free(nuf);
+	free(uf);
+	return rc;
+}
+
 int
 hodge_run_solve(const char *progname, const hodge_solve_args *args)
 {
@@ -163,6 +217,11 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 	    tag, sizeof tag) < 0)
 		goto out;
 	hodge_phase(&c, "read", NULL);
+	if (hodge_regions_any(&o.reg)) {
+		if (mixed(&c, &o, &in, &out, &op, k, V, m, tag) < 0)
+			goto out;
+		goto write;
+	}
 	if (hodge_potentials_get(&c, &in, &op, k, V, m, tag, o.route, &pot,
 	    &from) < 0)
 		goto out;
@@ -230,6 +289,7 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 	if ((o.eta || o.harm || o.newton) &&
 	    extras(&c, &o, &in, &out, &op, k, V, m, &pot, tag) < 0)
 		goto out;
+write:
 	if (hodge_stage_write(&c, &in, &out, o.co.only_new) < 0)
 		goto out;
 	hodge_phase(&c, "write", NULL);

@@ -142,7 +142,7 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	char tag[HODGE_NAMELEN], hfrom[320];
 	unsigned char *reg = NULL, *nf = NULL, *uf = NULL;
 	hodge_mixed_info mix;
-	int mixed = 0, hstream = 0;
+	int mixed = 0, hstream = 0, pstream = 0;
 	hodge_atomic rep;
 	int rc = -1;
 
@@ -209,7 +209,10 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 				    &op, k, 0, a1, bn[k]);
 				g.Hn = hodge_mixed_basis_find(&c, &in, &o.reg,
 				    &op, k, 1, a2, bnu[k]);
-				bad = c.status != HODGE_OK;
+				bad = c.status != HODGE_OK ||
+				    hodge_mixed_pot_find(&c, &in, &o.reg, &op, k,
+				    tag, a1, a2, m, &g.alpha, &g.beta) < 0;
+				pstream = g.alpha != NULL;
 			}
 			free(a1);
 			free(a2);
@@ -229,7 +232,7 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		pot.m = 1;
 		pot.steps[0] = mix.steps[0];
 		pot.steps[1] = mix.steps[1];
-		pfrom = "computed";
+		pfrom = pstream ? "stream" : "computed";
 		snprintf(hfrom, sizeof hfrom, "mixed, %s: dim ker L%dN %d, "
 		    "ker L%dNU %d, max |<h_t,h_n>| before orthogonalizing %.3g; "
 		    "relative Betti numbers N %d %d %d %d, N+U %d %d %d %d",
