@@ -117,12 +117,9 @@ void hodge_amg_free(hodge_amg *a);
 int hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, hodge_split *s);
 
-/* ker L_{k,r} by the eigen route, its dimension found by the gap. */
-int hodge_kernel_basis(hodge_ctx *c, const hodge_ops *op,
-    const hodge_restrict *r, int k, double **K, int *dim);
-/* The same of a known dimension (a relative Betti number, what names
- * the region in messages): the eigen count must agree, else
- * HODGE_ENUM naming both. */
+/* ker L_{k,r} by the eigen route, of a known dimension (a relative
+ * Betti number; what names the region in messages): the eigen count
+ * must agree, else HODGE_ENUM naming both. */
 int hodge_kernel_basis_exact(hodge_ctx *c, const hodge_ops *op,
     const hodge_restrict *r, int k, int expect, const char *what,
     double **K);
