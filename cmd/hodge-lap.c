@@ -13,7 +13,8 @@ static const hodge_opt table[] = {
 	HODGE_OPT_INPUT,
 	HODGE_OPT_NEW,
 	{'b', "boundary", "n=tags", "region A of the A Laplacians: the "
-	    "boundary faces with these tags (face_tag); the others are T"},
+	    "boundary faces with these tags (face_tag); the others are T "
+	    "(-b t=tags may name them)"},
 	{'B', "boundary-object", "object", "region A from an object: 2 (N) on "
 	    "the faces of A, 1 (T) on the other boundary faces, 0 inside"},
 	{'A', NULL, "tags", "", "use -b n=TAGS"},
@@ -49,11 +50,13 @@ parse(int argc, char **argv, hodge_lap_args *o)
 		case 'b':
 			if (hodge_regions_add(&cl, &o->reg, arg) < 0)
 				return HODGE_EUSAGE;
-			if (o->reg.tags[HODGE_REGION_U] ||
-			    o->reg.tags[HODGE_REGION_T])
+			/* T may be named (it is the rest anyway); U has no
+			 * meaning for one Laplacian (hodge.7) */
+			if (o->reg.tags[HODGE_REGION_U])
 				return hodge_cli_usage(&cl, "L_{k,A} has one "
-				    "region, A (-b n=TAGS); the rest is "
-				    "tangential");
+				    "region, A (-b n=TAGS), and T (-b t=TAGS) "
+				    "the rest; U is a region of the split, not "
+				    "of one Laplacian");
 			break;
 		case 'a':
 			o->reg.flags_object = 1;

@@ -262,3 +262,41 @@ orthogonal() {
 	fails_cleanly 1 hodge-solve -b u=2,3 -F "$T/V.mtx" -i "$T/tube.ops"
 	[[ "$stderr" == *"is in no region"* ]] || fail "$stderr"
 }
+
+@test "hodge-lap: the same region words; -b t= may name the rest, -b u= has no meaning for one Laplacian" {
+	ops torus-cut
+	hodge-lap -q -N -b n=2 -i "$T/torus-cut.ops" 1A 2A > "$T/a"
+	hodge-lap -q -N -b n=2 -b t=1 -i "$T/torus-cut.ops" 1A 2A > "$T/b"
+	cmp "$T/a" "$T/b"
+	hodge-lap -q -N -b n=2 -b t=rest -i "$T/torus-cut.ops" 1A 2A > "$T/b"
+	cmp "$T/a" "$T/b"
+	fails_cleanly 2 hodge-lap -b n=2 -b u=1 -i "$T/torus-cut.ops" 1A
+	[[ "$stderr" == *"U is a region of the split"* ]] || fail "$stderr"
+	# the kernel of L_{1,A} written by hodge-lap has the exact dimension
+	"$PYTHON" - "$T/a" <<-'EOF2'
+	import sys, numpy as np, hodgeio
+	L = hodgeio.load(sys.argv[1])["L1A"][1].toarray()
+	L = L + np.tril(L, -1).T
+	ev = np.linalg.eigvalsh(L)
+	n = int((abs(ev) < 1e-9 * abs(ev).max()).sum())
+	if n != 1:
+	    sys.exit("dim ker L1A = %d, beta_1(M, band) = 1" % n)
+	EOF2
+}
+
+@test "mixed split: torus with a cut region, T rest and U band: h_t and h_n overlap and are made orthogonal" {
+	for k in 1 2; do
+		got=$(betti torus-cut "$k" t=1 u=2)
+		[ "$got" = "N: 1 1 0 0 NU: 0 1 1 0" ] || fail "$got"
+		orthogonal
+		cat "$T/torus-cut.ops" "$T/out" > "$T/all"
+		splitcheck parts "$T/all" "$T/V.mtx"
+	done
+	# 2-forms: h_t none (beta_2(M) = 0), h_n one; 1-forms: one each,
+	# nearly parallel (the harmonic field around the torus), so h_n is
+	# what is left of the second outside the first
+	betti torus-cut 1 t=1 u=2 > /dev/null
+	grep -q '^dims h_t 1 h_n 1 ' "$T/rep" || fail "$(cat "$T/rep")"
+	awk '$1 == "bases" { for (i = 1; i <= NF; i++) if ($i == "orthogonalizing")
+		x = $(i + 1) + 0 } END { exit !(x > 0.5) }' "$T/rep" || fail "$(cat "$T/rep")"
+}
