@@ -300,3 +300,39 @@ orthogonal() {
 	awk '$1 == "bases" { for (i = 1; i <= NF; i++) if ($i == "orthogonalizing")
 		x = $(i + 1) + 0 } END { exit !(x > 0.5) }' "$T/rep" || fail "$(cat "$T/rep")"
 }
+
+@test "hodge-harm, hodge-solve, hodge-split -B: the same labels match, another object of the same name does not" {
+	ops tube
+	field random "$T/tube.ops" "$T/V.mtx" 1 1
+	# lab T: wall T, ends U; lab2 T: wall T, inlet N, outlet U (same name)
+	for c in "lab:1:3:3" "lab2:1:2:3"; do
+		IFS=: read -r f w i o <<< "$c"
+		{
+			cat "$T/tube.ops"
+			id=$(grep -o 'mesh=[0-9a-f]*' "$T/tube.ops" | head -n 1)
+			echo '%%MatrixMarket matrix array integer general'
+			echo "%hodge name=bc $id rows=faces cols=region"
+			hodge-get -i "$T/tube.ops" face_tag | grep -v '^%' |
+				awk -v w="$w" -v i="$i" -v o="$o" 'NR == 1 { print; next }
+				{ print ($1 == 0 ? 0 : $1 == 1 ? w : $1 == 2 ? i : o) }'
+			echo '%hodge end 1'
+		} > "$T/$f"
+	done
+	hodge-harm -q -B bc -i "$T/lab" | hodge-solve -q -F "$T/V.mtx" -B bc > "$T/st"
+	hodge-split -N -F "$T/V.mtx" -B bc -r "$T/rep" -i "$T/st" > "$T/a"
+	grep -q "(mixed, stream:.*potentials stream;" "$T/rep" || fail "$(cat "$T/rep")"
+	hodge-split -q -N -F "$T/V.mtx" -b t=1 -b u=2,3 -i "$T/tube.ops" > "$T/b"
+	splitcheck same "$T/a" "$T/b"
+	# lab's objects in a stream whose bc is lab2's: N+U is the same set
+	# (both ends), so H1n_mixed is still ker L_{1,N+U} and is used; N
+	# is not, so the potentials (beta: L_{2,N}) are computed
+	{
+		cat "$T/lab2"
+		hodge-get -i "$T/st" H1n_mixed H1n_mixed_rows alpha_mixed \
+			alpha_mixed_rows beta_mixed beta_mixed_rows
+	} > "$T/mix"
+	hodge-split -N -F "$T/V.mtx" -B bc -r "$T/rep" -i "$T/mix" > "$T/c"
+	grep -q "(mixed, stream:.*potentials computed;" "$T/rep" || fail "$(cat "$T/rep")"
+	hodge-split -q -N -F "$T/V.mtx" -B bc -i "$T/lab2" > "$T/d"
+	splitcheck same "$T/c" "$T/d"
+}

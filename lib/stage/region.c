@@ -193,6 +193,30 @@ fit_kind(char *kind, const char *full)
 	snprintf(kind, HODGE_NAMELEN, "#%016llx", (unsigned long long)h);
 }
 
+/*
+ * The regions word of an object made for region A (faces): with -B the
+ * object's name alone would match an object of the same name but other
+ * labels, so a hash of A's faces follows it.
+ */
+static void
+region_word(const hodge_regions *reg, const hodge_ops *op,
+    const unsigned char *faces, char *buf, size_t n)
+{
+	uint64_t h = 0xcbf29ce484222325ULL;
+	size_t len;
+	int f;
+
+	hodge_regions_kind(reg, buf, n);
+	if (!reg->object)
+		return;
+	for (f = 0; f < op->n[2]; f++) {
+		h ^= faces && faces[f] ? 1 : 0;
+		h *= 0x100000001b3ULL;
+	}
+	len = strlen(buf);
+	snprintf(buf + len, n - len, "#%016llx", (unsigned long long)h);
+}
+
 int
 hodge_regions_masks(hodge_ctx *c, const hodge_regions *r, hodge_set *s,
     const hodge_ops *op, unsigned char **nf, unsigned char **nuf)
@@ -265,7 +289,7 @@ hodge_mixed_basis_add(hodge_ctx *c, const hodge_regions *reg,
 
 	if (hodge_region_restrict(c, op, faces, &r) < 0)
 		return -1;
-	hodge_regions_kind(reg, word, sizeof word);
+	region_word(reg, op, faces, word, sizeof word);
 	snprintf(full, sizeof full, "%s:%s", route, word);
 	hodge_obj_init(&o);
 	snprintf(o.name, sizeof o.name, "H%d%c_mixed", k, normal ? 'n' : 't');
@@ -319,7 +343,7 @@ hodge_mixed_basis_find(hodge_ctx *c, hodge_set *s, const hodge_regions *reg,
 	snprintf(name, sizeof name, "H%d%c_mixed", k, normal ? 'n' : 't');
 	if (!(o = hodge_set_find(s, name)))
 		return NULL;
-	hodge_regions_kind(reg, word, sizeof word);
+	region_word(reg, op, faces, word, sizeof word);
 	for (i = 0; i < 2; i++) {
 		snprintf(full, sizeof full, "%s:%s", routes[i], word);
 		fit_kind(kind, full);
@@ -349,16 +373,21 @@ hodge_mixed_basis_find(hodge_ctx *c, hodge_set *s, const hodge_regions *reg,
 	return o->v;
 }
 
-/* kind= of the mixed potentials: the field's tag and the regions. */
+/* kind= of the mixed potentials: the field's tag and the regions
+ * (HODGE_NAMELEN characters). */
 static void
-pot_kind(const hodge_regions *reg, const char *tag, char *buf, size_t n)
+pot_kind(const hodge_regions *reg, const hodge_ops *op,
+    const unsigned char *nf, const unsigned char *nuf, const char *tag,
+    char *kind)
 {
-	char word[512], full[600];
+	char w1[512], w2[512], full[1100];
 
-	hodge_regions_kind(reg, word, sizeof word);
-	snprintf(full, sizeof full, "%s;%s", tag, word);
-	(void)n;
-	fit_kind(buf, full);
+	/* beta depends on N, alpha on N+U: -B hashes both */
+	region_word(reg, op, nf, w1, sizeof w1);
+	region_word(reg, op, nuf, w2, sizeof w2);
+	snprintf(full, sizeof full, "%s;%s%s", tag, w1, reg->object &&
+	    strrchr(w2, '#') ? strrchr(w2, '#') : "");
+	fit_kind(kind, full);
 }
 
 /* One potential (name, on the d-simplices kept by r) and its rows. */
@@ -413,7 +442,7 @@ hodge_mixed_pot_add(hodge_ctx *c, const hodge_regions *reg,
 	int rc = -1;
 
 	memset(&rb, 0, sizeof rb);
-	pot_kind(reg, tag, kind, sizeof kind);
+	pot_kind(reg, op, nf, nuf, tag, kind);
 	if (hodge_region_restrict(c, op, nuf, &ra) < 0)
 		return -1;
 	if (hodge_region_restrict(c, op, nf, &rb) == 0 &&
@@ -469,7 +498,7 @@ hodge_mixed_pot_find(hodge_ctx *c, hodge_set *s, const hodge_regions *reg,
 
 	*alpha = *beta = NULL;
 	memset(&rb, 0, sizeof rb);
-	pot_kind(reg, tag, kind, sizeof kind);
+	pot_kind(reg, op, nf, nuf, tag, kind);
 	if (hodge_region_restrict(c, op, nuf, &ra) < 0)
 		return -1;
 	if (hodge_region_restrict(c, op, nf, &rb) == 0) {
