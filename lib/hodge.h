@@ -376,6 +376,19 @@ void hodge_cache_end(hodge_ctx *c);
 int hodge_eig_near(hodge_ctx *c, const hodge_csr *A, const double *m,
     int nev, double sigma, double *vals, double *vecs);
 
+/* ---- relative Betti numbers (solve/relbetti.c) ---------------------- */
+
+/*
+ * beta_k(M, A), k = 0..3, exactly (ranks of the relative incidence
+ * matrices, no tolerance, no star): A is the closure of the boundary
+ * faces flagged in region (NULL or none flagged: the Betti numbers;
+ * every boundary face: beta_k(M, dM) = beta_{3-k}(M)).  For a positive
+ * star it is dim ker L_{k,A} (form convention: forms normal on A,
+ * tangential on the rest of the boundary).
+ */
+int hodge_betti_relative(hodge_ctx *c, const hodge_ops *op,
+    const unsigned char *region, int betti[4]);
+
 /* ---- cohomology generators (solve/cohom.c) --------------------------- */
 
 /* ---- harmonic bases (solve/harm.c) ----------------------------------- */
@@ -402,6 +415,21 @@ int hodge_harm_dim(const hodge_ops *op, int k, hodge_bc bc);
 int hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
     hodge_harm_route route, hodge_harm_info *info, double **H);
 void hodge_harm_info_free(hodge_harm_info *info);
+/* The restriction of region A (faces flagged; NULL or none flagged:
+ * tangential, all kept). */
+int hodge_region_restrict(hodge_ctx *c, const hodge_ops *op,
+    const unsigned char *faces, hodge_restrict *r);
+/*
+ * An S_k-orthonormal basis H (kept k-simplices of A x *dim, column-
+ * major) of ker L_{k,A}, k = 1, 2, A the boundary faces flagged in
+ * faces (what names it in messages: "N", "N+U"); *dim = beta_k(M, A),
+ * exact (betti gets all four).  Eigen route: the eigen count must agree;
+ * free route: relative cocycles made harmonic by one scalar solve
+ * (solve/mixharm.c).  Mixed split: A = N for h_t, A = N+U for h_n.
+ */
+int hodge_harm_mixed(hodge_ctx *c, const hodge_ops *op, int k,
+    const unsigned char *faces, const char *what, hodge_harm_route route,
+    double **H, int *dim, int betti[4]);
 /* Modified Gram-Schmidt of the m columns of H (n rows) in diag(w). */
 int hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m,
     const double *w);
@@ -513,13 +541,32 @@ typedef struct hodge_mixed_info {
 	double tn_inner;     /* largest |<h_t, h_n>| of the two bases */
 	double resid[2];     /* worst relative residual, alpha's and beta's */
 	int steps[2];        /* refinement solves of alpha's and beta's */
+	int betti_n[4];      /* beta_k(M, N): dim ker L_{k,N}, exact */
+	int betti_nu[4];     /* beta_k(M, N+U): dim ker L_{k,N+U}, exact */
+	/* given->keep: the potentials (new arrays, the caller frees),
+	 * alpha on the (k-1)-simplices off N+U (na rows), beta on the
+	 * (k+1)-simplices off N (nb rows), m columns */
+	double *alpha, *beta;
+	int na, nb;
 } hodge_mixed_info;
+
+/* What a mixed split may take instead of computing it (NULL: all
+ * computed): the bases of ker L_{k,N} (h_t) and ker L_{k,N+U} (h_n)
+ * on their kept rows, beta_k(M, N) and beta_k(M, N+U) columns, as
+ * hodge_harm_mixed makes them; the potentials alpha (kept (k-1)-
+ * simplices of N+U x m) and beta (kept (k+1)-simplices of N x m). */
+typedef struct hodge_mixed_given {
+	const double *Ht, *Hn;
+	const double *alpha, *beta;
+	int keep;	/* return the potentials in info->alpha, beta */
+} hodge_mixed_given;
 
 /* The five parts with regions N (nfaces) and U (ufaces) flagged among
  * the faces; the other boundary faces are T.  Paper Sec. 5.3. */
 int hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, const unsigned char *nfaces,
-    const unsigned char *ufaces, hodge_split *s, hodge_mixed_info *info);
+    const unsigned char *ufaces, const hodge_mixed_given *given,
+    hodge_split *s, hodge_mixed_info *info);
 
 /* Specialized inputs (Sec. 5.2): d delta w, delta d w and the harmonic
  * part in part[0..2] of a tangential (normal = 0) or normal input;

@@ -359,6 +359,43 @@ int hodge_regions_faces(hodge_ctx *c, const hodge_regions *r, hodge_set *s,
     const hodge_ops *op, int dflt, unsigned char *reg);
 /* "T 1,2, N 3, U -" or "from OBJECT", for reports. */
 void hodge_regions_describe(const hodge_regions *r, char *buf, size_t n);
+/* The regions as one word, "T=1,2;N=3;U=-" or "B=OBJECT": in the
+ * kind= of the objects made under them (a hash of it where a metadata
+ * value cannot hold it), by which later stages match them. */
+void hodge_regions_kind(const hodge_regions *r, char *buf, size_t n);
+/* The two regions A of the mixed setting as face flags (new arrays):
+ * nf = N (h_t, beta), nuf = N+U (h_n, alpha). */
+int hodge_regions_masks(hodge_ctx *c, const hodge_regions *r, hodge_set *s,
+    const hodge_ops *op, unsigned char **nf, unsigned char **nuf);
+/* H<k>t_mixed (normal 0: ker L_{k,N}, faces = N) or H<k>n_mixed (1:
+ * ker L_{k,N+U}) with its _rows, kind=ROUTE:REGIONS, into out. */
+int hodge_mixed_basis_add(hodge_ctx *c, const hodge_regions *reg,
+    const hodge_ops *op, int k, int normal, const unsigned char *faces,
+    const char *route, const double *H, int dim, hodge_set *out);
+/* That object of s when it is of these regions (kind) and rows, dim
+ * columns; NULL if absent or of other regions (c untouched), or NULL
+ * with an error recorded (c->status) when it is of these regions but
+ * does not fit. */
+const double *hodge_mixed_basis_find(hodge_ctx *c, hodge_set *s,
+    const hodge_regions *reg, const hodge_ops *op, int k, int normal,
+    const unsigned char *faces, int dim);
+/* alpha_mixed (on the (k-1)-simplices off N+U) and beta_mixed (the
+ * (k+1)-simplices off N), with their _rows, kind=TAG;REGIONS, into
+ * out; nf, nuf as hodge_regions_masks makes them. */
+int hodge_mixed_pot_add(hodge_ctx *c, const hodge_regions *reg,
+    const hodge_ops *op, int k, const char *tag, const unsigned char *nf,
+    const unsigned char *nuf, const double *alpha, const double *beta,
+    int m, hodge_set *out);
+/* Those of s for this field (tag) and these regions, both or neither
+ * (NULL); -1 with an error when they are of this field and regions but
+ * do not fit. */
+int hodge_mixed_pot_find(hodge_ctx *c, hodge_set *s, const hodge_regions *reg,
+    const hodge_ops *op, int k, const char *tag, const unsigned char *nf,
+    const unsigned char *nuf, int m, const double **alpha,
+    const double **beta);
+/* betti_mixed (hodge.5): 4 x 2, beta_k(M, N) then beta_k(M, N+U). */
+int hodge_betti_mixed_add(hodge_ctx *c, const hodge_regions *r,
+    const hodge_ops *op, const int bn[4], const int bnu[4], hodge_set *out);
 
 /* ---- the commands' work (stage/run_*.c) --------------------------- */
 
@@ -415,6 +452,7 @@ typedef struct hodge_harm_args {
 	int only_new;              /* -N */
 	hodge_harm_route route;    /* -a */
 	long spectrum;             /* -S N: the N lowest eigenpairs instead */
+	hodge_regions reg;         /* -b, -B: mixed conditions */
 	int quiet;                 /* -q */
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
@@ -469,6 +507,7 @@ typedef struct hodge_solve_args {
 	int harm;            /* -p: potentials of h_t and h_n */
 	char newton;         /* -w t|n: Newtonian potential */
 	hodge_route route;   /* -a: scalar (default) or paper */
+	hodge_regions reg;   /* -b, -B: mixed conditions */
 } hodge_solve_args;
 int hodge_run_solve(const char *prog, const hodge_solve_args *a);
 

@@ -8,9 +8,10 @@
  *   h_n in ker L_{k,N+U},    h_t in ker L_{k,N},   eta the rest.
  * h_t and h_n need not be orthogonal any more: h_n is taken in the
  * S-orthogonal complement of h_t within their span, so the five parts
- * stay orthogonal.  The kernels' dimensions are relative Betti numbers
- * the stream does not carry: they are found by the eigen route, with a
- * gap test instead of an expected count.
+ * stay orthogonal.  The kernels' dimensions are the relative Betti
+ * numbers beta_k(M, N) and beta_k(M, N+U), known exactly from the
+ * complex (relbetti.c); the eigen route must find as many near-zero
+ * eigenvalues, and a disagreement is an error naming both numbers.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -20,28 +21,34 @@
 
 /* Near-zero eigenvalues, relative to the largest computed. */
 #define ZERO_TOL 1e-8
-#define MAX_KERNEL 64
 
 /*
- * ker L_{k,r} by the eigen route without an expected dimension: more
- * eigenvalues are computed until one is clearly not zero.
+ * ker L_{k,r} by the eigen route when its dimension is known exactly
+ * (expect, the relative Betti number; what names the region, "N" or
+ * "N+U"): expect + HODGE_HARM_EXTRA eigenpairs, and the count below
+ * ZERO_TOL of the largest must be expect.
  */
 int
-hodge_kernel_basis(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
-    int k, double **K, int *dim)
+hodge_kernel_basis_exact(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int k, int expect, const char *what,
+    double **K)
 {
 	hodge_csr L;
 	double *w = NULL, *vals = NULL, *vecs = NULL, trl = 0, trs = 0;
-	int n = r->n[k], nev = 8, i, nz, rc = -1;
+	int n = r->n[k], nev = expect + HODGE_HARM_EXTRA, i, nz, rc = -1;
 	long q;
 
 	*K = NULL;
-	*dim = 0;
 	memset(&L, 0, sizeof L);
-	if (n == 0) {
+	if (expect < 0 || expect > n)
+		return hodge_fail(c, HODGE_ENUM, "ker L_{%d,%s}: relative "
+		    "Betti number %d for %d unknowns", k, what, expect, n);
+	if (expect == 0 && n == 0) {
 		*K = hodge_malloc(c, 1, sizeof **K);
 		return *K ? 0 : -1;
 	}
+	if (nev > n)
+		nev = n;
 	if (!(w = hodge_star_kept(c, op, r, k, 0)) ||
 	    hodge_laplacian(c, op, r, k, &L) < 0)
 		goto out;
@@ -51,41 +58,30 @@ hodge_kernel_basis(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 			if (L.j[q] == i)
 				trl += L.x[q];
 	}
-	for (;;) {
-		if (nev > n)
-			nev = n;
-		free(vals);
-		free(vecs);
-		vals = hodge_malloc(c, nev, sizeof *vals);
-		vecs = hodge_malloc(c, (size_t)n * nev, sizeof *vecs);
-		if (!vals || !vecs || hodge_eig_near(c, &L, w, nev,
-		    -1e-6 * (trs > 0 ? trl / trs : 1), vals, vecs) < 0)
-			goto out;
-		for (nz = 0; nz < nev; nz++)
-			if (fabs(vals[nz]) > ZERO_TOL * fabs(vals[nev - 1]))
-				break;
-		if (nz < nev || nev == n)
+	vals = hodge_malloc(c, nev, sizeof *vals);
+	vecs = hodge_malloc(c, (size_t)n * nev, sizeof *vecs);
+	if (!vals || !vecs || hodge_eig_near(c, &L, w, nev,
+	    -1e-6 * (trs > 0 ? trl / trs : 1), vals, vecs) < 0)
+		goto out;
+	for (nz = 0; nz < nev; nz++)
+		if (fabs(vals[nz]) > ZERO_TOL * fabs(vals[nev - 1]))
 			break;
-		if (nev >= MAX_KERNEL) {
-			hodge_fail(c, HODGE_ENUM, "L%dA: more than %d near-zero "
-			    "eigenvalues", k, MAX_KERNEL);
-			goto out;
-		}
-		nev *= 2;
+	if (nz != expect) {
+		hodge_fail(c, HODGE_ENUM, "ker L_{%d,%s}: %d of the %d lowest "
+		    "eigenvalues are below %g of the largest (%.3g), but the "
+		    "relative Betti number beta_%d(M, %s) is %d", k, what,
+		    nz, nev, ZERO_TOL, fabs(vals[nev - 1]), k, what, expect);
+		goto out;
 	}
-	if (nz == nev) {
-		/* the whole space is the kernel (tiny meshes) */
-		*K = vecs;
-		*dim = nev;
-		vecs = NULL;
-	} else {
-		if (!(*K = hodge_malloc(c, (size_t)n * nz + 1, sizeof **K)))
-			goto out;
-		memcpy(*K, vecs, (size_t)n * nz * sizeof **K);
-		*dim = nz;
-	}
-	rc = hodge_orthonormalize(c, *K, n, *dim, w);
+	if (!(*K = hodge_malloc(c, (size_t)n * expect + 1, sizeof **K)))
+		goto out;
+	memcpy(*K, vecs, (size_t)n * expect * sizeof **K);
+	rc = hodge_orthonormalize(c, *K, n, expect, w);
 out:
+	if (rc < 0) {
+		free(*K);
+		*K = NULL;
+	}
 	hodge_csr_free(&L);
 	free(w);
 	free(vals);
@@ -133,12 +129,14 @@ gather(const hodge_restrict *r, int d, int nfull, const double *y, int m,
 			    y[(size_t)j * nfull + r->idx[d][i]];
 }
 
-/* Solve L_{d,r} x = b (b gathered, m columns), its kernel found first;
- * the relative residual of each column in resid (m), the refinement
- * solves in *steps. */
+/* Solve L_{d,r} x = b (b gathered, m columns), its kernel (of the
+ * exact dimension expect, region what) found first; the relative
+ * residual of each column in resid (m), the refinement solves in
+ * *steps. */
 static int
 solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int d,
-    double *b, int m, int *qout, double *resid, int *steps)
+    int expect, const char *what, double *b, int m, int *qout,
+    double *resid, int *steps)
 {
 	hodge_csr L;
 	double *K = NULL, *w = NULL;
@@ -149,7 +147,8 @@ solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int d,
 	*steps = 0;
 	if (r->n[d] == 0)
 		return 0;
-	if (hodge_kernel_basis(c, op, r, d, &K, &q) < 0 ||
+	q = expect;
+	if (hodge_kernel_basis_exact(c, op, r, d, expect, what, &K) < 0 ||
 	    !(w = hodge_star_kept(c, op, r, d, 0)) ||
 	    hodge_laplacian(c, op, r, d, &L) < 0 ||
 	    hodge_solve_refined(c, &L, K, q, w, b, m, resid, steps) < 0)
@@ -163,10 +162,75 @@ out:
 	return rc;
 }
 
+/* solve(), or a given solution x0 taken (b becomes x0) once its
+ * residuals against b are known. */
+static int
+solve_or_take(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int d, int expect, const char *what, const double *x0, double *b,
+    int m, int *qout, double *resid, int *steps)
+{
+	hodge_csr L;
+	double *y = NULL;
+	size_t n = r->n[d];
+	int j, rc = -1;
+
+	if (!x0)
+		return solve(c, op, r, d, expect, what, b, m, qout, resid,
+		    steps);
+	memset(&L, 0, sizeof L);
+	*qout = expect;
+	*steps = 0;
+	memset(resid, 0, m * sizeof *resid);
+	if (n == 0)
+		return 0;
+	if (!(y = hodge_malloc(c, n * m, sizeof *y)) ||
+	    hodge_laplacian(c, op, r, d, &L) < 0 ||
+	    hodge_symv(c, &L, x0, b, m, y) < 0)
+		goto out;
+	for (j = 0; j < m; j++) {
+		double nb = hodge_norm2(b + j * n, (int)n);
+
+		resid[j] = nb > 0 ? hodge_norm2(y + j * n, (int)n) / nb : 0;
+	}
+	memcpy(b, x0, n * m * sizeof *b);
+	rc = 0;
+out:
+	hodge_csr_free(&L);
+	free(y);
+	return rc;
+}
+
+/* A copy of the m columns of x (n rows) in *out, when keep. */
+static int
+keep_copy(hodge_ctx *c, int keep, const double *x, int n, int m,
+    double **out, int *nout)
+{
+	if (!keep)
+		return 0;
+	if (!(*out = hodge_malloc(c, (size_t)n * m + 1, sizeof **out)))
+		return -1;
+	memcpy(*out, x, (size_t)n * m * sizeof **out);
+	*nout = n;
+	return 0;
+}
+
+/* A kernel basis given (copied) or computed (exact dimension q). */
+static int
+basis(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k,
+    int q, const char *what, const double *in, double **K)
+{
+	if (!in)
+		return hodge_kernel_basis_exact(c, op, r, k, q, what, K);
+	if (!(*K = hodge_malloc(c, (size_t)r->n[k] * q + 1, sizeof **K)))
+		return -1;
+	memcpy(*K, in, (size_t)r->n[k] * q * sizeof **K);
+	return 0;
+}
+
 int
 hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
     int m, const unsigned char *nfaces, const unsigned char *ufaces,
-    hodge_split *s, hodge_mixed_info *info)
+    const hodge_mixed_given *given, hodge_split *s, hodge_mixed_info *info)
 {
 	hodge_restrict ra, rb;
 	unsigned char *nu = NULL;
@@ -187,7 +251,9 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	for (i = 0; i < op->n[2]; i++)
 		nu[i] = nfaces[i] | ufaces[i];
 	/* ra: normal on N+U (alpha, h_n); rb: normal on N (beta, h_t) */
-	if (region(c, op, nu, &ra) < 0 || region(c, op, nfaces, &rb) < 0)
+	if (region(c, op, nu, &ra) < 0 || region(c, op, nfaces, &rb) < 0 ||
+	    hodge_betti_relative(c, op, nfaces, info->betti_n) < 0 ||
+	    hodge_betti_relative(c, op, nu, info->betti_nu) < 0)
 		goto out;
 	for (i = 0; i < HODGE_NPARTS; i++)
 		if (!(s->part[i] = hodge_calloc(c, (size_t)n * m + 1,
@@ -211,8 +277,10 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			    op->S[k][i] * V[(size_t)j * n + i] : 0;
 	hodge_csr_tmul(&op->D[k - 1], t1, m, full);
 	gather(&ra, k - 1, op->n[k - 1], full, m, x);
-	if (solve(c, op, &ra, k - 1, x, m, &info->qalpha, res,
-	    &info->steps[0]) < 0)
+	if (solve_or_take(c, op, &ra, k - 1, info->betti_nu[k - 1], "N+U",
+	    given ? given->alpha : NULL, x, m, &info->qalpha, res,
+	    &info->steps[0]) < 0 || keep_copy(c, given && given->keep, x,
+	    ra.n[k - 1], m, &info->alpha, &info->na) < 0)
 		goto out;
 	scatter(&ra, k - 1, op->n[k - 1], x, m, full);
 	hodge_csr_mul(&op->D[k - 1], full, m, s->part[0]);
@@ -228,8 +296,10 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		for (i = 0; i < rb.n[k + 1]; i++)
 			x[(size_t)j * rb.n[k + 1] + i] *=
 			    op->S[k + 1][rb.idx[k + 1][i]];
-	if (solve(c, op, &rb, k + 1, x, m, &info->qbeta, res + m,
-	    &info->steps[1]) < 0)
+	if (solve_or_take(c, op, &rb, k + 1, info->betti_n[k + 1], "N",
+	    given ? given->beta : NULL, x, m, &info->qbeta, res + m,
+	    &info->steps[1]) < 0 || keep_copy(c, given && given->keep, x,
+	    rb.n[k + 1], m, &info->beta, &info->nb) < 0)
 		goto out;
 	/* delta beta = S_k^{-1} P_{k,N}^T D_{k,N}^T S_{k+1,N} beta */
 	for (j = 0; j < m; j++)
@@ -246,9 +316,13 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	/* harmonic parts: bases scattered to all k-simplices */
 	{
 		double *Kt, *Kn;
-		if (hodge_kernel_basis(c, op, &rb, k, &Kt, &qt) < 0)
+		qt = info->betti_n[k];
+		qn = info->betti_nu[k];
+		if (basis(c, op, &rb, k, qt, "N", given ? given->Ht : NULL,
+		    &Kt) < 0)
 			goto out;
-		if (hodge_kernel_basis(c, op, &ra, k, &Kn, &qn) < 0) {
+		if (basis(c, op, &ra, k, qn, "N+U", given ? given->Hn : NULL,
+		    &Kn) < 0) {
 			free(Kt);
 			goto out;
 		}
@@ -345,7 +419,11 @@ out:
 	free(x);
 	free(Ht);
 	free(Hn);
-	if (rc < 0)
+	if (rc < 0) {
 		hodge_split_free(s);
+		free(info->alpha);
+		free(info->beta);
+		info->alpha = info->beta = NULL;
+	}
 	return rc;
 }

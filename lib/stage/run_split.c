@@ -139,9 +139,10 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	const char *hf1, *hf2, *pfrom, *names[HODGE_NPARTS];
 	const char *pn[HODGE_NPARTS];
 	unsigned masks[HODGE_NPARTS];
-	char tag[HODGE_NAMELEN], hfrom[160];
+	char tag[HODGE_NAMELEN], hfrom[320];
 	unsigned char *reg = NULL, *nf = NULL, *uf = NULL;
 	hodge_mixed_info mix;
+	int mixed = 0, hstream = 0, pstream = 0;
 	hodge_atomic rep;
 	int rc = -1;
 
@@ -192,10 +193,38 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 			nf[i] = op.bnd[2][i] && reg[i] == HODGE_REGION_N;
 			uf[i] = op.bnd[2][i] && reg[i] == HODGE_REGION_U;
 		}
-		if (hodge_split_mixed(&c, &op, k, V, m, nf, uf, &sp, &mix) < 0)
-			goto out;
+		/* bases of the stream made under these regions (hodge-harm
+		 * -b), else computed; their sizes are the exact numbers */
+		{
+			hodge_mixed_given g = {NULL, NULL, NULL, NULL};
+			unsigned char *a1 = NULL, *a2 = NULL;
+			int bn[4], bnu[4], bad;
+
+			bad = hodge_regions_masks(&c, &o.reg, &in, &op, &a1,
+			    &a2) < 0 ||
+			    hodge_betti_relative(&c, &op, a1, bn) < 0 ||
+			    hodge_betti_relative(&c, &op, a2, bnu) < 0;
+			if (!bad) {
+				g.Ht = hodge_mixed_basis_find(&c, &in, &o.reg,
+				    &op, k, 0, a1, bn[k]);
+				g.Hn = hodge_mixed_basis_find(&c, &in, &o.reg,
+				    &op, k, 1, a2, bnu[k]);
+				bad = c.status != HODGE_OK ||
+				    hodge_mixed_pot_find(&c, &in, &o.reg, &op, k,
+				    tag, a1, a2, m, &g.alpha, &g.beta) < 0;
+				pstream = g.alpha != NULL;
+			}
+			free(a1);
+			free(a2);
+			if (bad || hodge_split_mixed(&c, &op, k, V, m, nf, uf,
+			    &g, &sp, &mix) < 0)
+				goto out;
+			hstream = (g.Ht || bn[k] == 0) && (g.Hn || bnu[k] == 0) &&
+			    (g.Ht || g.Hn);
+		}
 		qt = mix.qt;
 		qn = mix.qn_kept;
+		mixed = 1;
 		/* the worst of each system: one column */
 		if (!(pot.resid = hodge_malloc(&c, 2, sizeof *pot.resid)))
 			goto out;
@@ -203,10 +232,15 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		pot.m = 1;
 		pot.steps[0] = mix.steps[0];
 		pot.steps[1] = mix.steps[1];
-		pfrom = "computed";
-		snprintf(hfrom, sizeof hfrom, "mixed: dim ker L%dN %d, "
-		    "ker L%dNU %d, max |<h_t,h_n>| before orthogonalizing %.3g",
-		    k, mix.qt, k, mix.qn, mix.tn_inner);
+		pfrom = pstream ? "stream" : "computed";
+		snprintf(hfrom, sizeof hfrom, "mixed, %s: dim ker L%dN %d, "
+		    "ker L%dNU %d, max |<h_t,h_n>| before orthogonalizing %.3g; "
+		    "relative Betti numbers N %d %d %d %d, N+U %d %d %d %d",
+		    hstream ? "stream" : "computed", k, mix.qt, k, mix.qn,
+		    mix.tn_inner, mix.betti_n[0],
+		    mix.betti_n[1], mix.betti_n[2], mix.betti_n[3],
+		    mix.betti_nu[0], mix.betti_nu[1], mix.betti_nu[2],
+		    mix.betti_nu[3]);
 	} else {
 		int bad;
 
@@ -267,6 +301,9 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		if (hodge_set_add(&c, &out, &ob) < 0)
 			goto out;
 	}
+	if (mixed && hodge_betti_mixed_add(&c, &o.reg, &op, mix.betti_n,
+	    mix.betti_nu, &out) < 0)
+		goto out;
 	/* the report complete and checked before the stream goes out, in
 	 * place (renamed over the old one) only once the stream is out */
 	if (o.report) {
