@@ -247,12 +247,17 @@ void hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y);
 
 /* ---- the operators of a mesh (dec/ops.c) ----------------------------- */
 
-/* D_k, diagonal S_k, boundary masks and face tags taken from a set and
- * checked against each other (sizes, diagonality). */
+/* D_k, S_k, boundary masks and face tags taken from a set and checked
+ * against each other (sizes, symmetry).  A star is diagonal (S[d]) or
+ * sparse symmetric (M[d], the Galerkin star of Sec. 5.5), never both:
+ * code that needs a diagonal star asks hodge_star_diagonal first. */
 typedef struct hodge_ops {
 	int n[4];                 /* nv, ne, nf, nt */
 	hodge_csr D[3];           /* D0, D1, D2 */
-	double *S[4];             /* diagonals of S0..S3 */
+	double *S[4];             /* diagonals of S0..S3 (NULL if sparse) */
+	/* a star with off-diagonal entries: both triangles, rows sorted;
+	 * M[d].p NULL when S_d is diagonal */
+	hodge_csr M[4];
 	char kind[4][HODGE_NAMELEN]; /* star kind per dimension */
 	unsigned char *bnd[4];    /* boundary masks (bnd[3] all 0) */
 	int nb[4];                /* boundary simplices per dimension */
@@ -268,8 +273,25 @@ typedef struct hodge_ops {
 
 void hodge_ops_free(hodge_ops *op);
 /* First entry of S_d that is not positive with a finite inverse (-1 if
- * none); count if non-NULL. */
+ * none); count if non-NULL.  Of a sparse star: its diagonal. */
 long hodge_ops_nonpos(const hodge_ops *op, int d, long *count);
+/* The value hodge_ops_nonpos looked at: S_d's i-th diagonal entry. */
+double hodge_star_entry(const hodge_ops *op, int d, long i);
+
+/*
+ * Applying a star, diagonal or sparse, so that one code serves both:
+ * with a diagonal star every function does the arithmetic of the plain
+ * loop it replaces (w[i] * x[i], bit for bit).
+ */
+/* S_d has off-diagonal entries. */
+int hodge_star_sparse(const hodge_ops *op, int d);
+/* 0 if S_d is diagonal, else HODGE_EDATA: "S<d> is not diagonal (kind
+ * K): WHAT is not supported with a non-diagonal star yet". */
+int hodge_star_diagonal(hodge_ctx *c, const hodge_ops *op, int d,
+    const char *what);
+/* y = S_d x for m columns of n_d rows (x and y distinct). */
+void hodge_star_apply(const hodge_ops *op, int d, const double *x, int m,
+    double *y);
 
 /* ---- Laplacians (dec/lap.c) ------------------------------------------ */
 

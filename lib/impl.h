@@ -58,16 +58,55 @@ int hodge_csr_from_triplets(hodge_ctx *c, hodge_csr *a, int nrows,
  * a NULL map keeps all (P_r A P_c^T). */
 int hodge_csr_select(hodge_ctx *c, const hodge_csr *a, const int *rmap,
     int nr, const int *cmap, int nc, hodge_csr *s);
-/* a := a diag(s) */
+/* a := a diag(s); a := diag(s) a */
 void hodge_csr_scale_cols(hodge_csr *a, const double *s);
+void hodge_csr_scale_rows(hodge_csr *a, const double *s);
 /* out = sum_t b[t]^T diag(w[t]) b[t] (w[t] NULL: identity), lower
  * triangle only if lower; parallel over rows. */
 int hodge_csr_btwb(hodge_ctx *c, int nterm, const hodge_csr *const *b,
     const double *const *w, int lower, hodge_csr *out);
 
-/* The entries of S_d kept by r (their inverses if inv), a new array. */
+/* The entries of S_d kept by r (their inverses if inv), a new array;
+ * S_d must be diagonal (HODGE_EDATA naming it otherwise). */
 double *hodge_star_kept(hodge_ctx *c, const hodge_ops *op,
     const hodge_restrict *r, int d, int inv);
+/* A positive diagonal that stands for S_d where only its being SPD
+ * matters: S_d itself if diagonal, else the substitute S~_d of Sec. 5.5,
+ * the row sums of |S_d| (for the Galerkin S0 the lumped mass, the
+ * barycentric star).  Kept by r; the inverses if inv. */
+double *hodge_star_subst(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int d, int inv);
+
+/* S_d on the simplices kept by a restriction: a diagonal w or a sparse
+ * symmetric M (both triangles), for products and inner products. */
+typedef struct hodge_wt {
+	int n;
+	const double *w;  /* diagonal, or NULL */
+	hodge_csr M;      /* sparse (M.p NULL when diagonal) */
+	double *own;      /* w when allocated here */
+} hodge_wt;
+/* r NULL: all simplices. */
+int hodge_wt_make(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int d, hodge_wt *W);
+/* A diagonal weight on an array the caller keeps. */
+void hodge_wt_diag(hodge_wt *W, const double *w, int n);
+void hodge_wt_free(hodge_wt *W);
+/* y = W x, m columns (x, y distinct). */
+void hodge_wt_mul(const hodge_wt *W, const double *x, int m, double *y);
+/* a^T W b: in double, as sum a[i] * w[i] * b[i]; and in long double. */
+double hodge_wt_dot(const hodge_wt *W, const double *a, const double *b);
+long double hodge_wt_ldot(const hodge_wt *W, const double *a,
+    const double *b);
+/* Modified Gram-Schmidt (twice) of the m columns of H in W. */
+int hodge_orthonormalize_wt(hodge_ctx *c, double *H, int m,
+    const hodge_wt *W);
+
+/* C = A B (rows sorted); lower: keep j <= i only. */
+int hodge_csr_matmul(hodge_ctx *c, const hodge_csr *A, const hodge_csr *B,
+    int lower, hodge_csr *C);
+/* C = A + B, same shape. */
+int hodge_csr_add(hodge_ctx *c, const hodge_csr *A, const hodge_csr *B,
+    hodge_csr *C);
 
 /*
  * Spanning forest of a graph: nodes 0..nnodes-1, edge e joins ends[2e]
@@ -112,6 +151,13 @@ void hodge_amg_free(hodge_amg *a);
 /* Fill the report fields of s from its parts. */
 int hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, hodge_split *s);
+
+/* L^+ B (in place) for the scalar Laplacian L_{d,X} (d = 0, 3) of the
+ * restriction r, its kernel the constants per component where it has
+ * one (solve/harm.c); mark: a phase "assemble" before the solve. */
+int hodge_scalar_solve(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int d, double *B, int m, double *resid,
+    int *steps, int mark);
 
 /* ker L_{k,r} by the eigen route, its dimension found by the gap. */
 int hodge_kernel_basis(hodge_ctx *c, const hodge_ops *op,

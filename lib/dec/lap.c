@@ -102,9 +102,13 @@ double *
 hodge_star_kept(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
     int d, int inv)
 {
-	double *w = hodge_malloc(c, r->n[d] + 1, sizeof *w);
+	double *w;
 	int i;
 
+	if (hodge_star_diagonal(c, op, d, inv ? "its inverse" :
+	    "a diagonal weight") < 0)
+		return NULL;
+	w = hodge_malloc(c, r->n[d] + 1, sizeof *w);
 	if (w)
 		for (i = 0; i < r->n[d]; i++) {
 			double s = op->S[d][r->idx[d][i]];
@@ -122,6 +126,134 @@ hodge_star_kept(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	return w;
 }
 
+double *
+hodge_star_subst(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int d, int inv)
+{
+	const hodge_csr *M = &op->M[d];
+	double *w;
+	int i;
+	long q;
+
+	if (!hodge_star_sparse(op, d))
+		return hodge_star_kept(c, op, r, d, inv);
+	if (!(w = hodge_malloc(c, r->n[d] + 1, sizeof *w)))
+		return NULL;
+	for (i = 0; i < r->n[d]; i++) {
+		int g = r->idx[d][i];
+		double s = 0;
+		for (q = M->p[g]; q < M->p[g + 1]; q++)
+			s += fabs(M->x[q]);
+		w[i] = inv ? 1 / s : s;
+		if (!(s > 0) || !isfinite(w[i])) {
+			hodge_fail(c, HODGE_ENUM, "S%d row %d sums to %g: no "
+			    "diagonal substitute", d, g + 1, s);
+			free(w);
+			return NULL;
+		}
+	}
+	return w;
+}
+
+/*
+ * The Laplacian with sparse stars (Sec. 5.5), where one of S_{k-1},
+ * S_k, S_{k+1} is not diagonal:
+ *   D_{k,X}^T M_{k+1,X} D_{k,X} + (D_{k-1,X}^T M_{k,X})^T S~^{-1}
+ *   (D_{k-1,X}^T M_{k,X})
+ * with the true M_{k+1} and M_k and, for the inverse, the diagonal
+ * substitute S~_{k-1} (hodge_star_subst).  Its kernel is that of the
+ * true Laplacian for any SPD substitute (D_{k,X} h = 0 and
+ * D_{k-1,X}^T M_{k,X} h = 0), and so are its eigenpairs with
+ * D_{k-1,X}^T M_{k,X} h = 0; the others belong to the substitute.
+ */
+static int
+laplacian_sparse(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int k, hodge_csr *L)
+{
+	hodge_csr b1, b1t, mb, t1, t2, b2;
+	hodge_wt W;
+	double *w2 = NULL;
+	int rc = -1;
+
+	memset(&b1, 0, sizeof b1);
+	memset(&b1t, 0, sizeof b1t);
+	memset(&mb, 0, sizeof mb);
+	memset(&t1, 0, sizeof t1);
+	memset(&t2, 0, sizeof t2);
+	memset(&b2, 0, sizeof b2);
+	memset(&W, 0, sizeof W);
+	memset(L, 0, sizeof *L);
+	if (k < 3) {
+		/* D_{k,X}^T S_{k+1,X} D_{k,X}, S_{k+1} either kind */
+		if (hodge_csr_select(c, &op->D[k], r->map[k + 1], r->n[k + 1],
+		    r->map[k], r->n[k], &b1) < 0 ||
+		    hodge_csr_transpose(c, &b1, &b1t) < 0 ||
+		    hodge_wt_make(c, op, r, k + 1, &W) < 0)
+			goto out;
+		if (W.M.p) {
+			if (hodge_csr_matmul(c, &W.M, &b1, 0, &mb) < 0)
+				goto out;
+		} else {
+			if (hodge_csr_select(c, &b1, NULL, 0, NULL, 0, &mb) < 0)
+				goto out;
+			hodge_csr_scale_rows(&mb, W.w);
+		}
+		if (hodge_csr_matmul(c, &b1t, &mb, 1, &t1) < 0)
+			goto out;
+		hodge_wt_free(&W);
+	}
+	if (k > 0) {
+		/* B = D_{k-1,X}^T S_{k,X}, weighted by S~_{k-1,X}^{-1} */
+		const hodge_csr *const bb[1] = {&b2};
+		const double *ww[1];
+		hodge_csr dm, dmt;
+
+		memset(&dm, 0, sizeof dm);
+		memset(&dmt, 0, sizeof dmt);
+		if (hodge_csr_select(c, &op->D[k - 1], r->map[k], r->n[k],
+		    r->map[k - 1], r->n[k - 1], &dm) < 0 ||
+		    hodge_csr_transpose(c, &dm, &dmt) < 0 ||
+		    hodge_wt_make(c, op, r, k, &W) < 0) {
+			hodge_csr_free(&dm);
+			hodge_csr_free(&dmt);
+			goto out;
+		}
+		if (W.M.p)
+			rc = hodge_csr_matmul(c, &dmt, &W.M, 0, &b2);
+		else {
+			hodge_csr_scale_cols(&dmt, W.w);
+			rc = hodge_csr_select(c, &dmt, NULL, 0, NULL, 0, &b2);
+		}
+		hodge_csr_free(&dm);
+		hodge_csr_free(&dmt);
+		if (rc < 0 || !(w2 = hodge_star_subst(c, op, r, k - 1, 1)))
+			goto fail;
+		ww[0] = w2;
+		if (hodge_csr_btwb(c, 1, bb, ww, 1, &t2) < 0)
+			goto fail;
+	}
+	if (k < 3 && k > 0)
+		rc = hodge_csr_add(c, &t1, &t2, L);
+	else {
+		*L = k < 3 ? t1 : t2;
+		memset(k < 3 ? &t1 : &t2, 0, sizeof t1);
+		rc = 0;
+	}
+	goto out;
+fail:
+	rc = -1;
+out:
+	hodge_csr_free(&b1);
+	hodge_csr_free(&b1t);
+	hodge_csr_free(&mb);
+	hodge_csr_free(&t1);
+	hodge_csr_free(&t2);
+	hodge_csr_free(&b2);
+	hodge_wt_free(&W);
+	free(w2);
+	return rc;
+}
+
 int
 hodge_laplacian(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
     int k, hodge_csr *L)
@@ -135,6 +267,10 @@ hodge_laplacian(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	memset(&b1, 0, sizeof b1);
 	memset(&b2, 0, sizeof b2);
 	memset(&t2, 0, sizeof t2);
+	if ((k < 3 && hodge_star_sparse(op, k + 1)) ||
+	    (k > 0 && (hodge_star_sparse(op, k) ||
+	    hodge_star_sparse(op, k - 1))))
+		return laplacian_sparse(c, op, r, k, L);
 	if (k < 3) {
 		/* D_{k,X}^T S_{k+1,X} D_{k,X} */
 		if (hodge_csr_select(c, &op->D[k], r->map[k + 1], r->n[k + 1],

@@ -260,6 +260,17 @@ hodge_csr_scale_cols(hodge_csr *a, const double *s)
 		a->x[k] *= s[a->j[k]];
 }
 
+void
+hodge_csr_scale_rows(hodge_csr *a, const double *s)
+{
+	int r;
+	long k;
+
+	for (r = 0; r < a->nrows; r++)
+		for (k = a->p[r]; k < a->p[r + 1]; k++)
+			a->x[k] *= s[r];
+}
+
 /* y = A x for m columns (A CSR, x ncols x m, y nrows x m). */
 void
 hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y)
@@ -301,4 +312,111 @@ hodge_norm2(const double *x, int n)
 	for (i = 0; i < n; i++)
 		s += x[i] * x[i];
 	return sqrt(s);
+}
+
+/*
+ * C = A B by rows (Gustavson): row i of C gathers the rows of B that
+ * row i of A names, one dense accumulator.  The products with a sparse
+ * star (B^T M B, D^T M) are the only users; serial, as they are far
+ * cheaper than the factorizations that follow.
+ */
+int
+hodge_csr_matmul(hodge_ctx *c, const hodge_csr *A, const hodge_csr *B,
+    int lower, hodge_csr *C)
+{
+	int n = B->ncols, i, *mark = NULL, *list = NULL;
+	double *acc = NULL;
+	long cap, nnz = 0, q, z;
+
+	memset(C, 0, sizeof *C);
+	mark = hodge_malloc(c, (size_t)n + 1, sizeof *mark);
+	list = hodge_malloc(c, (size_t)n + 1, sizeof *list);
+	acc = hodge_malloc(c, (size_t)n + 1, sizeof *acc);
+	if (!mark || !list || !acc)
+		goto fail;
+	/* pattern size first */
+	for (i = 0; i < n; i++)
+		mark[i] = -1;
+	cap = 0;
+	for (i = 0; i < A->nrows; i++)
+		for (q = A->p[i]; q < A->p[i + 1]; q++)
+			for (z = B->p[A->j[q]]; z < B->p[A->j[q] + 1]; z++) {
+				int j = B->j[z];
+				if ((lower && j > i) || mark[j] == i)
+					continue;
+				mark[j] = i;
+				cap++;
+			}
+	if (hodge_csr_alloc(c, C, A->nrows, n, cap + 1) < 0)
+		goto fail;
+	for (i = 0; i < n; i++)
+		mark[i] = -1;
+	for (i = 0; i < A->nrows; i++) {
+		int len = 0, x, y;
+		for (q = A->p[i]; q < A->p[i + 1]; q++)
+			for (z = B->p[A->j[q]]; z < B->p[A->j[q] + 1]; z++) {
+				int j = B->j[z];
+				if (lower && j > i)
+					continue;
+				if (mark[j] != i) {
+					mark[j] = i;
+					acc[j] = 0;
+					list[len++] = j;
+				}
+				acc[j] += A->x[q] * B->x[z];
+			}
+		for (x = 1; x < len; x++)
+			for (y = x; y > 0 && list[y - 1] > list[y]; y--) {
+				int t = list[y];
+				list[y] = list[y - 1];
+				list[y - 1] = t;
+			}
+		for (x = 0; x < len; x++) {
+			C->j[nnz] = list[x];
+			C->x[nnz++] = acc[list[x]];
+		}
+		C->p[i + 1] = nnz;
+	}
+	free(mark);
+	free(list);
+	free(acc);
+	return 0;
+fail:
+	free(mark);
+	free(list);
+	free(acc);
+	hodge_csr_free(C);
+	return -1;
+}
+
+/* C = A + B: a merge of the sorted rows. */
+int
+hodge_csr_add(hodge_ctx *c, const hodge_csr *A, const hodge_csr *B,
+    hodge_csr *C)
+{
+	long qa, qb, n = 0;
+	int i;
+
+	if (hodge_csr_alloc(c, C, A->nrows, A->ncols, A->p[A->nrows] +
+	    B->p[B->nrows] + 1) < 0)
+		return -1;
+	for (i = 0; i < A->nrows; i++) {
+		qa = A->p[i];
+		qb = B->p[i];
+		while (qa < A->p[i + 1] || qb < B->p[i + 1]) {
+			if (qb >= B->p[i + 1] || (qa < A->p[i + 1] &&
+			    A->j[qa] < B->j[qb])) {
+				C->j[n] = A->j[qa];
+				C->x[n++] = A->x[qa++];
+			} else if (qa >= A->p[i + 1] || B->j[qb] < A->j[qa]) {
+				C->j[n] = B->j[qb];
+				C->x[n++] = B->x[qb++];
+			} else {
+				C->j[n] = A->j[qa];
+				C->x[n++] = A->x[qa++] + B->x[qb++];
+			}
+		}
+		C->p[i + 1] = n;
+	}
+	return 0;
 }

@@ -65,6 +65,12 @@ hodge_potential_extra(hodge_ctx *c, const hodge_ops *op, int k,
 	hodge_extra_system(k, which, &dd, &b);
 	*d = dd;
 	*bc = b;
+	for (i = 0; i < 4; i++)
+		if (hodge_star_diagonal(c, op, i, which == HODGE_EXTRA_SCALAR ?
+		    "the scalar potential of Sec. 3.8" : which ==
+		    HODGE_EXTRA_VECTOR ? "the vector potential of Sec. 3.8" :
+		    "the Newtonian potential of Sec. 5.2") < 0)
+			return -1;
 	if (hodge_restrict_make(c, op, b, NULL, &r) < 0)
 		return -1;
 	n = r.n[dd];

@@ -22,26 +22,23 @@
 
 #include "impl.h"
 
-/* Modified Gram-Schmidt in the w-inner product, twice for stability. */
+/* Modified Gram-Schmidt in the W-inner product, twice for stability. */
 int
-hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m, const double *w)
+hodge_orthonormalize_wt(hodge_ctx *c, double *H, int m, const hodge_wt *W)
 {
-	int pass, a, b;
+	int pass, a, b, n = W->n;
 	long i;
 
 	for (pass = 0; pass < 2; pass++)
 		for (a = 0; a < m; a++) {
-			double *x = H + (size_t)a * n, nrm = 0;
+			double *x = H + (size_t)a * n, nrm;
 			for (b = 0; b < a; b++) {
 				const double *y = H + (size_t)b * n;
-				double d = 0;
-				for (i = 0; i < n; i++)
-					d += x[i] * w[i] * y[i];
+				double d = hodge_wt_dot(W, x, y);
 				for (i = 0; i < n; i++)
 					x[i] -= d * y[i];
 			}
-			for (i = 0; i < n; i++)
-				nrm += x[i] * w[i] * x[i];
+			nrm = hodge_wt_dot(W, x, x);
 			if (!(nrm > 0) || !isfinite(nrm))
 				return hodge_fail(c, HODGE_ENUM, "harmonic basis: "
 				    "vector %d is linearly dependent on the "
@@ -51,6 +48,15 @@ hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m, const double *w)
 				x[i] /= nrm;
 		}
 	return 0;
+}
+
+int
+hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m, const double *w)
+{
+	hodge_wt W;
+
+	hodge_wt_diag(&W, w, n);
+	return hodge_orthonormalize_wt(c, H, m, &W);
 }
 
 /* Component of each tet: that of its first vertex (via D2, D1, D0). */
@@ -105,7 +111,7 @@ free_1n(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rn,
 {
 	const hodge_csr *D0 = &op->D[0];
 	int *pick = NULL, *vb = NULL, np, j, v, e, rc = -1;
-	double *phi = NULL, *rhs = NULL;
+	double *phi = NULL, *rhs = NULL, *g = NULL, *sg = NULL, *t = NULL;
 	hodge_csr L;
 
 	memset(&L, 0, sizeof L);
@@ -137,19 +143,18 @@ free_1n(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rn,
 		for (v = 0; v < op->n[0]; v++)
 			phi[(size_t)j * op->n[0] + v] = vb[v] == pick[j];
 	/* rhs = -(D0^T S1 D0 phi_b) at the interior vertices */
-	for (e = 0; e < op->n[1]; e++) {
-		long q = D0->p[e];
-		int a = D0->j[q], b = D0->j[q + 1];
-		double sa = D0->x[q], sb = D0->x[q + 1];
-		for (j = 0; j < dim; j++) {
-			const double *p = phi + (size_t)j * op->n[0];
-			double g = op->S[1][e] * (sa * p[a] + sb * p[b]);
-			if (rn->map[0][a] >= 0)
-				rhs[(size_t)j * rn->n[0] + rn->map[0][a]] -= sa * g;
-			if (rn->map[0][b] >= 0)
-				rhs[(size_t)j * rn->n[0] + rn->map[0][b]] -= sb * g;
-		}
-	}
+	g = hodge_malloc(c, (size_t)op->n[1] * dim + 1, sizeof *g);
+	sg = hodge_malloc(c, (size_t)op->n[1] * dim + 1, sizeof *sg);
+	t = hodge_malloc(c, (size_t)op->n[0] * dim + 1, sizeof *t);
+	if (!g || !sg || !t)
+		goto out;
+	hodge_csr_mul(D0, phi, dim, g);
+	hodge_star_apply(op, 1, g, dim, sg);
+	hodge_csr_tmul(D0, sg, dim, t);
+	for (j = 0; j < dim; j++)
+		for (v = 0; v < rn->n[0]; v++)
+			rhs[(size_t)j * rn->n[0] + v] =
+			    -t[(size_t)j * op->n[0] + rn->idx[0][v]];
 	/* L0n, built as the potential alpha's (potentials.c): a stage
 	 * that solves both factors it once (hodge_cache_begin) */
 	if (rn->n[0] > 0) {
@@ -178,20 +183,27 @@ out:
 	free(vb);
 	free(phi);
 	free(rhs);
+	free(g);
+	free(sg);
+	free(t);
 	return rc;
 }
 
 /*
  * The scalar Laplacian on d-simplices under the restriction r (L_{0,X}
- * for d = 0, L_{3,X} for d = 3), built as the scalar route's potentials
- * build theirs, with its kernel (the constants per component, of
- * L_{0,t} and L_{3,n}; none otherwise): B (n_d x m) is replaced by
- * L^+ B.  So a stage that computes bases and potentials factors each
- * Laplacian once (hodge_cache_begin).
+ * for d = 0, L_{3,X} for d = 3) with its kernel (the constants per
+ * component, of L_{0,t} and L_{3,n}; none otherwise): B (r->n[d] x m)
+ * is replaced by L^+ B.  The one construction of these systems: the
+ * bases here and the scalar route's potentials both call it, so the
+ * solver cache (hodge_cache_begin) finds the same system and a stage
+ * factors each Laplacian once.  The kernel's weight is the star's
+ * diagonal, or its substitute for a sparse S0 (the weight only decides
+ * which constant the solution carries).  resid, steps as
+ * hodge_solve_refined; mark: a phase "assemble" once L is built.
  */
-static int
-scalar_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
-    int d, double *B, int m)
+int
+hodge_scalar_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int d, double *B, int m, double *resid, int *steps, int mark)
 {
 	hodge_harm_info info;
 	hodge_csr L;
@@ -201,6 +213,8 @@ scalar_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 
 	memset(&L, 0, sizeof L);
 	memset(&info, 0, sizeof info);
+	if (steps)
+		*steps = 0;
 	if (r->n[d] == 0 || m == 0)
 		return 0;
 	if (hodge_laplacian(c, op, r, d, &L) < 0)
@@ -208,11 +222,13 @@ scalar_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	if ((d == 0 && bc == HODGE_BC_TANGENTIAL) ||
 	    (d == 3 && bc == HODGE_BC_NORMAL)) {
 		if (hodge_harm_basis(c, op, d, bc, HODGE_HARM_FREE, &info,
-		    &K) < 0 || !(w = hodge_star_kept(c, op, r, d, 0)))
+		    &K) < 0 || !(w = hodge_star_subst(c, op, r, d, 0)))
 			goto out;
 		q = info.dim;
 	}
-	rc = hodge_solve_refined(c, &L, K, q, w, B, m, NULL, NULL);
+	if (mark)
+		hodge_phase(c, "assemble", NULL);
+	rc = hodge_solve_refined(c, &L, K, q, w, B, m, resid, steps);
 out:
 	hodge_harm_info_free(&info);
 	hodge_csr_free(&L);
@@ -233,10 +249,15 @@ tet_graph_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 {
 	int nt = op->n[3], t, j;
 
+	/* S3 K S3 is L3 only with the true S2^{-1} */
+	if (hodge_star_diagonal(c, op, 2, "the tet-graph Laplacian "
+	    "D2 S2^-1 D2^T") < 0 || hodge_star_diagonal(c, op, 3,
+	    "the tet-graph Laplacian") < 0)
+		return -1;
 	for (j = 0; j < m; j++)
 		for (t = 0; t < nt; t++)
 			x[(size_t)j * nt + t] *= op->S[3][t];
-	if (scalar_solve(c, op, r, 3, x, m) < 0)
+	if (hodge_scalar_solve(c, op, r, 3, x, m, NULL, NULL, 0) < 0)
 		return -1;
 	for (j = 0; j < m; j++)
 		for (t = 0; t < nt; t++)
@@ -253,6 +274,9 @@ free_2t(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rt,
 	int *pick = NULL, np, j, t, f, rc = -1, nt = op->n[3], nf = op->n[2];
 	double *g = NULL, *b = NULL, *u = NULL;
 
+	if (hodge_star_diagonal(c, op, 2, "H2t (the tet-graph Laplacian "
+	    "D2 S2^-1 D2^T)") < 0 || hodge_star_diagonal(c, op, 3, "H2t") < 0)
+		return -1;
 	if ((np = pick_components(c, op, &pick)) < 0)
 		return -1;
 	if (np != dim) {
@@ -328,12 +352,11 @@ free_1t(hodge_ctx *c, const hodge_ops *op, int dim, double *H)
 	    hodge_null_basis(c, &op->D[1], tree, dim, H) < 0)
 		goto out;
 	/* L0t phi = D0^T S1 z (constants as kernel), h = z - D0 phi */
-	for (j = 0; j < dim; j++)
-		for (e = 0; e < ne; e++)
-			u[(size_t)j * ne + e] = op->S[1][e] * H[(size_t)j * ne + e];
+	hodge_star_apply(op, 1, H, dim, u);
 	hodge_csr_tmul(D0, u, dim, phi);
 	if (hodge_restrict_make(c, op, HODGE_BC_TANGENTIAL, NULL, &rt) < 0 ||
-	    scalar_solve(c, op, &rt, 0, phi, dim) < 0)
+	    hodge_scalar_solve(c, op, &rt, 0, phi, dim, NULL, NULL,
+	    0) < 0)
 		goto out;
 	hodge_csr_mul(D0, phi, dim, g);
 	for (j = 0; j < dim; j++)
@@ -364,6 +387,9 @@ free_2n(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rn,
 
 	memset(&A, 0, sizeof A);
 	memset(&At, 0, sizeof At);
+	if (hodge_star_diagonal(c, op, 2, "H2n (the tet-graph Laplacian "
+	    "D2 S2^-1 D2^T)") < 0 || hodge_star_diagonal(c, op, 3, "H2n") < 0)
+		return -1;
 	ends = hodge_malloc(c, 2 * (size_t)nfi + 2, sizeof *ends);
 	tree = hodge_malloc(c, nfi + 1, 1);
 	u = hodge_calloc(c, (size_t)nf * dim + 1, sizeof *u);
@@ -463,11 +489,13 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 {
 	hodge_restrict r;
 	hodge_csr L;
+	hodge_wt W;
 	double *H = NULL, *w = NULL;
 	int dim = hodge_harm_dim(op, k, bc), n, rc = -1, i;
 
 	memset(info, 0, sizeof *info);
 	memset(&L, 0, sizeof L);
+	memset(&W, 0, sizeof W);
 	*Hout = NULL;
 	if (dim < 0)
 		return hodge_fail(c, HODGE_EUSAGE, "no harmonic basis for "
@@ -485,7 +513,9 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 	n = r.n[k];
 	info->n = n;
 	info->dim = dim;
-	if (!(w = hodge_star_kept(c, op, &r, k, 0)) ||
+	/* the constants of ker L3n are eps_T / S3 */
+	if ((k == 3 && hodge_star_diagonal(c, op, 3, "the constant "
+	    "3-forms") < 0) || hodge_wt_make(c, op, &r, k, &W) < 0 ||
 	    !(H = hodge_calloc(c, (size_t)n * dim + 1, sizeof *H)))
 		goto out;
 	if (k == 0 || k == 3 || (dim == 0 && (route == HODGE_HARM_FREE ||
@@ -511,7 +541,8 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 
 		if (nev > n)
 			nev = n;
-		if (hodge_laplacian(c, op, &r, k, &L) < 0)
+		if (!(w = hodge_star_kept(c, op, &r, k, 0)) ||
+		    hodge_laplacian(c, op, &r, k, &L) < 0)
 			goto out;
 		/* scale of the spectrum: mean diagonal of S^{-1} L */
 		for (i = 0; i < n; i++) {
@@ -558,7 +589,7 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 			free(vecs);
 		}
 	}
-	if (hodge_orthonormalize(c, H, n, dim, w) < 0)
+	if (hodge_orthonormalize_wt(c, H, dim, &W) < 0)
 		goto out;
 	*Hout = H;
 	H = NULL;
@@ -567,6 +598,7 @@ out:
 	hodge_progress_step(c, NULL);
 	hodge_restrict_free(&r);
 	hodge_csr_free(&L);
+	hodge_wt_free(&W);
 	free(H);
 	free(w);
 	return rc;

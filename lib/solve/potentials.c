@@ -124,10 +124,11 @@ potential_system(hodge_ctx *c, const hodge_ops *op, int k, int which,
 	if (!(*rhs = hodge_malloc(c, (size_t)n * m + 1, sizeof **rhs)))
 		goto out;
 	if (which) {
-		hodge_csr_mul(&op->D[k], V, m, *rhs);
-		for (j = 0; j < m; j++)
-			for (i = 0; i < n; i++)
-				(*rhs)[(size_t)j * n + i] *= op->S[k + 1][i];
+		/* S_{k+1} D_k V */
+		if (!(full = hodge_malloc(c, (size_t)n * m + 1, sizeof *full)))
+			goto out;
+		hodge_csr_mul(&op->D[k], V, m, full);
+		hodge_star_apply(op, k + 1, full, m, *rhs);
 	} else {
 		/* S_k V, then P_k: interior rows only; D_{k-1}^T of that,
 		 * restricted to the interior (k-1)-simplices */
@@ -136,11 +137,10 @@ potential_system(hodge_ctx *c, const hodge_ops *op, int k, int which,
 		    sizeof *full);
 		if (!sk || !full)
 			goto out;
+		hodge_star_apply(op, k, V, m, sk);
 		for (j = 0; j < m; j++)
 			for (i = 0; i < nk; i++)
-				sk[(size_t)j * nk + i] = op->S[k][i] *
-				    V[(size_t)j * nk + i] *
-				    (op->bnd[k][i] ? 0 : 1);
+				sk[(size_t)j * nk + i] *= op->bnd[k][i] ? 0 : 1;
 		hodge_csr_tmul(&op->D[k - 1], sk, m, full);
 		for (j = 0; j < m; j++)
 			for (i = 0; i < n; i++)
@@ -164,6 +164,27 @@ out:
 }
 
 /*
+ * What the potentials cannot do with a sparse (Galerkin) star yet: the
+ * systems whose matrix holds the inverse of a star that is not
+ * diagonal, where the substitute of hodge_laplacian would change the
+ * solution (the tet-graph Laplacians of 2-forms, S2^{-1}; beta of the
+ * paper route for 1-forms, S1^{-1}).  The scalar route for 1-forms uses
+ * only L_0 = D0^T S1 D0 and products with S1.
+ */
+static int
+sparse_guard(hodge_ctx *c, const hodge_ops *op, int k, hodge_route route)
+{
+	if (k == 2)
+		return hodge_star_diagonal(c, op, 2, "the potentials of a "
+		    "2-form (L3 holds S2^-1)") < 0 ? -1 :
+		    hodge_star_diagonal(c, op, 3, "the potentials of a 2-form");
+	if (route == HODGE_ROUTE_PAPER)
+		return hodge_star_diagonal(c, op, 1, "the paper route's beta "
+		    "(L2t holds S1^-1; use the scalar route)");
+	return 0;
+}
+
+/*
  * alpha^{k-1} on interior (k-1)-simplices and beta^{k+1} on all
  * (k+1)-simplices of the k-form V (n_k x m).  Hker is the S_{k+1}-
  * orthonormal basis of ker L_{k+1,t} for k = 1 (H2t) or of ker L_{k-1,n}
@@ -176,9 +197,11 @@ hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
 {
 	hodge_csr L;
 	double *rhs = NULL, *wk = NULL;
-	int which, rows, i, rc = -1;
+	int which, rows, rc = -1;
 
 	memset(p, 0, sizeof *p);
+	if (sparse_guard(c, op, k, HODGE_ROUTE_PAPER) < 0)
+		return -1;
 	p->k = k;
 	p->m = m;
 	p->route = HODGE_ROUTE_PAPER;
@@ -194,18 +217,16 @@ hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
 		if (sing && kq > 0) {
 			hodge_restrict rn;
 			free(wk);
-			if (!(wk = hodge_malloc(c, rows + 1, sizeof *wk)))
+			wk = NULL;
+			/* the kernel's weight: any positive diagonal */
+			if (hodge_restrict_make(c, op, k == 1 ?
+			    HODGE_BC_TANGENTIAL : HODGE_BC_NORMAL, NULL,
+			    &rn) < 0)
 				goto fail;
-			if (k == 1)
-				memcpy(wk, op->S[2], rows * sizeof *wk);
-			else {
-				if (hodge_restrict_make(c, op, HODGE_BC_NORMAL,
-				    NULL, &rn) < 0)
-					goto fail;
-				for (i = 0; i < rows; i++)
-					wk[i] = op->S[1][rn.idx[1][i]];
-				hodge_restrict_free(&rn);
-			}
+			wk = hodge_star_subst(c, op, &rn, k == 1 ? 2 : 1, 0);
+			hodge_restrict_free(&rn);
+			if (!wk)
+				goto fail;
 		}
 		hodge_progress_step(c, p->name[which]);
 		if (rows > 0 && hodge_solve_refined(c, &L, Hker, kq, wk, rhs, m,
@@ -246,6 +267,8 @@ hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
 	double *rhs = NULL, *y = NULL;
 	int which, rows, j;
 
+	if (sparse_guard(c, op, k, p->route) < 0)
+		return -1;
 	free(p->resid);
 	p->steps[0] = p->steps[1] = 0;
 	if (!(p->resid = hodge_calloc(c, 2 * (size_t)m + 1, sizeof *p->resid)))
@@ -296,7 +319,8 @@ const char *const hodge_route_name[2] = {"scalar", "paper"};
 /*
  * The scalar route's second system (hodge_potentials_scalar): for
  * k = 1 L_{0,t} (all vertices) and D0^T S1 V, for k = 2 L_{3,n} (all
- * tets) and S3 D2 P2^T P2 V; L and *rhs (rows x m) allocated.
+ * tets) and S3 D2 P2^T P2 V; L (unless NULL: the solve builds its own,
+ * hodge_scalar_solve) and *rhs (rows x m) allocated.
  */
 static int
 aux_system(hodge_ctx *c, const hodge_ops *op, int k, const double *V, int m,
@@ -307,7 +331,8 @@ aux_system(hodge_ctx *c, const hodge_ops *op, int k, const double *V, int m,
 	int nk = op->n[k], d = k == 1 ? 0 : 3, rows = op->n[d], i, j, rc = -1;
 	size_t z;
 
-	memset(L, 0, sizeof *L);
+	if (L)
+		memset(L, 0, sizeof *L);
 	*nrows = rows;
 	*rhs = hodge_malloc(c, (size_t)rows * m + 1, sizeof **rhs);
 	tmp = hodge_malloc(c, (size_t)nk * m + 1, sizeof *tmp);
@@ -320,11 +345,7 @@ aux_system(hodge_ctx *c, const hodge_ops *op, int k, const double *V, int m,
 	}
 	if (k == 1) {
 		/* D0^T S1 V */
-		for (j = 0; j < m; j++)
-			for (i = 0; i < nk; i++) {
-				z = (size_t)j * nk + i;
-				tmp[z] = op->S[1][i] * V[z];
-			}
+		hodge_star_apply(op, 1, V, m, tmp);
 		hodge_csr_tmul(&op->D[0], tmp, m, *rhs);
 	} else {
 		/* S3 D2 P2^T P2 V: the boundary faces left out */
@@ -338,7 +359,7 @@ aux_system(hodge_ctx *c, const hodge_ops *op, int k, const double *V, int m,
 			for (i = 0; i < rows; i++)
 				(*rhs)[(size_t)j * rows + i] *= op->S[3][i];
 	}
-	if (rows == 0 || hodge_laplacian(c, op, &r, d, L) == 0)
+	if (!L || rows == 0 || hodge_laplacian(c, op, &r, d, L) == 0)
 		rc = 0;
 	hodge_restrict_free(&r);
 	free(tmp);
@@ -364,14 +385,15 @@ hodge_potentials_scalar(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, hodge_potentials *p)
 {
 	hodge_restrict r;
-	hodge_harm_info info;
 	hodge_csr L;
-	double *rhs = NULL, *K = NULL, *w = NULL;
-	int rows, q, rc = -1, d, tang;
+	double *rhs = NULL;
+	int rows, rc = -1, d, tang;
 
 	memset(p, 0, sizeof *p);
 	memset(&L, 0, sizeof L);
 	memset(&r, 0, sizeof r);
+	if (sparse_guard(c, op, k, HODGE_ROUTE_SCALAR) < 0)
+		return -1;
 	p->k = k;
 	p->m = m;
 	p->route = HODGE_ROUTE_SCALAR;
@@ -400,25 +422,18 @@ hodge_potentials_scalar(hodge_ctx *c, const hodge_ops *op, int k,
 	}
 	rhs = NULL;
 	/* the other: L_{0,t} on all vertices or L_{3,n} on all tets, with
-	 * the constants per component as kernel */
+	 * the constants per component as kernel (the system the bases
+	 * solve: hodge_scalar_solve) */
 	d = k == 1 ? 0 : 3;
 	tang = k == 1;
-	if (aux_system(c, op, k, V, m, &L, &rhs, &rows) < 0 ||
+	if (aux_system(c, op, k, V, m, NULL, &rhs, &rows) < 0 ||
 	    hodge_restrict_make(c, op, tang ? HODGE_BC_TANGENTIAL :
 	    HODGE_BC_NORMAL, NULL, &r) < 0)
 		goto out;
-	if (hodge_harm_basis(c, op, d, tang ? HODGE_BC_TANGENTIAL :
-	    HODGE_BC_NORMAL, HODGE_HARM_FREE, &info, &K) < 0)
-		goto out;
-	q = info.dim;
-	hodge_harm_info_free(&info);
-	if (rows > 0 && !(w = hodge_star_kept(c, op, &r, d, 0)))
-		goto out;
-	hodge_phase(c, "assemble", NULL);
 	hodge_progress_step(c, p->name[1]);
-	if (rows > 0 && hodge_solve_refined(c, &L, K, q, w, rhs, m,
+	if (hodge_scalar_solve(c, op, &r, d, rhs, m,
 	    p->resid + (size_t)(k == 1 ? 1 : 0) * m,
-	    &p->steps[k == 1 ? 1 : 0]) < 0)
+	    &p->steps[k == 1 ? 1 : 0], 1) < 0)
 		goto out;
 	hodge_progress_step(c, NULL);
 	p->scal = rhs;
@@ -429,8 +444,6 @@ out:
 	hodge_csr_free(&L);
 	hodge_restrict_free(&r);
 	free(rhs);
-	free(K);
-	free(w);
 	if (rc < 0)
 		hodge_potentials_free(p);
 	return rc;

@@ -182,6 +182,10 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	s->k = k;
 	s->n = n;
 	s->m = m;
+	for (i = k - 1; i <= k + 1; i++)
+		if (hodge_star_diagonal(c, op, i, "mixed boundary "
+		    "conditions") < 0)
+			return -1;
 	if (!(nu = hodge_malloc(c, op->n[2], 1)))
 		return -1;
 	for (i = 0; i < op->n[2]; i++)

@@ -35,7 +35,7 @@ hodge_split_free(hodge_split *s)
 
 /* H H^T S x for the m columns of x (n rows), into y (n x m). */
 static void
-project(const double *H, int n, int q, const double *w, const double *x,
+project(const double *H, int n, int q, const hodge_wt *W, const double *x,
     int m, double *y)
 {
 	int j, a, i;
@@ -44,9 +44,7 @@ project(const double *H, int n, int q, const double *w, const double *x,
 	for (j = 0; j < m; j++)
 		for (a = 0; a < q; a++) {
 			const double *h = H + (size_t)a * n;
-			double s = 0;
-			for (i = 0; i < n; i++)
-				s += h[i] * w[i] * x[(size_t)j * n + i];
+			double s = hodge_wt_dot(W, h, x + (size_t)j * n);
 			for (i = 0; i < n; i++)
 				y[(size_t)j * n + i] += s * h[i];
 		}
@@ -55,14 +53,9 @@ project(const double *H, int n, int q, const double *w, const double *x,
 /* In long double, whose range holds the square of any double: the
  * report of a field of 1e300 or 1e-300 neither overflows nor vanishes. */
 static long double
-wdot(const double *a, const double *b, const double *w, int n)
+wdot(const double *a, const double *b, const hodge_wt *W)
 {
-	long double s = 0;
-	int i;
-
-	for (i = 0; i < n; i++)
-		s += (long double)a[i] * w[i] * b[i];
-	return s;
+	return hodge_wt_ldot(W, a, b);
 }
 
 /* Sum of squares of x (entries with skip[i] set left out). */
@@ -118,6 +111,12 @@ scalar_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		free(g);
 		return 0;
 	}
+	if (hodge_star_diagonal(c, op, 2, "the scalar route's d alpha of a "
+	    "2-form (S2^-1)") < 0 || hodge_star_diagonal(c, op, 3,
+	    "the scalar route's d alpha of a 2-form") < 0) {
+		free(g);
+		return -1;
+	}
 	if (!(t = hodge_malloc(c, (size_t)op->n[3] * m + 1, sizeof *t))) {
 		free(g);
 		return -1;
@@ -146,12 +145,20 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 {
 	int n = op->n[k], nkm = op->n[k - 1], j, i, rc = -1;
 	double *full = NULL, *xi = NULL, *yi = NULL;
-	const double *w = op->S[k];
 	hodge_restrict rn;
+	hodge_wt W, Wi;
 
 	memset(s, 0, sizeof *s);
+	memset(&W, 0, sizeof W);
+	memset(&Wi, 0, sizeof Wi);
+	if (p->beta && hodge_star_diagonal(c, op, k, "delta beta from beta "
+	    "(S_k^-1)") < 0)
+		return -1;
 	if (hodge_restrict_make(c, op, HODGE_BC_NORMAL, NULL, &rn) < 0)
 		return -1;
+	if (hodge_wt_make(c, op, NULL, k, &W) < 0 ||
+	    hodge_wt_make(c, op, &rn, k, &Wi) < 0)
+		goto out;
 	s->k = k;
 	s->n = n;
 	s->m = m;
@@ -174,31 +181,36 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	if (p->alpha)
 		hodge_csr_mul(&op->D[k - 1], full, m, s->part[0]);
 	/* delta beta: S_k^{-1} D_k^T S_{k+1} beta */
-	for (j = 0; p->beta && j < m; j++)
-		for (i = 0; i < p->nb; i++)
-			full[(size_t)j * p->nb + i] = op->S[k + 1][i] *
-			    p->beta[(size_t)j * p->nb + i];
-	if (p->beta)
+	if (p->beta) {
+		hodge_star_apply(op, k + 1, p->beta, m, full);
 		hodge_csr_tmul(&op->D[k], full, m, s->part[1]);
+	}
 	for (j = 0; p->beta && j < m; j++)
 		for (i = 0; i < n; i++)
-			s->part[1][(size_t)j * n + i] /= w[i];
-	/* h_t on all simplices, h_n on the interior ones */
-	project(Ht, n, qt, w, V, m, s->part[2]);
+			s->part[1][(size_t)j * n + i] /= op->S[k][i];
+	/* h_t on all simplices, h_n on the interior ones, each the
+	 * S_k-orthogonal projection (S_{k,int} = P_k S_k P_k^T for h_n) */
+	project(Ht, n, qt, &W, V, m, s->part[2]);
 	for (j = 0; j < m; j++)
 		for (i = 0; i < rn.n[k]; i++)
 			xi[(size_t)j * rn.n[k] + i] =
 			    V[(size_t)j * n + rn.idx[k][i]];
-	{
-		double *wi = hodge_malloc(c, rn.n[k] + 1, sizeof *wi);
-		if (!wi)
+	if (!Wi.M.p)
+		project(Hn, rn.n[k], qn, &Wi, xi, m, yi);
+	else if (qn > 0) {
+		/* a sparse S_k couples interior and boundary simplices:
+		 * the coefficients are <h, V>_{S_k} of h extended by 0 */
+		double *he = hodge_calloc(c, (size_t)n * qn, sizeof *he);
+		if (!he)
 			goto out;
-		for (i = 0; i < rn.n[k]; i++)
-			wi[i] = w[rn.idx[k][i]];
-		project(Hn, rn.n[k], qn, wi, xi, m, yi);
-		free(wi);
+		for (j = 0; j < qn; j++)
+			for (i = 0; i < rn.n[k]; i++)
+				he[(size_t)j * n + rn.idx[k][i]] =
+				    Hn[(size_t)j * rn.n[k] + i];
+		project(he, n, qn, &W, V, m, s->part[3]);
+		free(he);
 	}
-	for (j = 0; j < m; j++)
+	for (j = 0; !Wi.M.p && j < m; j++)
 		for (i = 0; i < rn.n[k]; i++)
 			s->part[3][(size_t)j * n + rn.idx[k][i]] =
 			    yi[(size_t)j * rn.n[k] + i];
@@ -231,6 +243,8 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	rc = 0;
 out:
 	hodge_restrict_free(&rn);
+	hodge_wt_free(&W);
+	hodge_wt_free(&Wi);
 	free(full);
 	free(xi);
 	free(yi);
@@ -254,6 +268,8 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 	int n = op->n[k], nkm = op->n[k - 1], j, i, a, b, rc = -1;
 	const double *w = op->S[k];
 	double *tmp;
+	long double *svs = NULL;
+	hodge_wt W;
 
 	s->energy = hodge_calloc(c, (size_t)m * HODGE_NPARTS, sizeof *s->energy);
 	s->inner = hodge_calloc(c, (size_t)m * HODGE_NPARTS * HODGE_NPARTS,
@@ -262,16 +278,19 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 	s->eta_div = hodge_calloc(c, m, sizeof *s->eta_div);
 	s->resid = hodge_calloc(c, m, sizeof *s->resid);
 	tmp = hodge_malloc(c, (size_t)n * m + 1, sizeof *tmp);
-	if (!tmp || !s->energy || !s->inner || !s->eta_curl || !s->eta_div ||
+	svs = hodge_calloc(c, (size_t)m + 1, sizeof *svs);
+	if (hodge_wt_make(c, op, NULL, k, &W) < 0)
+		goto out;
+	if (!tmp || !svs || !s->energy || !s->inner || !s->eta_curl || !s->eta_div ||
 	    !s->resid)
 		goto out;
 	/* report: energies and normalized inner products per column */
 	for (j = 0; j < m; j++) {
 		const double *v = V + (size_t)j * n;
-		long double e = wdot(v, v, w, n);
+		long double e = wdot(v, v, &W);
 		for (a = 0; a < HODGE_NPARTS; a++) {
 			const double *pa = s->part[a] + (size_t)j * n;
-			long double na = sqrtl(wdot(pa, pa, w, n));
+			long double na = sqrtl(wdot(pa, pa, &W));
 			s->energy[j * HODGE_NPARTS + a] = e > 0 ?
 			    (double)(na * na / e) : 0;
 			/* a part at round-off level has no direction */
@@ -279,12 +298,12 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 				na = 0;
 			for (b = 0; b < HODGE_NPARTS; b++) {
 				const double *pb = s->part[b] + (size_t)j * n;
-				long double nb = sqrtl(wdot(pb, pb, w, n));
+				long double nb = sqrtl(wdot(pb, pb, &W));
 				if (nb * nb <= 1e-20 * e)
 					nb = 0;
 				s->inner[(j * HODGE_NPARTS + a) * HODGE_NPARTS +
 				    b] = na > 0 && nb > 0 ?
-				    (double)(wdot(pa, pb, w, n) / (na * nb)) : 0;
+				    (double)(wdot(pa, pb, &W) / (na * nb)) : 0;
 			}
 		}
 	}
@@ -305,17 +324,11 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 		}
 		hodge_csr_mul(&op->D[k], V, m, dv);
 		hodge_csr_mul(&op->D[k], s->part[4], m, de);
-		for (j = 0; j < m; j++)
-			for (i = 0; i < n; i++) {
-				size_t x = (size_t)j * n + i;
-				tmp[x] = w[i] * V[x];
-			}
+		hodge_star_apply(op, k, V, m, tmp);
 		hodge_csr_tmul(&op->D[k - 1], tmp, m, gv);
-		for (j = 0; j < m; j++)
-			for (i = 0; i < n; i++) {
-				size_t x = (size_t)j * n + i;
-				tmp[x] = w[i] * s->part[4][x];
-			}
+		for (j = 0; !w && j < m; j++)
+			svs[j] = sumsq(tmp + (size_t)j * n, n, NULL);
+		hodge_star_apply(op, k, s->part[4], m, tmp);
 		hodge_csr_tmul(&op->D[k - 1], tmp, m, ge);
 		for (j = 0; j < m; j++) {
 			long double a1, a2, b1, b2, vv = 0, svv = 0, fl;
@@ -323,8 +336,11 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 			for (i = 0; i < n; i++) {
 				long double x = V[(size_t)j * n + i];
 				vv += x * x;
-				svv += x * w[i] * x * w[i];
+				if (w)
+					svv += x * w[i] * x * w[i];
 			}
+			if (!w)
+				svv = svs[j];
 			a1 = sumsq(dv + (size_t)j * nk1, nk1, NULL);
 			a2 = sumsq(de + (size_t)j * nk1, nk1, NULL);
 			b1 = sumsq(gv + (size_t)j * nkm, nkm, op->bnd[k - 1]);
@@ -346,7 +362,9 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
 	}
 	rc = 0;
 out:
+	hodge_wt_free(&W);
 	free(tmp);
+	free(svs);
 	return rc;
 }
 
@@ -374,6 +392,10 @@ hodge_split_newton(hodge_ctx *c, const hodge_ops *op, int k, int normal,
 	memset(s, 0, sizeof *s);
 	memset(&Dm, 0, sizeof Dm);
 	memset(&Dk, 0, sizeof Dk);
+	for (i = k - 1; i <= k + 1; i++)
+		if (hodge_star_diagonal(c, op, i, normal ? "-m normal" :
+		    "-m tangential") < 0)
+			return -1;
 	s->k = k;
 	s->n = n;
 	s->m = m;

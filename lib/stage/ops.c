@@ -80,6 +80,102 @@ incidence_ok(hodge_ctx *c, const hodge_csr *D, int d, const char *name,
 	return 0;
 }
 
+/*
+ * S_d: diagonal (op->S[d]) when it has no off-diagonal entry, else
+ * sparse (op->M[d], both triangles), as the Galerkin star of Sec. 5.5.
+ * A general object must be symmetric; a symmetric one holds its lower
+ * triangle (the reader checks).  Every diagonal entry must be present:
+ * a star has no zero on its diagonal (hodge_ops_nonpos checks signs).
+ */
+static int
+star_load(hodge_ctx *c, const hodge_obj *o, const char *name,
+    const char *from, hodge_ops *op, int d)
+{
+	int n = op->n[d], *ti = NULL, *tj = NULL, *seen = NULL, rc = -1, r;
+	double *tx = NULL;
+	long q, off = 0, nt = 0, z;
+	const char *kind = o->kind[0] ? o->kind : "none";
+	hodge_csr *M = &op->M[d];
+
+	if (o->layout != HODGE_MM_COORD || o->nrows != n || o->ncols != n)
+		return hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld): "
+		    "expected a %d x %d coordinate matrix, got %ld x %ld",
+		    from, name, o->line, n, n, o->nrows, o->ncols);
+	for (q = 0; q < o->nnz; q++)
+		off += o->i[q] != o->j[q];
+	if (off == 0) {
+		if (!(op->S[d] = hodge_calloc(c, n, sizeof *op->S[d])))
+			return -1;
+		for (q = 0; q < o->nnz; q++)
+			op->S[d][o->i[q]] = o->v[q];
+		if (o->nnz != n)
+			return hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line "
+			    "%ld, kind %s): %ld of its %d diagonal entries are "
+			    "missing", from, name, o->line, kind, n - o->nnz,
+			    n);
+		return 0;
+	}
+	/* both triangles of a symmetric object */
+	z = o->symmetry == HODGE_MM_SYMMETRIC ? o->nnz + off : o->nnz;
+	ti = hodge_malloc(c, z + 1, sizeof *ti);
+	tj = hodge_malloc(c, z + 1, sizeof *tj);
+	tx = hodge_malloc(c, z + 1, sizeof *tx);
+	seen = hodge_calloc(c, (size_t)n + 1, sizeof *seen);
+	if (!ti || !tj || !tx || !seen)
+		goto out;
+	for (q = 0; q < o->nnz; q++) {
+		ti[nt] = o->i[q];
+		tj[nt] = o->j[q];
+		tx[nt++] = o->v[q];
+		if (o->i[q] == o->j[q])
+			seen[o->i[q]] = 1;
+		else if (o->symmetry == HODGE_MM_SYMMETRIC) {
+			ti[nt] = o->j[q];
+			tj[nt] = o->i[q];
+			tx[nt++] = o->v[q];
+		}
+	}
+	for (r = 0; r < n; r++)
+		if (!seen[r]) {
+			hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld, "
+			    "kind %s): row %d has no diagonal entry", from,
+			    name, o->line, kind, r + 1);
+			goto out;
+		}
+	if (hodge_csr_from_triplets(c, M, n, n, nt, ti, tj, tx) < 0)
+		goto out;
+	/* rows are sorted: (r, j) and (j, r) found by bisection */
+	for (r = 0; r < n; r++)
+		for (q = M->p[r]; q < M->p[r + 1]; q++) {
+			int j = M->j[q];
+			long lo = M->p[j], hi = M->p[j + 1];
+			while (lo < hi) {
+				long mid = (lo + hi) / 2;
+				if (M->j[mid] < r)
+					lo = mid + 1;
+				else
+					hi = mid;
+			}
+			if (lo == M->p[j + 1] || M->j[lo] != r ||
+			    M->x[lo] != M->x[q]) {
+				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
+				    "(line %ld, kind %s): entry (%d,%d) is %.17g "
+				    "but (%d,%d) is %.17g: a star is symmetric",
+				    from, name, o->line, kind, r + 1, j + 1,
+				    M->x[q], j + 1, r + 1, lo < M->p[j + 1] &&
+				    M->j[lo] == r ? M->x[lo] : 0.0);
+				goto out;
+			}
+		}
+	rc = 0;
+out:
+	free(ti);
+	free(tj);
+	free(tx);
+	free(seen);
+	return rc;
+}
+
 int
 hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 {
@@ -108,39 +204,11 @@ hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 	for (d = 0; d < 4; d++) {
 		char name[4];
 		hodge_obj *o;
-		long q;
 
 		snprintf(name, sizeof name, "S%d", d);
-		if (!(o = hodge_set_need(c, s, name, from)))
+		if (!(o = hodge_set_need(c, s, name, from)) ||
+		    star_load(c, o, name, from, op, d) < 0)
 			goto fail;
-		if (o->layout != HODGE_MM_COORD || o->nrows != op->n[d] ||
-		    o->ncols != op->n[d] || o->nnz < op->n[d]) {
-			hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld): "
-			    "expected a diagonal %d x %d matrix", from, name,
-			    o->line, op->n[d], op->n[d]);
-			goto fail;
-		}
-		if (!(op->S[d] = hodge_calloc(c, op->n[d], sizeof *op->S[d])))
-			goto fail;
-		for (q = 0; q < o->nnz; q++) {
-			if (o->i[q] != o->j[q]) {
-				hodge_fail(c, HODGE_EDATA, "%s: object '%s' "
-				    "(line %ld, kind %s): off-diagonal entry "
-				    "(%d,%d); the stages take diagonal stars "
-				    "only (a Galerkin star is for hodge-get and "
-				    "scipy, for now)", from, name, o->line,
-				    o->kind[0] ? o->kind : "none", o->i[q] + 1,
-				    o->j[q] + 1);
-				goto fail;
-			}
-			op->S[d][o->i[q]] = o->v[q];
-		}
-		if (o->nnz != op->n[d]) {
-			hodge_fail(c, HODGE_EDATA, "%s: object '%s' (line %ld): "
-			    "expected a diagonal %d x %d matrix", from, name,
-			    o->line, op->n[d], op->n[d]);
-			goto fail;
-		}
 		snprintf(op->kind[d], sizeof op->kind[d], "%s", o->kind);
 	}
 	for (d = 0; d < 3; d++) {

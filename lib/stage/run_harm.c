@@ -40,7 +40,8 @@ check_stars(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 			    "would be indefinite and its kernel meaningless; "
 			    "make the stream with hodge-ops -s auto", from, d,
 			    op->kind[d][0] ? op->kind[d] : "no kind", n,
-			    setname[d], first + 1, op->S[d][first], k,
+			    setname[d], first + 1,
+			    hodge_star_entry(op, d, first), k,
 			    bc == HODGE_BC_TANGENTIAL ? 't' : 'n');
 	}
 	return 0;
@@ -132,7 +133,9 @@ spectrum(hodge_ctx *c, const hodge_harm_args *o, const hodge_ops *op, int k,
 	long q;
 
 	memset(&L, 0, sizeof L);
-	if (hodge_restrict_make(c, op, bc, NULL, &r) < 0)
+	if (hodge_star_diagonal(c, op, k, "-S (the spectrum against a "
+	    "sparse mass matrix)") < 0 ||
+	    hodge_restrict_make(c, op, bc, NULL, &r) < 0)
 		return -1;
 	n = r.n[k];
 	/* the bound of hodge-harm.1: at most the order, and 1000 (the
