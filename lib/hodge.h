@@ -398,6 +398,12 @@ void hodge_cache_end(hodge_ctx *c);
 int hodge_eig_near(hodge_ctx *c, const hodge_csr *A, const double *m,
     int nev, double sigma, double *vals, double *vecs);
 
+/* The same against S_k on the k-simplices kept by r, diagonal or sparse
+ * (the Galerkin star: A - sigma S_k factored as a whole). */
+int hodge_eig_star(hodge_ctx *c, const hodge_csr *A, const hodge_ops *op,
+    const hodge_restrict *r, int k, int nev, double sigma, double *vals,
+    double *vecs);
+
 /* ---- cohomology generators (solve/cohom.c) --------------------------- */
 
 /* ---- harmonic bases (solve/harm.c) ----------------------------------- */

@@ -101,9 +101,16 @@ long double hodge_wt_ldot(const hodge_wt *W, const double *a,
 int hodge_orthonormalize_wt(hodge_ctx *c, double *H, int m,
     const hodge_wt *W);
 
+/* hodge_eig_near with the mass W, diagonal or sparse (solve/eig.c). */
+int hodge_eig_near_wt(hodge_ctx *c, const hodge_csr *A, const hodge_wt *W,
+    int nev, double sigma, double *vals, double *vecs);
+
 /* C = A B (rows sorted); lower: keep j <= i only. */
 int hodge_csr_matmul(hodge_ctx *c, const hodge_csr *A, const hodge_csr *B,
     int lower, hodge_csr *C);
+/* L = s times the lower triangle of M (j <= i). */
+int hodge_csr_lower(hodge_ctx *c, const hodge_csr *M, double s,
+    hodge_csr *L);
 /* C = A + B, same shape. */
 int hodge_csr_add(hodge_ctx *c, const hodge_csr *A, const hodge_csr *B,
     hodge_csr *C);

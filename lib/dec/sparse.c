@@ -420,3 +420,27 @@ hodge_csr_add(hodge_ctx *c, const hodge_csr *A, const hodge_csr *B,
 	}
 	return 0;
 }
+
+/* The lower triangle of M, times s. */
+int
+hodge_csr_lower(hodge_ctx *c, const hodge_csr *M, double s, hodge_csr *L)
+{
+	long q, n = 0;
+	int i;
+
+	for (i = 0; i < M->nrows; i++)
+		for (q = M->p[i]; q < M->p[i + 1]; q++)
+			n += M->j[q] <= i;
+	if (hodge_csr_alloc(c, L, M->nrows, M->ncols, n + 1) < 0)
+		return -1;
+	n = 0;
+	for (i = 0; i < M->nrows; i++) {
+		for (q = M->p[i]; q < M->p[i + 1]; q++)
+			if (M->j[q] <= i) {
+				L->j[n] = M->j[q];
+				L->x[n++] = s * M->x[q];
+			}
+		L->p[i + 1] = n;
+	}
+	return 0;
+}

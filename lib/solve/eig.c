@@ -1,6 +1,6 @@
 /*
- * eig.c - a few eigenpairs of A x = lambda M x, M = diag(m), nearest a
- * shift sigma: ARPACK (dsaupd/dseupd through arpack-ng's C binding) in
+ * eig.c - a few eigenpairs of A x = lambda M x, M = diag(m) or a sparse
+ * symmetric positive definite M (the Galerkin S_k), nearest a shift sigma: ARPACK (dsaupd/dseupd through arpack-ng's C binding) in
  * shift-invert mode over a CHOLMOD factor, or LAPACK's dsygv when the
  * problem is too small for a Krylov method.
  *
@@ -26,10 +26,11 @@
 static pthread_mutex_t arpack_lock = PTHREAD_MUTEX_INITIALIZER;
 
 static int
-check_args(hodge_ctx *c, const hodge_csr *A, const double *m, int nev,
+check_args(hodge_ctx *c, const hodge_csr *A, const hodge_wt *W, int nev,
     double sigma)
 {
 	int i, n = A->nrows;
+	long q;
 
 	if (A->nrows != A->ncols)
 		return hodge_fail(c, HODGE_EDATA, "eigenproblem: matrix is "
@@ -40,10 +41,18 @@ check_args(hodge_ctx *c, const hodge_csr *A, const double *m, int nev,
 	if (!isfinite(sigma))
 		return hodge_fail(c, HODGE_EDATA, "eigenproblem: shift is "
 		    "not finite");
-	for (i = 0; i < n; i++)
-		if (!(m[i] > 0) || !isfinite(m[i]))
+	if (W->n != n)
+		return hodge_fail(c, HODGE_EDATA, "eigenproblem: mass of order "
+		    "%d for a matrix of order %d", W->n, n);
+	for (i = 0; i < n; i++) {
+		double d = W->w ? W->w[i] : 0;
+		for (q = W->w ? 0 : W->M.p[i]; !W->w && q < W->M.p[i + 1]; q++)
+			if (W->M.j[q] == i)
+				d = W->M.x[q];
+		if (!(d > 0) || !isfinite(d))
 			return hodge_fail(c, HODGE_ENUM, "eigenproblem: mass "
-			    "entry %d is %g, not positive", i + 1, m[i]);
+			    "entry %d is %g, not positive", i + 1, d);
+	}
 	return 0;
 }
 
@@ -53,7 +62,7 @@ check_args(hodge_ctx *c, const hodge_csr *A, const double *m, int nev,
  * are then a contiguous run of them.
  */
 static int
-eig_dense(hodge_ctx *c, const hodge_csr *A, const double *m, int nev,
+eig_dense(hodge_ctx *c, const hodge_csr *A, const hodge_wt *W, int nev,
     double sigma, double *vals, double *vecs)
 {
 	double *a, *b, *w = NULL, *work = NULL, q;
@@ -70,7 +79,11 @@ eig_dense(hodge_ctx *c, const hodge_csr *A, const double *m, int nev,
 	for (i = 0; i < n; i++) {
 		for (k = A->p[i]; k < A->p[i + 1]; k++)
 			a[i + (size_t)A->j[k] * n] = A->x[k];
-		b[i + (size_t)i * n] = m[i];
+		if (W->w)
+			b[i + (size_t)i * n] = W->w[i];
+		else
+			for (k = W->M.p[i]; k < W->M.p[i + 1]; k++)
+				b[i + (size_t)W->M.j[k] * n] = W->M.x[k];
 	}
 	dsygv_(&itype, &jobz, &uplo, &n, a, &n, b, &n, w, &q, &lwork, &info,
 	    1, 1);
@@ -155,7 +168,7 @@ arpack_why(int info)
  * with arpack_lock held.
  */
 static int
-arpack_run(hodge_ctx *c, hodge_factor *f, const double *m, int n, int nev,
+arpack_run(hodge_ctx *c, hodge_factor *f, const hodge_wt *W, int n, int nev,
     int ncv, double sigma, double *d, double *z, double *v, double *resid,
     double *workd, double *workl, int *select)
 {
@@ -190,8 +203,7 @@ arpack_run(hodge_ctx *c, hodge_factor *f, const double *m, int n, int nev,
 		if (ido == 1) /* M x is already at ipntr[2] */
 			memcpy(y, workd + ipntr[2] - 1, n * sizeof *y);
 		else
-			for (i = 0; i < n; i++)
-				y[i] = m[i] * x[i];
+			hodge_wt_mul(W, x, 1, y);
 		if (ido != 2 && hodge_factor_solve(c, f, y, 1) < 0)
 			return -1;
 		if (ido != 2)
@@ -215,7 +227,7 @@ arpack_run(hodge_ctx *c, hodge_factor *f, const double *m, int n, int nev,
 }
 
 static int
-eig_arpack(hodge_ctx *c, hodge_factor *f, const double *m, int n, int nev,
+eig_arpack(hodge_ctx *c, hodge_factor *f, const hodge_wt *W, int n, int nev,
     int ncv, double sigma, double *vals, double *z, double *v)
 {
 	double *resid, *workd, *workl;
@@ -227,7 +239,7 @@ eig_arpack(hodge_ctx *c, hodge_factor *f, const double *m, int n, int nev,
 	select = hodge_calloc(c, ncv, sizeof *select);
 	if (resid && workd && workl && select) {
 		pthread_mutex_lock(&arpack_lock);
-		rc = arpack_run(c, f, m, n, nev, ncv, sigma, vals, z, v, resid,
+		rc = arpack_run(c, f, W, n, nev, ncv, sigma, vals, z, v, resid,
 		    workd, workl, select);
 		pthread_mutex_unlock(&arpack_lock);
 	}
@@ -244,13 +256,23 @@ eig_arpack(hodge_ctx *c, hodge_factor *f, const double *m, int n, int nev,
  * unknowns would show as a 1e-11 error in the normalization.
  */
 static double
-mdot(const double *m, const double *x, const double *y, int n)
+mdot(const hodge_wt *W, const double *x, const double *y, int n)
 {
+	const double *m = W->w;
 	double s = 0, e = 0, t, a;
 	int i;
+	long q;
 
 	for (i = 0; i < n; i++) {
-		a = m[i] * x[i] * y[i];
+		if (m)
+			a = m[i] * x[i] * y[i];
+		else {
+			/* x_i (M y)_i */
+			a = 0;
+			for (q = W->M.p[i]; q < W->M.p[i + 1]; q++)
+				a += W->M.x[q] * y[W->M.j[q]];
+			a *= x[i];
+		}
 		t = s + a;
 		e += fabs(s) >= fabs(a) ? (s - t) + a : (a - t) + s;
 		s = t;
@@ -260,7 +282,7 @@ mdot(const double *m, const double *x, const double *y, int n)
 
 /* Modified Gram-Schmidt in the m-inner product, once. */
 static int
-m_orthonormalize(hodge_ctx *c, const double *m, int n, int nev, double *V)
+m_orthonormalize(hodge_ctx *c, const hodge_wt *m, int n, int nev, double *V)
 {
 	int i, j, k;
 
@@ -292,6 +314,38 @@ int
 hodge_eig_near(hodge_ctx *c, const hodge_csr *A, const double *m, int nev,
     double sigma, double *vals, double *vecs)
 {
+	hodge_wt W;
+
+	hodge_wt_diag(&W, m, A->nrows);
+	return hodge_eig_near_wt(c, A, &W, nev, sigma, vals, vecs);
+}
+
+/* The factor of A - sigma M, both lower triangles (M: W's). */
+static hodge_factor *
+shifted_factor(hodge_ctx *c, const hodge_csr *A, const hodge_wt *W,
+    double sigma)
+{
+	hodge_csr Ml, B;
+	hodge_factor *f;
+
+	if (W->w)
+		return hodge_factor_chol(c, A, -sigma, W->w);
+	if (hodge_csr_lower(c, &W->M, -sigma, &Ml) < 0)
+		return NULL;
+	if (hodge_csr_add(c, A, &Ml, &B) < 0) {
+		hodge_csr_free(&Ml);
+		return NULL;
+	}
+	hodge_csr_free(&Ml);
+	f = hodge_factor_chol(c, &B, 0, NULL);
+	hodge_csr_free(&B);
+	return f;
+}
+
+int
+hodge_eig_near_wt(hodge_ctx *c, const hodge_csr *A, const hodge_wt *m,
+    int nev, double sigma, double *vals, double *vecs)
+{
 	hodge_factor *f = NULL;
 	double *v = NULL;
 	int n = A->nrows, ncv, i, j, *perm = NULL, rc = -1;
@@ -310,7 +364,7 @@ hodge_eig_near(hodge_ctx *c, const hodge_csr *A, const double *m, int nev,
 		return hodge_fail(c, HODGE_EDATA, "eigenproblem: %d eigenpairs "
 		    "are too many", nev);
 
-	if (!(f = hodge_factor_chol(c, A, -sigma, m)))
+	if (!(f = shifted_factor(c, A, m, sigma)))
 		return -1;
 	v = hodge_malloc(c, (size_t)n * ncv, sizeof *v);
 	perm = hodge_malloc(c, nev, sizeof *perm);
@@ -349,5 +403,20 @@ out:
 	hodge_factor_free(f);
 	free(v);
 	free(perm);
+	return rc;
+}
+
+int
+hodge_eig_star(hodge_ctx *c, const hodge_csr *A, const hodge_ops *op,
+    const hodge_restrict *r, int k, int nev, double sigma, double *vals,
+    double *vecs)
+{
+	hodge_wt W;
+	int rc;
+
+	if (hodge_wt_make(c, op, r, k, &W) < 0)
+		return -1;
+	rc = hodge_eig_near_wt(c, A, &W, nev, sigma, vals, vecs);
+	hodge_wt_free(&W);
 	return rc;
 }

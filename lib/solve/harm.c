@@ -541,15 +541,21 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 
 		if (nev > n)
 			nev = n;
-		if (!(w = hodge_star_kept(c, op, &r, k, 0)) ||
-		    hodge_laplacian(c, op, &r, k, &L) < 0)
+		/* with a sparse star L holds the substitute of Sec. 5.5 for
+		 * S_{k-1}^{-1} (hodge_laplacian), which keeps the kernel */
+		if (hodge_laplacian(c, op, &r, k, &L) < 0)
 			goto out;
 		/* scale of the spectrum: mean diagonal of S^{-1} L */
 		for (i = 0; i < n; i++) {
 			for (q = L.p[i]; q < L.p[i + 1]; q++)
 				if (L.j[q] == i)
 					trl += L.x[q];
-			trs += w[i];
+			if (W.w)
+				trs += W.w[i];
+			else
+				for (q = W.M.p[i]; q < W.M.p[i + 1]; q++)
+					if (W.M.j[q] == i)
+						trs += W.M.x[q];
 		}
 		sigma = -1e-6 * (trs > 0 ? trl / trs : 1);
 		info->nev = nev;
@@ -560,7 +566,7 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 		{
 			double *vecs = hodge_malloc(c, (size_t)n * nev + 1,
 			    sizeof *vecs);
-			if (!vecs || hodge_eig_near(c, &L, w, nev, sigma,
+			if (!vecs || hodge_eig_near_wt(c, &L, &W, nev, sigma,
 			    info->vals, vecs) < 0) {
 				free(vecs);
 				goto out;

@@ -101,6 +101,80 @@ hodge_potentials_free(hodge_potentials *p)
 }
 
 /*
+ * The right-hand side of beta for a 1-form with a sparse S1, the
+ * modified system of Sec. 5.5:
+ *   (D2^T S3 D2 + S2 D1 S~ D1^T S2) beta = S2 D1 S~ S1 gamma
+ * with S~ the diagonal standing for S1^{-1} (hodge_star_subst, the
+ * matrix hodge_laplacian builds) and gamma = V - D0 alpha_t - h_t the
+ * coexact part, from the S1-projections on im D0 (L0t alpha_t =
+ * D0^T S1 V) and on H_{1,t}.  gamma lies in the image of S1^{-1} D1^T
+ * S2 on tangential 2-forms, so D1^T S2 beta = S1 gamma holds exactly
+ * whatever S~ is.  rhs: n2 x m.
+ */
+static int
+galerkin_beta_rhs(hodge_ctx *c, const hodge_ops *op, const double *V, int m,
+    double *rhs)
+{
+	hodge_restrict rt;
+	hodge_harm_info info;
+	hodge_wt W;
+	double *at = NULL, *g = NULL, *sg = NULL, *Ht = NULL, *ws = NULL;
+	int ne = op->n[1], nv = op->n[0], j, a, i, rc = -1;
+
+	memset(&info, 0, sizeof info);
+	memset(&W, 0, sizeof W);
+	if (hodge_restrict_make(c, op, HODGE_BC_TANGENTIAL, NULL, &rt) < 0)
+		return -1;
+	at = hodge_malloc(c, (size_t)nv * m + 1, sizeof *at);
+	g = hodge_malloc(c, (size_t)ne * m + 1, sizeof *g);
+	sg = hodge_malloc(c, (size_t)ne * m + 1, sizeof *sg);
+	if (!at || !g || !sg)
+		goto out;
+	/* D0 alpha_t, the S1-projection on im D0 */
+	hodge_star_apply(op, 1, V, m, sg);
+	hodge_csr_tmul(&op->D[0], sg, m, at);
+	if (hodge_scalar_solve(c, op, &rt, 0, at, m, NULL, NULL, 0) < 0)
+		goto out;
+	hodge_csr_mul(&op->D[0], at, m, g);
+	for (size_t z = 0; z < (size_t)ne * m; z++)
+		g[z] = V[z] - g[z];
+	/* minus h_t */
+	if (hodge_harm_basis(c, op, 1, HODGE_BC_TANGENTIAL, HODGE_HARM_FREE,
+	    &info, &Ht) < 0 || hodge_wt_make(c, op, NULL, 1, &W) < 0)
+		goto out;
+	for (j = 0; j < m; j++)
+		for (a = 0; a < info.dim; a++) {
+			const double *h = Ht + (size_t)a * ne;
+			double s = hodge_wt_dot(&W, h, V + (size_t)j * ne);
+			for (i = 0; i < ne; i++)
+				g[(size_t)j * ne + i] -= s * h[i];
+		}
+	/* S2 D1 S~ S1 gamma */
+	if (!(ws = hodge_star_subst(c, op, &rt, 1, 1)))
+		goto out;
+	hodge_star_apply(op, 1, g, m, sg);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < ne; i++)
+			sg[(size_t)j * ne + i] *= ws[i];
+	free(g);
+	if (!(g = hodge_malloc(c, (size_t)op->n[2] * m + 1, sizeof *g)))
+		goto out;
+	hodge_csr_mul(&op->D[1], sg, m, g);
+	hodge_star_apply(op, 2, g, m, rhs);
+	rc = 0;
+out:
+	hodge_restrict_free(&rt);
+	hodge_harm_info_free(&info);
+	hodge_wt_free(&W);
+	free(at);
+	free(g);
+	free(sg);
+	free(Ht);
+	free(ws);
+	return rc;
+}
+
+/*
  * The two systems of a k-form V (n_k x m): which = 0 for alpha,
  *   L_{k-1,n} alpha = D_{k-1,int}^T P_k S_k V   (interior (k-1)-simplices),
  * which = 1 for beta,
@@ -123,7 +197,10 @@ potential_system(hodge_ctx *c, const hodge_ops *op, int k, int which,
 	n = *rows = which ? op->n[k + 1] : r.n[k - 1];
 	if (!(*rhs = hodge_malloc(c, (size_t)n * m + 1, sizeof **rhs)))
 		goto out;
-	if (which) {
+	if (which && k == 1 && hodge_star_sparse(op, 1)) {
+		if (galerkin_beta_rhs(c, op, V, m, *rhs) < 0)
+			goto out;
+	} else if (which) {
 		/* S_{k+1} D_k V */
 		if (!(full = hodge_malloc(c, (size_t)n * m + 1, sizeof *full)))
 			goto out;
@@ -167,9 +244,10 @@ out:
  * What the potentials cannot do with a sparse (Galerkin) star yet: the
  * systems whose matrix holds the inverse of a star that is not
  * diagonal, where the substitute of hodge_laplacian would change the
- * solution (the tet-graph Laplacians of 2-forms, S2^{-1}; beta of the
- * paper route for 1-forms, S1^{-1}).  The scalar route for 1-forms uses
- * only L_0 = D0^T S1 D0 and products with S1.
+ * solution: the tet-graph Laplacians of 2-forms, S2^{-1}.  For 1-forms
+ * the scalar route uses only L_0 = D0^T S1 D0 and products with S1, and
+ * the paper route's beta the modified system of Sec. 5.5
+ * (galerkin_beta_rhs).
  */
 static int
 sparse_guard(hodge_ctx *c, const hodge_ops *op, int k, hodge_route route)
@@ -178,9 +256,6 @@ sparse_guard(hodge_ctx *c, const hodge_ops *op, int k, hodge_route route)
 		return hodge_star_diagonal(c, op, 2, "the potentials of a "
 		    "2-form (L3 holds S2^-1)") < 0 ? -1 :
 		    hodge_star_diagonal(c, op, 3, "the potentials of a 2-form");
-	if (route == HODGE_ROUTE_PAPER)
-		return hodge_star_diagonal(c, op, 1, "the paper route's beta "
-		    "(L2t holds S1^-1; use the scalar route)");
 	return 0;
 }
 

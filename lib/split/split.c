@@ -1,7 +1,8 @@
 /*
  * split.c - the five parts of a k-form V (k = 1, 2; paper Sec. 3.7):
  *   d alpha    = D_{k-1} P_{k-1}^T alpha        (exact, alpha = 0 on the boundary)
- *   delta beta = S_k^{-1} D_k^T S_{k+1} beta    (coexact, beta tangential)
+ *   delta beta = S_k^{-1} D_k^T S_{k+1} beta    (coexact, beta tangential;
+ *                S_k^{-1} a sparse solve when S_k is not diagonal)
  *   h_t        = H_{k,t} H_{k,t}^T S_k V
  *   h_n        = P_k^T H_{k,n} H_{k,n}^T P_k S_k V
  *   eta        = V - the other four             (exact and coexact)
@@ -151,9 +152,6 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	memset(s, 0, sizeof *s);
 	memset(&W, 0, sizeof W);
 	memset(&Wi, 0, sizeof Wi);
-	if (p->beta && hodge_star_diagonal(c, op, k, "delta beta from beta "
-	    "(S_k^-1)") < 0)
-		return -1;
 	if (hodge_restrict_make(c, op, HODGE_BC_NORMAL, NULL, &rn) < 0)
 		return -1;
 	if (hodge_wt_make(c, op, NULL, k, &W) < 0 ||
@@ -185,9 +183,24 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		hodge_star_apply(op, k + 1, p->beta, m, full);
 		hodge_csr_tmul(&op->D[k], full, m, s->part[1]);
 	}
-	for (j = 0; p->beta && j < m; j++)
-		for (i = 0; i < n; i++)
-			s->part[1][(size_t)j * n + i] /= op->S[k][i];
+	if (p->beta && hodge_star_sparse(op, k)) {
+		/* S_k^{-1} of a sparse star: a sparse solve, refined */
+		hodge_csr Ml;
+		int r;
+
+		if (hodge_csr_lower(c, &op->M[k], 1, &Ml) < 0)
+			goto out;
+		hodge_progress_step(c, "delta_beta");
+		r = hodge_solve_refined(c, &Ml, NULL, 0, NULL, s->part[1], m,
+		    NULL, NULL);
+		hodge_progress_step(c, NULL);
+		hodge_csr_free(&Ml);
+		if (r < 0)
+			goto out;
+	} else
+		for (j = 0; p->beta && j < m; j++)
+			for (i = 0; i < n; i++)
+				s->part[1][(size_t)j * n + i] /= op->S[k][i];
 	/* h_t on all simplices, h_n on the interior ones, each the
 	 * S_k-orthogonal projection (S_{k,int} = P_k S_k P_k^T for h_n) */
 	project(Ht, n, qt, &W, V, m, s->part[2]);

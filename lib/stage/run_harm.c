@@ -128,14 +128,12 @@ spectrum(hodge_ctx *c, const hodge_harm_args *o, const hodge_ops *op, int k,
 	char bcl = bc == HODGE_BC_TANGENTIAL ? 't' : 'n', name[32];
 	hodge_restrict r;
 	hodge_csr L;
-	double *w = NULL, *vals = NULL, *vecs = NULL, trl = 0, trs = 0, t0;
+	double *vals = NULL, *vecs = NULL, trl = 0, trs = 0, t0;
 	int n, nev, i, rc = -1;
 	long q;
 
 	memset(&L, 0, sizeof L);
-	if (hodge_star_diagonal(c, op, k, "-S (the spectrum against a "
-	    "sparse mass matrix)") < 0 ||
-	    hodge_restrict_make(c, op, bc, NULL, &r) < 0)
+	if (hodge_restrict_make(c, op, bc, NULL, &r) < 0)
 		return -1;
 	n = r.n[k];
 	/* the bound of hodge-harm.1: at most the order, and 1000 (the
@@ -148,20 +146,21 @@ spectrum(hodge_ctx *c, const hodge_harm_args *o, const hodge_ops *op, int k,
 	}
 	nev = (int)o->spectrum;
 	t0 = now();
-	w = hodge_malloc(c, n + 1, sizeof *w);
 	vals = hodge_malloc(c, nev + 1, sizeof *vals);
 	vecs = hodge_malloc(c, (size_t)n * nev + 1, sizeof *vecs);
-	if (!w || !vals || !vecs || hodge_laplacian(c, op, &r, k, &L) < 0)
+	/* against S_k, diagonal or sparse (then L holds the substitute of
+	 * Sec. 5.5 for S_{k-1}^{-1}: hodge-harm.1 says which eigenvalues
+	 * are exact) */
+	if (!vals || !vecs || hodge_laplacian(c, op, &r, k, &L) < 0)
 		goto done;
 	for (i = 0; i < n; i++) {
-		w[i] = op->S[k][r.idx[k][i]];
-		trs += w[i];
+		trs += hodge_star_entry(op, k, r.idx[k][i]);
 		for (q = L.p[i]; q < L.p[i + 1]; q++)
 			if (L.j[q] == i)
 				trl += L.x[q];
 	}
-	if (hodge_eig_near(c, &L, w, nev, -1e-6 * (trs > 0 ? trl / trs : 1),
-	    vals, vecs) < 0)
+	if (hodge_eig_star(c, &L, op, &r, k, nev, -1e-6 * (trs > 0 ? trl /
+	    trs : 1), vals, vecs) < 0)
 		goto done;
 	if (!o->quiet) {
 		hodge_harm_info in = {n, 0, nev, 0, vals, 0, 0};
@@ -191,7 +190,6 @@ spectrum(hodge_ctx *c, const hodge_harm_args *o, const hodge_ops *op, int k,
 done:
 	hodge_restrict_free(&r);
 	hodge_csr_free(&L);
-	free(w);
 	free(vals);
 	free(vecs);
 	return rc;

@@ -12,6 +12,18 @@ independently with scipy.
                   against S1 on interior simplices) and the lowest
                   Dirichlet scalar eigenvalue (D0^T S1 D0 against S0),
                   printed: "maxwell l1 ... lN dirichlet l0".
+  split STREAM [TOL]
+                  the five parts of the 1-form V that hodge-split wrote
+                  into STREAM with the Galerkin S1, against an independent
+                  decomposition: d alpha and D0 alpha_t by sparse LU
+                  (alpha_t pinned), the harmonic bases as the kernels of
+                  D1^T S2 D1 + S1 D0 D0^T S1 (the identity standing for
+                  S0^-1, so another substitute than the C code's) by
+                  shift-invert eigsh against S1, their dimensions equal
+                  to the Betti numbers; every part within TOL (1e-10) of
+                  |V| in S1, and the stream's parts pairwise S1-orthogonal
+                  (normalized, 1e-12) and summing to V.  Prints the
+                  largest difference and inner product.
 """
 import sys
 
@@ -75,10 +87,106 @@ def spectrum(path, nev):
     return []
 
 
+def kernel(A, M, want, name, bad):
+    """An M-orthonormal basis of ker A (A, M SPD on the complement), its
+    dimension found from the spectrum: near-zero values against the
+    first nonzero ones."""
+    k = min(want + 3, A.shape[0] - 1)
+    scale = A.diagonal().sum() / M.diagonal().sum()
+    lam, X = sl.eigsh(A.tocsc(), k=k, M=M.tocsc(), sigma=-1e-3 * scale,
+                      which="LM", tol=0)
+    order = np.argsort(lam)
+    lam, X = lam[order], X[:, order]
+    nz = int(np.sum(abs(lam) < 1e-8 * scale))
+    if nz != want:
+        bad.append("%s: %d near-zero eigenvalues (%s), the Betti number is "
+                   "%d" % (name, nz, " ".join("%.3g" % x for x in lam), want))
+    H = X[:, :nz]
+    # eigsh's vectors are M-orthonormal up to its tolerance: once more
+    G = H.T @ (M @ H)
+    if nz:
+        H = H @ np.linalg.inv(np.linalg.cholesky(G)).T
+    return H
+
+
+def split(path, tol=1e-10):
+    o = hodgeio.load(path)
+    S = stars(o)
+    D = [sp.csr_matrix(o["D%d" % d][1]).astype(float) for d in range(3)]
+    b = [np.asarray(o["boundary%d" % d][1]).ravel() != 0 for d in range(3)]
+    b0, b1, b2, _ = np.asarray(o["betti"][1]).ravel().astype(int)
+    iv, ie, iff = (np.where(~b[d])[0] for d in range(3))
+    V = np.asarray(o["V"][1], float)
+    if V.ndim == 1:
+        V = V[:, None]
+    M1, M2 = S[1], S[2]
+    bad = []
+    # harmonic bases, independently: kernels with the identity for S0^-1
+    At = D[1].T @ M2 @ D[1] + M1 @ D[0] @ D[0].T @ M1
+    Ht = kernel(At, M1, b1, "ker L1t", bad)
+    D1i, D0i = D[1][iff][:, ie], D[0][ie][:, iv]
+    M1i = M1[ie][:, ie]
+    An = D1i.T @ M2[iff][:, iff] @ D1i + M1i @ D0i @ D0i.T @ M1i
+    Hn = np.zeros((len(ie), 0))
+    Hn = kernel(An, M1i, b2, "ker L1n", bad)
+    Hne = np.zeros((V.shape[0], Hn.shape[1]))
+    Hne[ie] = Hn
+    # d alpha: the S1-projection on D0 of the interior vertices
+    Da = D[0][:, iv]
+    La = (Da.T @ M1 @ Da).tocsc()
+    # im D0: alpha_t pinned at one vertex per component
+    comp = np.asarray(o["component"][1]).ravel().astype(int)
+    pins = [np.where(comp == c)[0][0] for c in range(1, b0 + 1)]
+    keep = np.setdiff1d(np.arange(D[0].shape[1]), pins)
+    Dt = D[0][:, keep]
+    Lt = (Dt.T @ M1 @ Dt).tocsc()
+    fa, ft = sl.splu(La), sl.splu(Lt)
+    worst = wi = 0
+    for j in range(V.shape[1]):
+        v = V[:, j]
+        sv = M1 @ v
+        nv = np.sqrt(v @ sv)
+        da = Da @ fa.solve(Da.T @ sv)
+        g = Dt @ ft.solve(Dt.T @ sv)
+        ht = Ht @ (Ht.T @ sv)
+        hn = Hne @ (Hne.T @ sv)
+        P = {"d_alpha": da, "delta_beta": v - g - ht, "h_t": ht, "h_n": hn,
+             "eta": g - da - hn}
+        got = {n: np.asarray(o[n][1], float).reshape(V.shape)[:, j]
+               for n in P}
+        for n in P:
+            d = got[n] - P[n]
+            e = np.sqrt(d @ (M1 @ d)) / nv
+            worst = max(worst, e)
+            if not e <= tol:
+                bad.append("column %d: %s differs from scipy's by %.3g of "
+                           "|V| in S1" % (j + 1, n, e))
+        tot = sum(got.values()) - v
+        if np.sqrt(tot @ (M1 @ tot)) > 1e-12 * nv:
+            bad.append("column %d: the parts do not sum to V" % (j + 1))
+        names = list(P)
+        for a in range(5):
+            for c in range(a + 1, 5):
+                x, y = got[names[a]], got[names[c]]
+                nx, ny = np.sqrt(x @ (M1 @ x)), np.sqrt(y @ (M1 @ y))
+                if nx * nx <= 1e-20 * nv * nv or ny * ny <= 1e-20 * nv * nv:
+                    continue
+                ip = abs(x @ (M1 @ y)) / (nx * ny)
+                wi = max(wi, ip)
+                if not ip <= 1e-12:
+                    bad.append("column %d: <%s,%s> = %.3g in S1" %
+                               (j + 1, names[a], names[c], ip))
+    print("max difference %.3g max inner %.3g dims %d %d" %
+          (worst, wi, Ht.shape[1], Hn.shape[1]))
+    return bad
+
+
 def main():
     what, path = sys.argv[1], sys.argv[2]
     if what == "energy":
         bad = energy(path, np.array([float(x) for x in sys.argv[3:6]]))
+    elif what == "split":
+        bad = split(path, *[float(x) for x in sys.argv[3:4]])
     else:
         bad = spectrum(path, int(sys.argv[3]))
     for b in bad:
