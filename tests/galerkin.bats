@@ -49,12 +49,135 @@ galcheck() {
 		exit !((2 - x[2]) < (2 - y[2])) }'
 }
 
-@test "galerkin: the stages say they take diagonal stars only, for now" {
-	hodge-ops -q -s galerkin "$MESHES/torus.msh" > "$T/s"
-	fails_cleanly 1 hodge-lap -i "$T/s" 1t
-	[[ "$stderr" == *"kind galerkin): off-diagonal entry"*"diagonal stars only"* ]] ||
+# A Galerkin stream of MESH ($1) with the 1-form V and the 2-form W, in $2.
+galstream() {
+	hodge-ops -q -s galerkin "$MESHES/$1" |
+		hodge-field 'y + x*z' 'z*x - 1' 'sin(2*x) + y*y' |
+		hodge-field -k 2 -n W 'y*z' 'x' 'cos(y)' > "$2"
+}
+
+@test "galerkin: hodge-split of a 1-form (scalar route) agrees with an independent scipy decomposition" {
+	# (b0 b1 b2) = (1 1 1), (1 2 0), (2 0 0), (1 0 1)
+	for m in torus-cavity.msh two-tunnels.msh two-balls.msh shell.mesh; do
+		galstream $m "$T/s"
+		hodge-split -i "$T/s" -r "$T/rep" > "$T/p"
+		run galcheck split "$T/p"
+		echo "$m: $output" >&3
+		assert_success
+		# the report: S1 inner products, the Betti numbers as dims
+		awk '/max_inner/ { if ($4 > 1e-12) exit 1 }' "$T/rep"
+		set -- $(hodge-get -i "$T/s" betti | grep -v '^%' | tail -n +2)
+		grep -q "bases H1t $2 H1n $3 (computed)" "$T/rep"
+	done
+}
+
+@test "galerkin: the paper route (beta by the modified system of Sec. 5.5) gives the scalar route's parts" {
+	galstream torus-cavity.msh "$T/s"
+	hodge-split -q -i "$T/s" > "$T/scalar"
+	hodge-split -a paper -i "$T/s" -r "$T/rep" > "$T/paper"
+	grep -q 'potentials computed, paper route' "$T/rep"
+	run galcheck routes "$T/scalar" "$T/paper"
+	echo "scalar vs paper: $output" >&3
+	assert_success
+	run galcheck split "$T/paper"
+	assert_success
+	# beta solves its system to round-off
+	awk '/residual alpha/ { sub(";", "", $15); if (!($15 < 1e-12)) exit 1 }' "$T/rep"
+}
+
+@test "galerkin: harmonic bases by both routes, in S1; the eigen route counts the Betti numbers" {
+	galstream torus-cavity.msh "$T/s"
+	for a in eigen free; do
+		hodge-harm -q -a $a -i "$T/s" 1t 1n > "$T/h$a"
+		run galcheck harm "$T/h$a"
+		assert_success
+	done
+	# a split with the stream's eigen bases: the parts of its own
+	hodge-split -q -i "$T/heigen" > "$T/p1"
+	hodge-split -q -i "$T/s" > "$T/p2"
+	run galcheck routes "$T/p1" "$T/p2"
+	assert_success
+	# one near-zero eigenvalue each (b1 = b2 = 1), then the gap
+	run --separate-stderr hodge-harm -i "$T/s" 1t 1n
+	assert_success
+	[[ "$stderr" == *"H1t: dim 1, 3997 rows, eigen: "*" | "*"H1n: dim 1, "*" | "* ]] ||
 		fail "$stderr"
-	# hodge-get and scipy read them
+}
+
+@test "galerkin: hodge-harm -S: the Maxwell eigenvalues are scipy's, the Dirichlet one too" {
+	hodge-ops -q -s galerkin "$MESHES/cube-pi-1.msh" > "$T/s"
+	want=$(galcheck spectrum "$T/s" 5)
+	hodge-harm -q -S 8 -i "$T/s" 1n 0n > "$T/h"
+	got=$(hodge-get -i "$T/h" spec1n_values | grep -v '^%' | tail -n +2 | tr '\n' ' ')
+	d=$(hodge-get -i "$T/h" spec0n_values | grep -v '^%' | sed -n 2p)
+	echo "scipy: $want" >&3
+	echo "hodge-harm: $got | $d" >&3
+	# every Maxwell value of scipy is among them (the others are the
+	# gradients of the substitute for S0^-1), and the Dirichlet one
+	awk -v w="$want" -v g="$got" -v d="$d" 'BEGIN {
+		n = split(w, x, " "); m = split(g, y, " ")
+		for (i = 2; i <= 6; i++) { ok = 0
+			for (j = 1; j <= m; j++) { r = y[j] / x[i] - 1
+				if (r < 1e-6 && r > -1e-6) ok = 1 }
+			if (!ok) exit 1 }
+		r = d / x[8] - 1; exit !(r < 1e-6 && r > -1e-6) }'
+}
+
+@test "galerkin: hodge-lap: the true sparse stars and, for S_{k-1}^-1, the substitute (kind subst-S)" {
+	galstream torus-cavity.msh "$T/s"
+	hodge-lap -q -i "$T/s" 0t 1t 1n 2t > "$T/l"
+	run galcheck lap "$T/l"
+	assert_success
+	grep -q '^%hodge name=L1t .*kind=subst-S0' "$T/l"
+	grep -q '^%hodge name=L2t .*kind=subst-S1' "$T/l"
+	run grep -c '^%hodge name=L0t .*kind=' "$T/l"
+	assert_output 0
+}
+
+@test "galerkin: hodge-solve's 1-form potentials, read back by hodge-split" {
+	galstream torus-cavity.msh "$T/s"
+	hodge-split -q -i "$T/s" > "$T/p2"
+	for a in scalar paper; do
+		hodge-solve -q -a $a -i "$T/s" > "$T/pot"
+		hodge-split -i "$T/pot" -r "$T/rep" > "$T/p1"
+		grep -q "potentials stream, $a route" "$T/rep"
+		run galcheck routes "$T/p1" "$T/p2"
+		assert_success
+	done
+}
+
+@test "galerkin: what the stages cannot do with a sparse star yet fails cleanly, naming the star" {
+	galstream torus-cavity.msh "$T/s"
+	fails_cleanly 1 hodge-split -i "$T/s" -f W
+	[[ "$stderr" == "hodge-split: S2 is not diagonal (kind galerkin): "*"not supported"* ]] ||
+		fail "$stderr"
+	fails_cleanly 1 hodge-harm -a free -i "$T/s" 2t
+	[[ "$stderr" == "hodge-harm: S2 is not diagonal (kind galerkin): H2t"* ]] || fail "$stderr"
+	fails_cleanly 1 hodge-split -m tangential -i "$T/s"
+	[[ "$stderr" == *"is not diagonal (kind galerkin): -m tangential is not supported"* ]] ||
+		fail "$stderr"
+	fails_cleanly 1 hodge-split -b n=1 -i "$T/s"
+	[[ "$stderr" == *"is not diagonal (kind galerkin): mixed boundary conditions"* ]] ||
+		fail "$stderr"
+	fails_cleanly 1 hodge-solve -e -i "$T/s"
+	[[ "$stderr" == *"is not diagonal (kind galerkin): the "*" potential"* ]] || fail "$stderr"
+	fails_cleanly 1 hodge-solve -f W -i "$T/s"
+	[[ "$stderr" == *"S2 is not diagonal (kind galerkin)"* ]] || fail "$stderr"
+}
+
+@test "galerkin: a sparse star that is not symmetric, or lacks a diagonal entry, is refused" {
+	hodge-ops -q -s galerkin "$MESHES/torus.msh" | hodge-field 1 0 0 > "$T/s"
+	galcheck corrupt "$T/s" asym > "$T/asym" 2> "$T/which"
+	read -r _ ij < "$T/which"	# "changed (i,j)"
+	ij=${ij#(}; ri=${ij%,*}; rj=${ij#*,}; rj=${rj%)}
+	fails_cleanly 1 hodge-split -i "$T/asym"
+	[[ "$stderr" == *"object 'S1' (line "*", kind galerkin): entry ($rj,$ri) is "*" but ($ri,$rj) is "*": a star is symmetric" ]] ||
+		fail "$stderr"
+	galcheck corrupt "$T/s" nodiag > "$T/nodiag"
+	fails_cleanly 1 hodge-split -i "$T/nodiag"
+	[[ "$stderr" == *"object 'S1' (line "*", kind galerkin): row 6 has no diagonal entry" ]] ||
+		fail "$stderr"
+	# hodge-get and scipy still read a good one
 	hodge-get -i "$T/s" S1 > "$T/S1.mtx"
 	"$PYTHON" -c "import scipy.io, sys; m = scipy.io.mmread(sys.argv[1]); assert m.shape == (3327, 3327)" "$T/S1.mtx"
 }

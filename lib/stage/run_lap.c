@@ -72,7 +72,13 @@ emit(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k,
 	snprintf(o.mesh, sizeof o.mesh, "%s", op->mesh);
 	snprintf(o.rows, sizeof o.rows, "%s", rows);
 	snprintf(o.cols, sizeof o.cols, "%s", rows);
-	snprintf(o.kind, sizeof o.kind, "%s", desc);
+	/* with a sparse S_{k-1} its inverse is the substitute of Sec. 5.5
+	 * (hodge_laplacian): the object says so */
+	if (k > 0 && hodge_star_sparse(op, k - 1))
+		snprintf(o.kind, sizeof o.kind, "%s%ssubst-S%d", desc,
+		    desc[0] ? "," : "", k - 1);
+	else
+		snprintf(o.kind, sizeof o.kind, "%s", desc);
 	if (hodge_set_add(c, &out, &o) < 0)
 		return -1;
 	if (r->bc == HODGE_BC_TANGENTIAL)

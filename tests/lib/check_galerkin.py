@@ -24,6 +24,20 @@ independently with scipy.
                   |V| in S1, and the stream's parts pairwise S1-orthogonal
                   (normalized, 1e-12) and summing to V.  Prints the
                   largest difference and inner product.
+  routes STREAM1 STREAM2 [TOL]
+                  the parts of both agree in S1 to TOL (1e-10) of |V|.
+  harm STREAM     H1t and H1n of the stream (from hodge-harm, either
+                  route): S1-orthonormal (1e-12), closed and coclosed
+                  (D1 h, D0^T S1 h at the kept simplices, relative 1e-10),
+                  the Betti numbers as dimensions.
+  lap STREAM      L0t, L1t, L1n, L2t of hodge-lap: D_k^T S_{k+1} D_k +
+                  S_k D_{k-1} S~^-1 D_{k-1}^T S_k with the true sparse
+                  stars and S~ the row sums of |S_{k-1}| (relative 1e-13).
+  corrupt STREAM asym|nodiag
+                  the stream on stdout with S1 broken: written as a general
+                  object with its first off-diagonal entry (i,j), i > j,
+                  changed and (j,i) not (asym; named on stderr), or without the
+                  diagonal entry (6,6) (nodiag).
 """
 import sys
 
@@ -181,12 +195,134 @@ def split(path, tol=1e-10):
     return bad
 
 
+def routes(p1, p2, tol=1e-10):
+    a, b = hodgeio.load(p1), hodgeio.load(p2)
+    M1 = stars(a)[1]
+    names = ["d_alpha", "delta_beta", "h_t", "h_n", "eta"]
+    V = sum(np.asarray(a[n][1], float) for n in names)
+    V = V.reshape(V.shape[0], -1)
+    worst, bad = 0, []
+    for n in names:
+        x = np.asarray(a[n][1], float).reshape(V.shape)
+        y = np.asarray(b[n][1], float).reshape(V.shape)
+        for j in range(V.shape[1]):
+            d, v = x[:, j] - y[:, j], V[:, j]
+            e = np.sqrt(d @ (M1 @ d)) / np.sqrt(v @ (M1 @ v))
+            worst = max(worst, e)
+            if not e <= tol:
+                bad.append("%s column %d: the routes differ by %.3g of |V|"
+                           % (n, j + 1, e))
+    print("%.3g" % worst)
+    return bad
+
+
+def ops(o):
+    S = stars(o)
+    D = [sp.csr_matrix(o["D%d" % d][1]).astype(float) for d in range(3)]
+    b = [np.asarray(o["boundary%d" % d][1]).ravel() != 0 for d in range(3)]
+    return S, D, b
+
+
+def harm(path):
+    o = hodgeio.load(path)
+    S, D, b = ops(o)
+    b0, b1, b2, _ = np.asarray(o["betti"][1]).ravel().astype(int)
+    bad = []
+    ie, iv, iff = (np.where(~b[d])[0] for d in (1, 0, 2))
+    for name, keep, want in (("H1t", None, b1), ("H1n", ie, b2)):
+        H = np.asarray(o[name][1], float).reshape(-1, want)
+        if keep is None:
+            M, D1, D0 = S[1], D[1], D[0]
+        else:
+            M = S[1][keep][:, keep]
+            D1, D0 = D[1][iff][:, keep], D[0][keep][:, iv]
+        G = H.T @ (M @ H)
+        if want and abs(G - np.eye(want)).max() > 1e-12:
+            bad.append("%s: H^T S1 H - I is %.3g" % (name, abs(G -
+                       np.eye(want)).max()))
+        for j in range(want):
+            h = H[:, j]
+            sh = M @ h
+            c1 = np.linalg.norm(D1 @ h) / np.linalg.norm(h)
+            c2 = np.linalg.norm(D0.T @ sh) / np.linalg.norm(sh)
+            if not (c1 <= 1e-10 and c2 <= 1e-10):
+                bad.append("%s column %d: |D1 h| %.3g, |D0^T S1 h| %.3g "
+                           "(relative)" % (name, j + 1, c1, c2))
+    print("ok")
+    return bad
+
+
+def lap(path):
+    o = hodgeio.load(path)
+    S, D, b = ops(o)
+    bad = []
+    for k, bc in ((0, "t"), (1, "t"), (1, "n"), (2, "t")):
+        keep = [np.arange(S[d].shape[0]) if bc == "t" else
+                np.where(~b[d])[0] if d < 3 else np.arange(S[3].shape[0])
+                for d in range(4)]
+        Dk = D[k][keep[k + 1]][:, keep[k]]
+        L = Dk.T @ S[k + 1][keep[k + 1]][:, keep[k + 1]] @ Dk
+        if k > 0:
+            Dm = D[k - 1][keep[k]][:, keep[k - 1]]
+            Sk = S[k][keep[k]][:, keep[k]]
+            sub = abs(S[k - 1]).sum(axis=1).A1[keep[k - 1]]
+            L = L + Sk @ Dm @ sp.diags(1 / sub) @ Dm.T @ Sk
+        got = sp.csr_matrix(o["L%d%s" % (k, bc)][1])
+        err = abs(got - L).max() / abs(L).max()
+        if not err <= 1e-13:
+            bad.append("L%d%s differs by %.3g (relative)" % (k, bc, err))
+    print("ok")
+    return bad
+
+
+def corrupt(path, how):
+    text = open(path).read()
+    lines = text.splitlines(keepends=True)
+    out, i = [], 0
+    while i < len(lines):
+        if (lines[i].startswith("%%MatrixMarket") and i + 1 < len(lines)
+                and lines[i + 1].startswith("%hodge name=S1 ")):
+            meta = lines[i + 1]
+            nr, nc, nnz = map(int, lines[i + 2].split())
+            ent = [ln.split() for ln in lines[i + 3:i + 3 + nnz]]
+            i += 3 + nnz
+            if how == "asym":
+                rows, done = [], False
+                for a, b, v in ent:
+                    if a != b:
+                        rows.append([b, a, v])
+                        if not done:  # the first off-diagonal entry
+                            v, done = repr(float(v) * 1.5), True
+                            sys.stderr.write("changed (%s,%s)\n" % (a, b))
+                    rows.append([a, b, v])
+                out.append("%%MatrixMarket matrix coordinate real general\n")
+            else:
+                rows = [r for r in ent if not (r[0] == "6" and r[1] == "6")]
+                out.append(lines[i - 3 - nnz])
+            out.append(meta)
+            out.append("%d %d %d\n" % (nr, nc, len(rows)))
+            out.extend(" ".join(r) + "\n" for r in rows)
+            continue
+        out.append(lines[i])
+        i += 1
+    sys.stdout.write("".join(out))
+    return []
+
+
 def main():
     what, path = sys.argv[1], sys.argv[2]
     if what == "energy":
         bad = energy(path, np.array([float(x) for x in sys.argv[3:6]]))
     elif what == "split":
         bad = split(path, *[float(x) for x in sys.argv[3:4]])
+    elif what == "routes":
+        bad = routes(path, sys.argv[3], *[float(x) for x in sys.argv[4:5]])
+    elif what == "harm":
+        bad = harm(path)
+    elif what == "lap":
+        bad = lap(path)
+    elif what == "corrupt":
+        bad = corrupt(path, sys.argv[3])
     else:
         bad = spectrum(path, int(sys.argv[3]))
     for b in bad:
