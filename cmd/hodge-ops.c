@@ -12,7 +12,7 @@ static const hodge_opt table[] = {
 	{'M', "mesh-format", "format", "tetgen, gmsh or medit (default: from "
 	    "the name or the content)"},
 	{'s', "star", "star", "auto (default), circumcentric, "
-	    "circumcentric-unsigned, barycentric"},
+	    "circumcentric-unsigned, barycentric, galerkin (sparse)"},
 	{'I', "indefinite", NULL, "write a star even with non-positive "
 	    "entries"},
 	{'F', NULL, "format", "", "the mesh format is -M now (-F is a field "
@@ -45,7 +45,8 @@ parse(int argc, char **argv, hodge_ops_args *o)
 			if (hodge_star_parse(arg, &o->star) < 0)
 				return hodge_cli_usage(&cl, "unknown star '%s' "
 				    "(auto, circumcentric, "
-				    "circumcentric-unsigned, barycentric)", arg);
+				    "circumcentric-unsigned, barycentric, "
+				    "galerkin)", arg);
 			break;
 		}
 	if (ch < 0 || hodge_cli_end(&cl) < 0)

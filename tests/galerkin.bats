@@ -181,3 +181,29 @@ galstream() {
 	hodge-get -i "$T/s" S1 > "$T/S1.mtx"
 	"$PYTHON" -c "import scipy.io, sys; m = scipy.io.mmread(sys.argv[1]); assert m.shape == (3327, 3327)" "$T/S1.mtx"
 }
+
+@test "galerkin: the Helmholtz and Friedrichs modes group the five parts of the sparse S1" {
+	galstream torus-cavity.msh "$T/s"
+	hodge-split -q -N -i "$T/s" > "$T/five"
+	for m in helmholtz-grad helmholtz-curl friedrichs-t friedrichs-n; do
+		hodge-split -q -N -m $m -i "$T/s" > "$T/$m"
+	done
+	"$PYTHON" - "$T" <<'EOF'
+import sys
+import numpy as np
+import hodgeio
+t = sys.argv[1]
+f = {n: np.asarray(m, float) for n, (_, m) in hodgeio.load(t + "/five").items()}
+want = {"helmholtz-grad": {"grad": ["d_alpha", "h_n", "eta"],
+                           "curl": ["delta_beta", "h_t"]},
+        "helmholtz-curl": {"grad": ["d_alpha", "h_n"],
+                           "curl": ["delta_beta", "h_t", "eta"]},
+        "friedrichs-t": {"h_t_eta": ["h_t", "eta"], "h_n": ["h_n"]},
+        "friedrichs-n": {"h_n_eta": ["h_n", "eta"], "h_t": ["h_t"]}}
+for mode, groups in want.items():
+    g = hodgeio.load(t + "/" + mode)
+    for name, parts in groups.items():
+        d = np.asarray(g[name][1], float) - sum(f[p] for p in parts)
+        assert abs(d).max() <= 1e-15 * abs(f["eta"]).max(), (mode, name)
+EOF
+}
