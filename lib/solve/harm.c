@@ -274,9 +274,6 @@ free_2t(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rt,
 	int *pick = NULL, np, j, t, f, rc = -1, nt = op->n[3], nf = op->n[2];
 	double *g = NULL, *b = NULL, *u = NULL;
 
-	if (hodge_star_diagonal(c, op, 2, "H2t (the tet-graph Laplacian "
-	    "D2 S2^-1 D2^T)") < 0 || hodge_star_diagonal(c, op, 3, "H2t") < 0)
-		return -1;
 	if ((np = pick_components(c, op, &pick)) < 0)
 		return -1;
 	if (np != dim) {
@@ -301,6 +298,17 @@ free_2t(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rt,
 					b[(size_t)j * nf + f] = op->orient[t] *
 					    D2->x[q];
 		}
+	}
+	if (hodge_star_sparse(op, 2)) {
+		/* h = S2^{-1} (D2^T g - b), g = K^{-1} D2 S2^{-1} b: the
+		 * mixed form with f = b, x = 0 has y = -h */
+		if (hodge_saddle_solve(c, op, rt, b, NULL, dim, H, NULL,
+		    NULL) < 0)
+			goto out;
+		for (size_t z = 0; z < (size_t)nf * dim; z++)
+			H[z] = -H[z];
+		rc = 0;
+		goto out;
 	}
 	/* g = K^{-1} D2 S2^{-1} b */
 	for (j = 0; j < dim; j++)
@@ -387,9 +395,6 @@ free_2n(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rn,
 
 	memset(&A, 0, sizeof A);
 	memset(&At, 0, sizeof At);
-	if (hodge_star_diagonal(c, op, 2, "H2n (the tet-graph Laplacian "
-	    "D2 S2^-1 D2^T)") < 0 || hodge_star_diagonal(c, op, 3, "H2n") < 0)
-		return -1;
 	ends = hodge_malloc(c, 2 * (size_t)nfi + 2, sizeof *ends);
 	tree = hodge_malloc(c, nfi + 1, 1);
 	u = hodge_calloc(c, (size_t)nf * dim + 1, sizeof *u);
@@ -414,6 +419,17 @@ free_2n(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rn,
 	    rn->n[1], &A) < 0 || hodge_csr_transpose(c, &A, &At) < 0 ||
 	    hodge_null_basis(c, &At, tree, dim, H) < 0)
 		goto out;
+	if (hodge_star_sparse(op, 2)) {
+		/* h = S2_int^{-1} (z - D2_int^T g): the mixed form with
+		 * f = z, x = 0 has y = h */
+		double *z = hodge_malloc(c, (size_t)nfi * dim + 1, sizeof *z);
+		if (!z)
+			goto out;
+		memcpy(z, H, (size_t)nfi * dim * sizeof *z);
+		rc = hodge_saddle_solve(c, op, rn, z, NULL, dim, H, NULL, NULL);
+		free(z);
+		goto out;
+	}
 	/* g = K^{-1} D2_int S2_int^{-1} z (up to constants), on all faces
 	 * with zeros on the boundary ones */
 	for (j = 0; j < dim; j++)

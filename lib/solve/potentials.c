@@ -241,22 +241,153 @@ out:
 }
 
 /*
- * What the potentials cannot do with a sparse (Galerkin) star yet: the
- * systems whose matrix holds the inverse of a star that is not
- * diagonal, where the substitute of hodge_laplacian would change the
- * solution: the tet-graph Laplacians of 2-forms, S2^{-1}.  For 1-forms
- * the scalar route uses only L_0 = D0^T S1 D0 and products with S1, and
- * the paper route's beta the modified system of Sec. 5.5
- * (galerkin_beta_rhs).
+ * What the potentials cannot do with a sparse star: the tet potentials
+ * divide by S3 (diagonal for the Galerkin star too).  The systems that
+ * hold the inverse of a sparse star are solved without it: for 1-forms
+ * the scalar route has only L_0 = D0^T S1 D0 and products with S1, the
+ * paper route's beta the modified system of Sec. 5.5
+ * (galerkin_beta_rhs); for 2-forms the tet-graph Laplacians go mixed
+ * (galerkin_tet_potential).
  */
 static int
-sparse_guard(hodge_ctx *c, const hodge_ops *op, int k, hodge_route route)
+sparse_guard(hodge_ctx *c, const hodge_ops *op, int k)
 {
 	if (k == 2)
-		return hodge_star_diagonal(c, op, 2, "the potentials of a "
-		    "2-form (L3 holds S2^-1)") < 0 ? -1 :
-		    hodge_star_diagonal(c, op, 3, "the potentials of a 2-form");
+		return hodge_star_diagonal(c, op, 3, "the potentials of a "
+		    "2-form");
 	return 0;
+}
+
+/*
+ * The tet potentials of a 2-form with a sparse S2, in the mixed form
+ * (solve/saddle.c), no S2^{-1}:
+ *   beta:   L3t beta = S3 D2 V, i.e. K (S3 beta) = D2 V: f = 0, x = D2 V
+ *           on all faces gives g = -S3 beta;
+ *   beta_n: the S2-projection of V on the coexact fields of the interior
+ *           faces, K_n (S3 beta_n) = D2_int S2_int^{-1} P2 S2 V (with a
+ *           diagonal S2 the scalar route's S3 D2_int P2 V): f = P2 S2 V,
+ *           x = 0 gives g = S3 beta_n.
+ * which: 1 beta, 0 beta_n; out (n3 x m); resid the system's.
+ */
+static int
+galerkin_tet_potential(hodge_ctx *c, const hodge_ops *op, int which,
+    const double *V, int m, double *out, double *resid)
+{
+	hodge_restrict r;
+	double *f = NULL, *x = NULL, *sv = NULL, res = 0;
+	int nt = op->n[3], nf = op->n[2], j, i, rc = -1;
+
+	if (hodge_restrict_make(c, op, which ? HODGE_BC_TANGENTIAL :
+	    HODGE_BC_NORMAL, NULL, &r) < 0)
+		return -1;
+	if (which) {
+		if (!(x = hodge_malloc(c, (size_t)nt * m + 1, sizeof *x)))
+			goto out;
+		hodge_csr_mul(&op->D[2], V, m, x);
+	} else {
+		sv = hodge_malloc(c, (size_t)nf * m + 1, sizeof *sv);
+		f = hodge_malloc(c, (size_t)r.n[2] * m + 1, sizeof *f);
+		if (!sv || !f)
+			goto out;
+		hodge_star_apply(op, 2, V, m, sv);
+		for (j = 0; j < m; j++)
+			for (i = 0; i < r.n[2]; i++)
+				f[(size_t)j * r.n[2] + i] =
+				    sv[(size_t)j * nf + r.idx[2][i]];
+	}
+	if (hodge_saddle_solve(c, op, &r, f, x, m, NULL, out, &res) < 0)
+		goto out;
+	for (j = 0; j < m; j++) {
+		for (i = 0; i < nt; i++)
+			out[(size_t)j * nt + i] *= (which ? -1 : 1) / op->S[3][i];
+		resid[j] = res;
+	}
+	rc = 0;
+out:
+	hodge_restrict_free(&r);
+	free(f);
+	free(x);
+	free(sv);
+	return rc;
+}
+
+/*
+ * The residual of given tet potentials with a sparse S2 (from a
+ * stream), without K: the systems are D2_X c = x with c a sparse
+ * solve, so |D2_X c - x| / |x|, for
+ *   beta   (which 1): c = S2^{-1} D2^T S3 beta (delta beta), x = D2 V,
+ *          all faces;
+ *   beta_n (which 0): c = S2_X^{-1} (f - D2_X^T S3 beta_n), f = P2 S2 V,
+ *          x = 0, interior faces, relative to |D2_X S2_X^{-1} f|.
+ */
+static int
+galerkin_tet_resid(hodge_ctx *c, const hodge_ops *op, int which,
+    const double *V, int m, const double *b, double *resid)
+{
+	hodge_restrict r;
+	hodge_csr Mx, Ml, Dx;
+	double *t = NULL, *u = NULL, *sv = NULL, *x = NULL, *dc = NULL;
+	int nt = op->n[3], nf = op->n[2], n, j, i, rc = -1, w = which ? 1 : 2;
+
+	memset(&Mx, 0, sizeof Mx);
+	memset(&Ml, 0, sizeof Ml);
+	memset(&Dx, 0, sizeof Dx);
+	if (hodge_restrict_make(c, op, which ? HODGE_BC_TANGENTIAL :
+	    HODGE_BC_NORMAL, NULL, &r) < 0)
+		return -1;
+	n = r.n[2];
+	t = hodge_malloc(c, (size_t)nt * m + 1, sizeof *t);
+	sv = hodge_malloc(c, (size_t)nf * m + 1, sizeof *sv);
+	u = hodge_calloc(c, (size_t)n * m * w + 1, sizeof *u);
+	x = hodge_calloc(c, (size_t)nt * m + 1, sizeof *x);
+	dc = hodge_malloc(c, (size_t)nt * m * w + 1, sizeof *dc);
+	if (!t || !sv || !u || !x || !dc ||
+	    hodge_csr_select(c, &op->M[2], r.map[2], n, r.map[2], n, &Mx) < 0 ||
+	    hodge_csr_lower(c, &Mx, 1, &Ml) < 0 ||
+	    hodge_csr_select(c, &op->D[2], NULL, 0, r.map[2], n, &Dx) < 0)
+		goto out;
+	/* u = D2_X^T S3 b (beta), f - D2_X^T S3 b and f alone (beta_n) */
+	for (j = 0; j < m; j++)
+		for (i = 0; i < nt; i++)
+			t[(size_t)j * nt + i] = op->S[3][i] *
+			    b[(size_t)j * nt + i];
+	hodge_csr_tmul(&Dx, t, m, u);
+	if (which)
+		hodge_csr_mul(&op->D[2], V, m, x);
+	else {
+		hodge_star_apply(op, 2, V, m, sv);
+		for (j = 0; j < m; j++)
+			for (i = 0; i < n; i++) {
+				double fi = sv[(size_t)j * nf + r.idx[2][i]];
+				u[(size_t)j * n + i] = fi - u[(size_t)j * n + i];
+				u[(size_t)(m + j) * n + i] = fi;
+			}
+	}
+	if (hodge_solve_refined(c, &Ml, NULL, 0, NULL, u, m * w, NULL,
+	    NULL) < 0)
+		goto out;
+	hodge_csr_mul(&Dx, u, m * w, dc);
+	for (j = 0; j < m; j++) {
+		double *d = dc + (size_t)j * nt, nr, nb;
+		for (i = 0; i < nt; i++)
+			d[i] -= x[(size_t)j * nt + i];
+		nr = hodge_norm2(d, nt);
+		nb = hodge_norm2(which ? x + (size_t)j * nt :
+		    dc + (size_t)(m + j) * nt, nt);
+		resid[j] = nb > 0 ? nr / nb : nr;
+	}
+	rc = 0;
+out:
+	hodge_restrict_free(&r);
+	hodge_csr_free(&Mx);
+	hodge_csr_free(&Ml);
+	hodge_csr_free(&Dx);
+	free(t);
+	free(u);
+	free(sv);
+	free(x);
+	free(dc);
+	return rc;
 }
 
 /*
@@ -275,7 +406,7 @@ hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
 	int which, rows, rc = -1;
 
 	memset(p, 0, sizeof *p);
-	if (sparse_guard(c, op, k, HODGE_ROUTE_PAPER) < 0)
+	if (sparse_guard(c, op, k) < 0)
 		return -1;
 	p->k = k;
 	p->m = m;
@@ -287,6 +418,21 @@ hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
 	for (which = 0; which < 2; which++) {
 		/* the singular one: beta for k = 1, alpha for k = 2 */
 		int sing = which == (k == 1), kq = sing ? q : 0;
+		if (which && k == 2 && hodge_star_sparse(op, 2)) {
+			rows = op->n[3];
+			if (!(rhs = hodge_malloc(c, (size_t)rows * m + 1,
+			    sizeof *rhs)))
+				goto out;
+			hodge_progress_step(c, p->name[which]);
+			if (galerkin_tet_potential(c, op, 1, V, m, rhs,
+			    p->resid + (size_t)m) < 0)
+				goto out;
+			hodge_progress_step(c, NULL);
+			p->nb = rows;
+			p->beta = rhs;
+			rhs = NULL;
+			continue;
+		}
 		if (potential_system(c, op, k, which, V, m, &L, &rhs, &rows) < 0)
 			goto out;
 		if (sing && kq > 0) {
@@ -342,7 +488,7 @@ hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
 	double *rhs = NULL, *y = NULL;
 	int which, rows, j;
 
-	if (sparse_guard(c, op, k, p->route) < 0)
+	if (sparse_guard(c, op, k) < 0)
 		return -1;
 	free(p->resid);
 	p->steps[0] = p->steps[1] = 0;
@@ -355,6 +501,16 @@ hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
 		    which == (k == 1 ? 1 : 0), got;
 		const double *x = aux ? p->scal : which ? p->beta : p->alpha;
 		got = aux ? p->ns : which ? p->nb : p->na;
+		if (k == 2 && hodge_star_sparse(op, 2) && (aux || which)) {
+			if (got != op->n[3])
+				return hodge_fail(c, HODGE_EDATA, "potentials "
+				    "of %d rows, the system has %d", got,
+				    op->n[3]);
+			if (galerkin_tet_resid(c, op, which, V, m, x,
+			    p->resid + (size_t)which * m) < 0)
+				return -1;
+			continue;
+		}
 		if ((aux ? aux_system(c, op, k, V, m, &L, &rhs, &rows) :
 		    potential_system(c, op, k, which, V, m, &L, &rhs,
 		    &rows)) < 0)
@@ -467,7 +623,7 @@ hodge_potentials_scalar(hodge_ctx *c, const hodge_ops *op, int k,
 	memset(p, 0, sizeof *p);
 	memset(&L, 0, sizeof L);
 	memset(&r, 0, sizeof r);
-	if (sparse_guard(c, op, k, HODGE_ROUTE_SCALAR) < 0)
+	if (sparse_guard(c, op, k) < 0)
 		return -1;
 	p->k = k;
 	p->m = m;
@@ -476,6 +632,26 @@ hodge_potentials_scalar(hodge_ctx *c, const hodge_ops *op, int k,
 	p->name[1] = k == 1 ? "alpha_t" : "beta";
 	if (!(p->resid = hodge_calloc(c, 2 * (size_t)m + 1, sizeof *p->resid)))
 		return -1;
+	if (k == 2 && hodge_star_sparse(op, 2)) {
+		/* both tet potentials in the mixed form */
+		p->beta = hodge_malloc(c, (size_t)op->n[3] * m + 1,
+		    sizeof *p->beta);
+		p->scal = hodge_malloc(c, (size_t)op->n[3] * m + 1,
+		    sizeof *p->scal);
+		p->nb = p->ns = op->n[3];
+		if (!p->beta || !p->scal)
+			goto out;
+		hodge_progress_step(c, p->name[1]);
+		if (galerkin_tet_potential(c, op, 1, V, m, p->beta,
+		    p->resid + (size_t)m) < 0)
+			goto out;
+		hodge_progress_step(c, p->name[0]);
+		if (galerkin_tet_potential(c, op, 0, V, m, p->scal,
+		    p->resid) < 0)
+			goto out;
+		hodge_progress_step(c, NULL);
+		return 0;
+	}
 	/* the definite system of the paper's route, as it is */
 	if (potential_system(c, op, k, k == 1 ? 0 : 1, V, m, &L, &rhs,
 	    &rows) < 0)

@@ -87,6 +87,59 @@ sumsq(const double *x, int n, const unsigned char *skip)
  *           d alpha = P2^T (P2 V - c_n - h_n).
  * Called with d alpha (k = 1) or delta beta (k = 2), h_t, h_n in place.
  */
+/*
+ * d alpha of the scalar route for a sparse S2: the interior faces with
+ * the inner product of S2_int = P2 S2 P2^T, onto which V projects (in
+ * S2) as S2_int^{-1} P2 S2 V; less the coexact c_n = S2_int^{-1}
+ * D2_int^T S3 beta_n and h_n:
+ *   d alpha = P2^T (S2_int^{-1} (P2 S2 V - D2_int^T S3 beta_n) - h_n),
+ * one sparse solve with S2_int (refined).  g: D2^T S3 beta_n (all
+ * faces).
+ */
+static int
+sparse_dalpha(hodge_ctx *c, const hodge_ops *op, const double *V, int m,
+    const double *g, hodge_split *s)
+{
+	hodge_restrict rn;
+	hodge_csr Mi, Ml;
+	double *sv = NULL, *u = NULL;
+	int nf = op->n[2], ni, j, i, rc = -1;
+
+	memset(&Mi, 0, sizeof Mi);
+	memset(&Ml, 0, sizeof Ml);
+	if (hodge_restrict_make(c, op, HODGE_BC_NORMAL, NULL, &rn) < 0)
+		return -1;
+	ni = rn.n[2];
+	sv = hodge_malloc(c, (size_t)nf * m + 1, sizeof *sv);
+	u = hodge_malloc(c, (size_t)ni * m + 1, sizeof *u);
+	if (!sv || !u || hodge_csr_select(c, &op->M[2], rn.map[2], ni,
+	    rn.map[2], ni, &Mi) < 0 || hodge_csr_lower(c, &Mi, 1, &Ml) < 0)
+		goto out;
+	hodge_star_apply(op, 2, V, m, sv);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < ni; i++) {
+			size_t x = (size_t)j * nf + rn.idx[2][i];
+			u[(size_t)j * ni + i] = sv[x] - g[x];
+		}
+	hodge_progress_step(c, "d_alpha");
+	if (hodge_solve_refined(c, &Ml, NULL, 0, NULL, u, m, NULL, NULL) < 0)
+		goto out;
+	hodge_progress_step(c, NULL);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < ni; i++) {
+			size_t x = (size_t)j * nf + rn.idx[2][i];
+			s->part[0][x] = u[(size_t)j * ni + i] - s->part[3][x];
+		}
+	rc = 0;
+out:
+	hodge_restrict_free(&rn);
+	hodge_csr_free(&Mi);
+	hodge_csr_free(&Ml);
+	free(sv);
+	free(u);
+	return rc;
+}
+
 static int
 scalar_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
     int m, const hodge_potentials *p, hodge_split *s)
@@ -112,9 +165,8 @@ scalar_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		free(g);
 		return 0;
 	}
-	if (hodge_star_diagonal(c, op, 2, "the scalar route's d alpha of a "
-	    "2-form (S2^-1)") < 0 || hodge_star_diagonal(c, op, 3,
-	    "the scalar route's d alpha of a 2-form") < 0) {
+	if (hodge_star_diagonal(c, op, 3, "the scalar route's d alpha of a "
+	    "2-form") < 0) {
 		free(g);
 		return -1;
 	}
@@ -128,6 +180,12 @@ scalar_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			t[x] = op->S[3][i] * p->scal[x];
 		}
 	hodge_csr_tmul(&op->D[2], t, m, g);
+	if (hodge_star_sparse(op, 2)) {
+		free(t);
+		x = sparse_dalpha(c, op, V, m, g, s) < 0;
+		free(g);
+		return x ? -1 : 0;
+	}
 	for (j = 0; j < m; j++)
 		for (i = 0; i < nf; i++) {
 			x = (size_t)j * nf + i;

@@ -135,14 +135,10 @@ hodge_harm_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 		*from = "stream";
 		return 0;
 	}
-	/* the eigen-free 2-form bases solve with S2^{-1}: for a sparse
-	 * (Galerkin) S2 the eigen route, against S2 itself */
-	if (hodge_harm_basis(c, op, k, bc, k == 2 && hodge_star_sparse(op, 2) ?
-	    HODGE_HARM_EIGEN : HODGE_HARM_FREE, &info, H) < 0)
+	if (hodge_harm_basis(c, op, k, bc, HODGE_HARM_FREE, &info, H) < 0)
 		return -1;
 	*dim = info.dim;
-	*from = k == 2 && hodge_star_sparse(op, 2) ? "computed, eigen" :
-	    "computed";
+	*from = "computed";
 	hodge_harm_info_free(&info);
 	return 0;
 }

@@ -24,12 +24,24 @@ independently with scipy.
                   |V| in S1, and the stream's parts pairwise S1-orthogonal
                   (normalized, 1e-12) and summing to V.  Prints the
                   largest difference and inner product.
+  split2 STREAM [TOL]
+                  the same for the 2-form W with the Galerkin S2: delta
+                  beta from the saddle-point system [S2 D2^T; D2 0] by
+                  sparse LU, d alpha the S2-projection on D1 of the
+                  interior edges (L1n with the identity for S0^-1,
+                  bordered by its kernel), the harmonic bases the kernels
+                  of D2^T S3 D2 + S2 D1 D1^T S2 (all faces, interior
+                  faces) against S2; every part within TOL (1e-10) of |W|
+                  in S2, the stream's parts pairwise S2-orthogonal
+                  (1e-12).
   routes STREAM1 STREAM2 [TOL]
-                  the parts of both agree in S1 to TOL (1e-10) of |V|.
-  harm STREAM     H1t and H1n of the stream (from hodge-harm, either
-                  route): S1-orthonormal (1e-12), closed and coclosed
-                  (D1 h, D0^T S1 h at the kept simplices, relative 1e-10),
-                  the Betti numbers as dimensions.
+                  the parts of both agree in S_k (S1 or S2, by their
+                  rows) to TOL (1e-10) of |V|.
+  harm STREAM     H1t, H1n, H2t, H2n of the stream, those present (from
+                  hodge-harm, either route): S_k-orthonormal (1e-12),
+                  closed and coclosed (D_k h, D_{k-1}^T S_k h at the kept
+                  simplices, relative 1e-10), the Betti numbers as
+                  dimensions.
   lap STREAM      L0t, L1t, L1n, L2t of hodge-lap: D_k^T S_{k+1} D_k +
                   S_k D_{k-1} S~^-1 D_{k-1}^T S_k with the true sparse
                   stars and S~ the row sums of |S_{k-1}| (relative 1e-13).
@@ -195,12 +207,86 @@ def split(path, tol=1e-10):
     return bad
 
 
+def compare(o, got_names, P, M, V, j, tol, bad, acc):
+    """Part by part against P, pairwise inner products, in M."""
+    v = V[:, j]
+    nv = np.sqrt(v @ (M @ v))
+    got = {n: np.asarray(o[n][1], float).reshape(V.shape)[:, j]
+           for n in got_names}
+    for n in got_names:
+        d = got[n] - P[n]
+        e = np.sqrt(d @ (M @ d)) / nv
+        acc[0] = max(acc[0], e)
+        if not e <= tol:
+            bad.append("column %d: %s differs from scipy's by %.3g of |V|"
+                       % (j + 1, n, e))
+    tot = sum(got.values()) - v
+    if np.sqrt(tot @ (M @ tot)) > 1e-12 * nv:
+        bad.append("column %d: the parts do not sum to the field" % (j + 1))
+    for a in range(5):
+        for c in range(a + 1, 5):
+            x, y = got[got_names[a]], got[got_names[c]]
+            nx, ny = np.sqrt(x @ (M @ x)), np.sqrt(y @ (M @ y))
+            if nx * nx <= 1e-20 * nv * nv or ny * ny <= 1e-20 * nv * nv:
+                continue
+            ip = abs(x @ (M @ y)) / (nx * ny)
+            acc[1] = max(acc[1], ip)
+            if not ip <= 1e-12:
+                bad.append("column %d: <%s,%s> = %.3g" %
+                           (j + 1, got_names[a], got_names[c], ip))
+
+
+def split2(path, tol=1e-10):
+    o = hodgeio.load(path)
+    S, D, b = ops(o)
+    b0, b1, b2, _ = np.asarray(o["betti"][1]).ravel().astype(int)
+    iv, ie, iff = (np.where(~b[d])[0] for d in range(3))
+    V = np.asarray(o["W"][1], float)
+    V = V.reshape(V.shape[0], -1)
+    M1, M2, S3 = S[1], S[2], S[3]
+    bad = []
+    At = D[2].T @ S3 @ D[2] + M2 @ D[1] @ D[1].T @ M2
+    Ht = kernel(At, M2, b2, "ker L2t", bad)
+    D2i, D1i, M2i = D[2][:, iff], D[1][iff][:, ie], M2[iff][:, iff]
+    An = D2i.T @ S3 @ D2i + M2i @ D1i @ D1i.T @ M2i
+    Hn = kernel(An, M2i, b1, "ker L2n", bad)
+    Hne = np.zeros((V.shape[0], Hn.shape[1]))
+    Hne[iff] = Hn
+    # d alpha: L1n with the identity for S0^-1, bordered by its kernel
+    Da = D[1][:, ie]
+    D0i, M1i = D[0][ie][:, iv], M1[ie][:, ie]
+    La = Da.T @ M2 @ Da + M1i @ D0i @ D0i.T @ M1i
+    K = kernel(La, M1i, b2, "ker L1n", bad)
+    U = sp.csr_matrix(M1i @ K)
+    fa = sl.splu(sp.bmat([[La, U], [U.T, None]]).tocsc())
+    # delta beta: the saddle point system, all faces (definite K)
+    nf, nt = M2.shape[0], S3.shape[0]
+    fs = sl.splu(sp.bmat([[M2, D[2].T], [D[2], None]]).tocsc())
+    acc = [0, 0]
+    names = ["d_alpha", "delta_beta", "h_t", "h_n", "eta"]
+    for j in range(V.shape[1]):
+        v = V[:, j]
+        sv = M2 @ v
+        a = fa.solve(np.concatenate([Da.T @ sv, np.zeros(K.shape[1])]))
+        da = Da @ a[:len(ie)]
+        db = fs.solve(np.concatenate([np.zeros(nf), D[2] @ v]))[:nf]
+        ht = Ht @ (Ht.T @ sv)
+        hn = Hne @ (Hne.T @ sv)
+        P = {"d_alpha": da, "delta_beta": db, "h_t": ht, "h_n": hn,
+             "eta": v - da - db - ht - hn}
+        compare(o, names, P, M2, V, j, tol, bad, acc)
+    print("max difference %.3g max inner %.3g dims %d %d" %
+          (acc[0], acc[1], Ht.shape[1], Hn.shape[1]))
+    return bad
+
+
 def routes(p1, p2, tol=1e-10):
     a, b = hodgeio.load(p1), hodgeio.load(p2)
-    M1 = stars(a)[1]
     names = ["d_alpha", "delta_beta", "h_t", "h_n", "eta"]
     V = sum(np.asarray(a[n][1], float) for n in names)
     V = V.reshape(V.shape[0], -1)
+    # S1 or S2, by the rows of the parts
+    M1 = [m for m in stars(a)[1:3] if m.shape[0] == V.shape[0]][0]
     worst, bad = 0, []
     for n in names:
         x = np.asarray(a[n][1], float).reshape(V.shape)
@@ -228,27 +314,32 @@ def harm(path):
     S, D, b = ops(o)
     b0, b1, b2, _ = np.asarray(o["betti"][1]).ravel().astype(int)
     bad = []
-    ie, iv, iff = (np.where(~b[d])[0] for d in (1, 0, 2))
-    for name, keep, want in (("H1t", None, b1), ("H1n", ie, b2)):
+    done = []
+    for k, bc, want in ((1, "t", b1), (1, "n", b2), (2, "t", b2),
+                        (2, "n", b1)):
+        name = "H%d%s" % (k, bc)
+        if name not in o:
+            continue
+        done.append(name)
         H = np.asarray(o[name][1], float).reshape(-1, want)
-        if keep is None:
-            M, D1, D0 = S[1], D[1], D[0]
-        else:
-            M = S[1][keep][:, keep]
-            D1, D0 = D[1][iff][:, keep], D[0][keep][:, iv]
+        keep = [np.arange(S[d].shape[0]) if bc == "t" or d == 3 else
+                np.where(~b[d])[0] for d in range(4)]
+        M = S[k][keep[k]][:, keep[k]]
+        Dk = D[k][keep[k + 1]][:, keep[k]]
+        Dm = D[k - 1][keep[k]][:, keep[k - 1]]
         G = H.T @ (M @ H)
         if want and abs(G - np.eye(want)).max() > 1e-12:
-            bad.append("%s: H^T S1 H - I is %.3g" % (name, abs(G -
+            bad.append("%s: H^T S%d H - I is %.3g" % (name, k, abs(G -
                        np.eye(want)).max()))
         for j in range(want):
             h = H[:, j]
             sh = M @ h
-            c1 = np.linalg.norm(D1 @ h) / np.linalg.norm(h)
-            c2 = np.linalg.norm(D0.T @ sh) / np.linalg.norm(sh)
+            c1 = np.linalg.norm(Dk @ h) / np.linalg.norm(h)
+            c2 = np.linalg.norm(Dm.T @ sh) / np.linalg.norm(sh)
             if not (c1 <= 1e-10 and c2 <= 1e-10):
-                bad.append("%s column %d: |D1 h| %.3g, |D0^T S1 h| %.3g "
-                           "(relative)" % (name, j + 1, c1, c2))
-    print("ok")
+                bad.append("%s column %d: |D%d h| %.3g, |D%d^T S%d h| %.3g "
+                           "(relative)" % (name, j + 1, k, c1, k - 1, k, c2))
+    print(" ".join(done))
     return bad
 
 
@@ -315,6 +406,8 @@ def main():
         bad = energy(path, np.array([float(x) for x in sys.argv[3:6]]))
     elif what == "split":
         bad = split(path, *[float(x) for x in sys.argv[3:4]])
+    elif what == "split2":
+        bad = split2(path, *[float(x) for x in sys.argv[3:4]])
     elif what == "routes":
         bad = routes(path, sys.argv[3], *[float(x) for x in sys.argv[4:5]])
     elif what == "harm":
