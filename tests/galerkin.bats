@@ -53,7 +53,7 @@ galcheck() {
 galstream() {
 	hodge-ops -q -s galerkin "$MESHES/$1" |
 		hodge-field 'y + x*z' 'z*x - 1' 'sin(2*x) + y*y' |
-		hodge-field -k 2 -n W 'y*z' 'x' 'cos(y)' > "$2"
+		hodge-field -k 2 -n W 'x*y' 'z' 'sin(z) + x' > "$2"
 }
 
 @test "galerkin: hodge-split of a 1-form (scalar route) agrees with an independent scipy decomposition" {
@@ -146,23 +146,61 @@ galstream() {
 	done
 }
 
+@test "galerkin: hodge-split of a 2-form (mixed tet-graph solves) agrees with an independent scipy decomposition" {
+	for m in torus-cavity.msh two-tunnels.msh two-balls.msh shell.mesh; do
+		galstream $m "$T/s"
+		hodge-split -f W -i "$T/s" -r "$T/rep" > "$T/p"
+		run galcheck split2 "$T/p"
+		echo "$m: $output" >&3
+		assert_success
+		awk '/max_inner/ { if ($4 > 1e-12) exit 1 }' "$T/rep"
+		set -- $(hodge-get -i "$T/s" betti | grep -v '^%' | tail -n +2)
+		grep -q "bases H2t $3 H2n $2 (computed)" "$T/rep"
+		# the paper route: the same parts
+		hodge-split -q -a paper -f W -i "$T/s" > "$T/pp"
+		run galcheck routes "$T/p" "$T/pp"
+		assert_success
+	done
+}
+
+@test "galerkin: 2-form bases by both routes, and potentials read back from hodge-solve" {
+	galstream torus-cavity.msh "$T/s"
+	for a in eigen free; do
+		hodge-harm -q -a $a -i "$T/s" 2t 2n > "$T/h$a"
+		run galcheck harm "$T/h$a"
+		assert_success
+		assert_output "H2t H2n"
+	done
+	hodge-split -q -f W -i "$T/s" > "$T/p2"
+	for a in scalar paper; do
+		hodge-solve -q -a $a -f W -i "$T/heigen" > "$T/pot"
+		hodge-split -f W -i "$T/pot" -r "$T/rep" > "$T/p1"
+		grep -q "bases H2t 1 H2n 1 (stream); potentials stream, $a route" "$T/rep"
+		# the stream potentials' residuals, checked without S2^-1
+		awk '/residual/ { for (i = 1; i <= NF; i++) if ($i == "beta") {
+			x = $(i + 1); sub(";", "", x); if (!(x < 1e-12)) exit 1 } }' "$T/rep"
+		run galcheck routes "$T/p1" "$T/p2"
+		assert_success
+	done
+}
+
 @test "galerkin: what the stages cannot do with a sparse star yet fails cleanly, naming the star" {
 	galstream torus-cavity.msh "$T/s"
-	fails_cleanly 1 hodge-split -i "$T/s" -f W
-	[[ "$stderr" == "hodge-split: S2 is not diagonal (kind galerkin): "*"not supported"* ]] ||
-		fail "$stderr"
-	fails_cleanly 1 hodge-harm -a free -i "$T/s" 2t
-	[[ "$stderr" == "hodge-harm: S2 is not diagonal (kind galerkin): H2t"* ]] || fail "$stderr"
 	fails_cleanly 1 hodge-split -m tangential -i "$T/s"
-	[[ "$stderr" == *"is not diagonal (kind galerkin): -m tangential is not supported"* ]] ||
+	[[ "$stderr" == "hodge-split: S0 is not diagonal (kind galerkin): -m tangential is not supported"* ]] ||
+		fail "$stderr"
+	fails_cleanly 1 hodge-split -m normal -f W -i "$T/s"
+	[[ "$stderr" == *"is not diagonal (kind galerkin): -m normal is not supported"* ]] ||
 		fail "$stderr"
 	fails_cleanly 1 hodge-split -b n=1 -i "$T/s"
 	[[ "$stderr" == *"is not diagonal (kind galerkin): mixed boundary conditions"* ]] ||
 		fail "$stderr"
 	fails_cleanly 1 hodge-solve -e -i "$T/s"
-	[[ "$stderr" == *"is not diagonal (kind galerkin): the "*" potential"* ]] || fail "$stderr"
-	fails_cleanly 1 hodge-solve -f W -i "$T/s"
-	[[ "$stderr" == *"S2 is not diagonal (kind galerkin)"* ]] || fail "$stderr"
+	[[ "$stderr" == *"hodge-solve: S0 is not diagonal (kind galerkin): the scalar potential of Sec. 3.8 is not supported"* ]] ||
+		fail "$stderr"
+	fails_cleanly 1 hodge-solve -w t -i "$T/s"
+	[[ "$stderr" == *"(kind galerkin): the Newtonian potential of Sec. 5.2 is not supported"* ]] ||
+		fail "$stderr"
 }
 
 @test "galerkin: a sparse star that is not symmetric, or lacks a diagonal entry, is refused" {
