@@ -184,6 +184,16 @@ galstream() {
 	done
 }
 
+@test "galerkin: the potentials of eta and of the harmonic parts (hodge-solve -e -p) reproduce their fields" {
+	galstream torus-cavity.msh "$T/s"
+	hodge-split -q -i "$T/s" | hodge-solve -q -e -p > "$T/e1"
+	run galcheck extra "$T/e1" 1
+	assert_success
+	hodge-split -q -f W -i "$T/s" | hodge-solve -q -f W -e -p > "$T/e2"
+	run galcheck extra "$T/e2" 2
+	assert_success
+}
+
 @test "galerkin: what the stages cannot do with a sparse star yet fails cleanly, naming the star" {
 	galstream torus-cavity.msh "$T/s"
 	fails_cleanly 1 hodge-split -m tangential -i "$T/s"
@@ -194,9 +204,6 @@ galstream() {
 		fail "$stderr"
 	fails_cleanly 1 hodge-split -b n=1 -i "$T/s"
 	[[ "$stderr" == *"is not diagonal (kind galerkin): mixed boundary conditions"* ]] ||
-		fail "$stderr"
-	fails_cleanly 1 hodge-solve -e -i "$T/s"
-	[[ "$stderr" == *"hodge-solve: S0 is not diagonal (kind galerkin): the scalar potential of Sec. 3.8 is not supported"* ]] ||
 		fail "$stderr"
 	fails_cleanly 1 hodge-solve -w t -i "$T/s"
 	[[ "$stderr" == *"(kind galerkin): the Newtonian potential of Sec. 5.2 is not supported"* ]] ||

@@ -48,6 +48,112 @@ hodge_extra_system(int k, hodge_extra which, int *d, hodge_bc *bc)
 	}
 }
 
+/*
+ * The potentials of Sec. 3.8 with sparse (Galerkin) stars, on the
+ * (restricted) operators of r, none needing an inverse of a star:
+ *   scalar k = 1: L0t e = D0^T S1 x, as it is (L_0 has no inverse);
+ *   vector k = 2: L1t e = D1^T S2 x with the substitute for S0^{-1} of
+ *          hodge_laplacian: D0^T applied to the system gives
+ *          L0t S~^{-1} D0^T S1 e = 0, so D0^T S1 e = 0 and e is the
+ *          true potential;
+ *   vector k = 1: the modified system of Sec. 5.5 on interior faces,
+ *          (D2^T S3 D2 + S2 D1 S~ D1^T S2)_X e = S2_X D1_X S~ (S1 x)_X,
+ *          (S1 x)_X = D1_X^T S2_X e holding it exactly whatever S~ is;
+ *   scalar k = 2: (S2 x)_X = D2_X^T S3 e, i.e. K (S3 e) = D2_X S2_X^{-1}
+ *          (S2 x)_X, in mixed form (solve/saddle.c): f = (S2 x)_X,
+ *          x = 0 gives g = S3 e.
+ * X: the simplices r keeps (the interior ones: the system is normal).
+ */
+static int
+sparse_extra(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int k, int dd, const double *x, int m, const double *Kin, int qin,
+    double **out)
+{
+	hodge_csr L, Dx;
+	double *K = NULL, *w = NULL, *xk = NULL, *t = NULL, *ws = NULL, resid;
+	int nk = op->n[k], nx = r->n[k], n = r->n[dd], q, i, j, rc = -1;
+
+	memset(&L, 0, sizeof L);
+	memset(&Dx, 0, sizeof Dx);
+	*out = hodge_malloc(c, (size_t)n * m + 1, sizeof **out);
+	xk = hodge_malloc(c, (size_t)nk * m + 1, sizeof *xk);
+	t = hodge_malloc(c, (size_t)(nx > n ? nx : n) * m + 1, sizeof *t);
+	if (!*out || !xk || !t)
+		goto out;
+	/* t = (S_k x)_X: the relation on the kept rows is S_k x = D^T S e
+	 * there, with the whole S_k (a sparse one couples the kept rows
+	 * to the dropped) */
+	hodge_star_apply(op, k, x, m, xk);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < nx; i++)
+			t[(size_t)j * nx + i] = xk[(size_t)j * nk + r->idx[k][i]];
+	if (dd == 3) {
+		/* scalar k = 2 */
+		rc = hodge_saddle_solve(c, op, r, t, NULL, m, NULL, *out, NULL);
+		if (rc < 0)
+			goto out;
+		for (j = 0; j < m; j++)
+			for (i = 0; i < n; i++)
+				(*out)[(size_t)j * n + i] /= op->S[3][i];
+		goto out;
+	}
+	if (dd < k) {
+		/* D_{k-1,X}^T S_{k,X} x_X */
+		if (hodge_csr_select(c, &op->D[k - 1], r->map[k], nx,
+		    r->map[dd], n, &Dx) < 0)
+			goto out;
+		hodge_csr_tmul(&Dx, t, m, *out);
+	} else {
+		/* S2_X D1_X S~ S1_X x_X */
+		double *u = hodge_malloc(c, (size_t)op->n[2] * m + 1, sizeof *u);
+		hodge_wt W2;
+
+		memset(&W2, 0, sizeof W2);
+		if (!u || !(ws = hodge_star_subst(c, op, r, k, 1)) ||
+		    hodge_csr_select(c, &op->D[k], r->map[dd], n, r->map[k], nx,
+		    &Dx) < 0 || hodge_wt_make(c, op, r, dd, &W2) < 0) {
+			free(u);
+			goto out;
+		}
+		for (j = 0; j < m; j++)
+			for (i = 0; i < nx; i++)
+				t[(size_t)j * nx + i] *= ws[i];
+		hodge_csr_mul(&Dx, t, m, u);
+		hodge_wt_mul(&W2, u, m, *out);
+		hodge_wt_free(&W2);
+		free(u);
+	}
+	if (!(w = hodge_star_subst(c, op, r, dd, 0)))
+		goto out;
+	if (!Kin) {
+		hodge_harm_info info;
+		if (hodge_harm_basis(c, op, dd, r->bc, HODGE_HARM_FREE, &info,
+		    &K) < 0)
+			goto out;
+		q = info.dim;
+		hodge_harm_info_free(&info);
+	} else
+		q = qin;
+	if (hodge_laplacian(c, op, r, dd, &L) < 0 ||
+	    hodge_solve_kernel(c, &L, Kin ? Kin : K, q, w, *out, m,
+	    &resid) < 0)
+		goto out;
+	rc = 0;
+out:
+	if (rc < 0) {
+		free(*out);
+		*out = NULL;
+	}
+	hodge_csr_free(&L);
+	hodge_csr_free(&Dx);
+	free(K);
+	free(w);
+	free(xk);
+	free(t);
+	free(ws);
+	return rc;
+}
+
 int
 hodge_potential_extra(hodge_ctx *c, const hodge_ops *op, int k,
     hodge_extra which, const double *x, int m, const double *Kin, int qin,
@@ -65,14 +171,20 @@ hodge_potential_extra(hodge_ctx *c, const hodge_ops *op, int k,
 	hodge_extra_system(k, which, &dd, &b);
 	*d = dd;
 	*bc = b;
-	for (i = 0; i < 4; i++)
-		if (hodge_star_diagonal(c, op, i, which == HODGE_EXTRA_SCALAR ?
-		    "the scalar potential of Sec. 3.8" : which ==
-		    HODGE_EXTRA_VECTOR ? "the vector potential of Sec. 3.8" :
-		    "the Newtonian potential of Sec. 5.2") < 0)
+	/* the Newtonian potential's parts divide by S_k and S_{k-1}: no
+	 * sparse star there yet */
+	for (i = 0; dd == k && i < 4; i++)
+		if (hodge_star_diagonal(c, op, i, "the Newtonian potential of "
+		    "Sec. 5.2") < 0)
 			return -1;
 	if (hodge_restrict_make(c, op, b, NULL, &r) < 0)
 		return -1;
+	if (dd != k && (hodge_star_sparse(op, 0) || hodge_star_sparse(op, 1) ||
+	    hodge_star_sparse(op, 2))) {
+		rc = sparse_extra(c, op, &r, k, dd, x, m, Kin, qin, out);
+		hodge_restrict_free(&r);
+		return rc;
+	}
 	n = r.n[dd];
 	full = hodge_calloc(c, (size_t)op->n[dd] * m + (size_t)nk * m + 1,
 	    sizeof *full);

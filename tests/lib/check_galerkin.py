@@ -34,6 +34,11 @@ independently with scipy.
                   faces) against S2; every part within TOL (1e-10) of |W|
                   in S2, the stream's parts pairwise S2-orthogonal
                   (1e-12).
+  extra STREAM K  the potentials of hodge-solve -e -p (with the parts of
+                  hodge-split in STREAM) reproduce their fields with the
+                  sparse stars: D e = the field (all rows), and (S_k x)_X =
+                  D_X^T S_{k+1,X} e on the interior rows X (the codifferential
+                  without S^-1); relative 1e-9.
   routes STREAM1 STREAM2 [TOL]
                   the parts of both agree in S_k (S1 or S2, by their
                   rows) to TOL (1e-10) of |V|.
@@ -280,6 +285,34 @@ def split2(path, tol=1e-10):
     return bad
 
 
+def extra(path, k):
+    o = hodgeio.load(path)
+    S, D, b = ops(o)
+    k = int(k)
+    iv, ie, iff = (np.where(~b[d])[0] for d in range(3))
+    bad = []
+    A = lambda n: np.asarray(o[n][1], float).reshape(o[n][1].shape[0], -1)
+
+    def close(name, got, want):
+        err = abs(got - want).max() / max(abs(want).max(), 1e-300)
+        if not err <= 1e-9:
+            bad.append("%s reproduces its field only to %.3g" % (name, err))
+    if k == 1:
+        close("e_scalar", D[0] @ A("e_scalar"), A("eta"))
+        close("phi_h_n", D[0] @ A("phi_h_n"), A("h_n"))
+        D1i, M2i = D[1][iff][:, ie], S[2][iff][:, iff]
+        for e, f in (("e_vector", "eta"), ("psi_h_t", "h_t")):
+            close(e, D1i.T @ (M2i @ A(e)), (S[1] @ A(f))[ie])
+    else:
+        close("e_vector", D[1] @ A("e_vector"), A("eta"))
+        close("psi_h_n", D[1] @ A("psi_h_n"), A("h_n"))
+        D2i, M2i = D[2][:, iff], S[2][iff][:, iff]
+        for e, f in (("e_scalar", "eta"), ("phi_h_t", "h_t")):
+            close(e, D2i.T @ (S[3] @ A(e)), (S[2] @ A(f))[iff])
+    print("ok")
+    return bad
+
+
 def routes(p1, p2, tol=1e-10):
     a, b = hodgeio.load(p1), hodgeio.load(p2)
     names = ["d_alpha", "delta_beta", "h_t", "h_n", "eta"]
@@ -408,6 +441,8 @@ def main():
         bad = split(path, *[float(x) for x in sys.argv[3:4]])
     elif what == "split2":
         bad = split2(path, *[float(x) for x in sys.argv[3:4]])
+    elif what == "extra":
+        bad = extra(path, sys.argv[3])
     elif what == "routes":
         bad = routes(path, sys.argv[3], *[float(x) for x in sys.argv[4:5]])
     elif what == "harm":
