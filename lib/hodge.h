@@ -315,7 +315,10 @@ typedef struct hodge_restrict {
 int hodge_restrict_make(hodge_ctx *c, const hodge_ops *op, hodge_bc bc,
     const unsigned char *region, hodge_restrict *r);
 void hodge_restrict_free(hodge_restrict *r);
-/* L_{k,X}, lower triangle, indexed by the kept k-simplices of r. */
+/* L_{k,X}, lower triangle, indexed by the kept k-simplices of r.  With
+ * a sparse S_{k-1}, its inverse is the diagonal substitute of Sec. 5.5
+ * (1 / the row sums of |S_{k-1}|): the kernel is the true one, and so
+ * are the eigenpairs with D_{k-1,X}^T S_{k,X} h = 0 (dec/lap.c). */
 int hodge_laplacian(hodge_ctx *c, const hodge_ops *op,
     const hodge_restrict *r, int k, hodge_csr *L);
 

@@ -506,7 +506,7 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 	hodge_restrict r;
 	hodge_csr L;
 	hodge_wt W;
-	double *H = NULL, *w = NULL;
+	double *H = NULL;
 	int dim = hodge_harm_dim(op, k, bc), n, rc = -1, i;
 
 	memset(info, 0, sizeof *info);
@@ -622,7 +622,6 @@ out:
 	hodge_csr_free(&L);
 	hodge_wt_free(&W);
 	free(H);
-	free(w);
 	return rc;
 }
 
