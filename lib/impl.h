@@ -101,14 +101,6 @@ long double hodge_wt_ldot(const hodge_wt *W, const double *a,
 int hodge_orthonormalize_wt(hodge_ctx *c, double *H, int m,
     const hodge_wt *W);
 
-/* Sparse LU with pivoting of a square A (all entries, CSR), for the
- * indefinite saddle-point systems (solve/lu.c, UMFPACK); B (n x ncol)
- * in place. */
-typedef struct hodge_lu hodge_lu;
-hodge_lu *hodge_lu_factor(hodge_ctx *c, const hodge_csr *A);
-int hodge_lu_solve(hodge_ctx *c, hodge_lu *f, double *B, int ncol);
-void hodge_lu_free(hodge_lu *f);
-
 /* The mixed form of the tet-graph problems with a sparse S2
  * (solve/saddle.c): [S2_X D2_X^T; D2_X 0] [y; g] = [f; x] for m
  * columns, y (r->n[2] x m) on the faces r keeps, g (n3 x m); f or x

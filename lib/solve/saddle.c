@@ -1,6 +1,6 @@
 /*
  * saddle.c - the tet-graph problems of 2-forms with a sparse S2 (the
- * Galerkin star), in mixed form, with no inverse of S2:
+ * Galerkin star), in mixed form, with no inverse of S2 formed:
  *
  *   [ S2_X  D2_X^T ] [y]   [f]
  *   [ D2_X    0    ] [g] = [x]
@@ -10,12 +10,20 @@
  *   K g = D2_X S2_X^{-1} f - x,   y = S2_X^{-1} (f - D2_X^T g),
  * with K = D2_X S2_X^{-1} D2_X^T the tet-graph Laplacian that the
  * diagonal stars build as S3^{-1} L3 S3^{-1}: so every S2^{-1} of the
- * 2-form routes (H2t, H2n, beta, beta_n) is one such solve.  The matrix
- * is symmetric indefinite: sparse LU with pivoting (UMFPACK), refined on
- * the residual of the whole system in long double.  Under the normal
- * restriction ker D2_X^T holds the oriented constants of each
- * component: x is projected off them and g is pinned to 0 at one tet
- * of each (g is then defined up to them, as K's solutions are).
+ * 2-form routes (H2t, H2n, beta, beta_n) is one such solve.
+ *
+ * K is dense, but applying it is sparse: a Cholesky solve with S2_X.
+ * K g = b is solved by preconditioned conjugate gradients, the
+ * preconditioner the same K with the diagonal substitute S~ for S2
+ * (Sec. 5.5), K~ = D2_X S~^{-1} D2_X^T = S3^{-1} L3~ S3^{-1}, factored
+ * once (L3~ is what hodge_laplacian builds).  S~ and S2 are spectrally
+ * equivalent (mesh-independent bounds), so the iterations do not grow
+ * with the mesh: about 20 for 1e-14 on the fixtures and at 100K tets.
+ * (A sparse LU of the whole saddle matrix, tried first, took 5 minutes
+ * and 7 GB at 100K tets: its fill is that of an unsymmetric ordering.)
+ * Under the normal restriction ker K holds the oriented constants of
+ * each component: b is projected off them (g is then defined up to
+ * them, as K's solutions are).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -32,70 +40,147 @@ tet_comp(const hodge_ops *op, int t)
 	return op->vcomp[op->D[0].j[op->D[0].p[e]]];
 }
 
-/* The saddle matrix (all entries, rows sorted); pin[t] set: row and
- * column of g_t replaced by the identity. */
-static int
-assemble(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
-    const unsigned char *pin, hodge_csr *A)
-{
-	hodge_csr M, Dx, Dt;
-	int nf = r->n[2], nt = op->n[3], i, rc = -1;
-	long q, n = 0;
+/* The iteration's bounds: relative residual asked, and steps. */
+#define SADDLE_TOL 1e-14
+#define SADDLE_MAXIT 1000
 
-	memset(&M, 0, sizeof M);
-	memset(&Dx, 0, sizeof Dx);
-	memset(&Dt, 0, sizeof Dt);
-	if (hodge_csr_select(c, &op->M[2], r->map[2], nf, r->map[2], nf,
-	    &M) < 0 ||
-	    hodge_csr_select(c, &op->D[2], NULL, 0, r->map[2], nf, &Dx) < 0 ||
-	    hodge_csr_transpose(c, &Dx, &Dt) < 0 ||
-	    hodge_csr_alloc(c, A, nf + nt, nf + nt, M.p[nf] + 2 * Dx.p[nt] +
-	    nt + 1) < 0)
-		goto out;
-	for (i = 0; i < nf; i++) {
-		for (q = M.p[i]; q < M.p[i + 1]; q++) {
-			A->j[n] = M.j[q];
-			A->x[n++] = M.x[q];
-		}
-		for (q = Dt.p[i]; q < Dt.p[i + 1]; q++)
-			if (!pin[Dt.j[q]]) {
-				A->j[n] = nf + Dt.j[q];
-				A->x[n++] = Dt.x[q];
+typedef struct {
+	const hodge_ops *op;
+	hodge_csr Dx;          /* D2_X: tets x kept faces */
+	hodge_solver *M;       /* S2_X, definite */
+	hodge_solver *P;       /* L3~ with its kernel */
+	int nf, nt, normal;
+	double *u;             /* nf scratch */
+} saddle;
+
+/* y = K g = D2_X S2_X^{-1} D2_X^T g */
+static int
+kmul(hodge_ctx *c, saddle *S, const double *g, double *y)
+{
+	hodge_csr_tmul(&S->Dx, g, 1, S->u);
+	if (hodge_solver_solve(c, S->M, S->u, 1, NULL, NULL) < 0)
+		return -1;
+	hodge_csr_mul(&S->Dx, S->u, 1, y);
+	return 0;
+}
+
+/* z = K~^+ r = S3 L3~^+ S3 r */
+static int
+precond(hodge_ctx *c, saddle *S, const double *r, double *z)
+{
+	int t;
+
+	for (t = 0; t < S->nt; t++)
+		z[t] = S->op->S[3][t] * r[t];
+	if (hodge_solver_solve(c, S->P, z, 1, NULL, NULL) < 0)
+		return -1;
+	for (t = 0; t < S->nt; t++)
+		z[t] *= S->op->S[3][t];
+	return 0;
+}
+
+/* Off the oriented constants of each component (normal only). */
+static void
+deflate(const saddle *S, double *b)
+{
+	const hodge_ops *op = S->op;
+	int cc, t;
+
+	if (!S->normal)
+		return;
+	for (cc = 0; cc < op->ncomp; cc++) {
+		long double s = 0;
+		long cnt = 0;
+		for (t = 0; t < S->nt; t++)
+			if (tet_comp(op, t) == cc) {
+				s += (long double)op->orient[t] * b[t];
+				cnt++;
 			}
-		A->p[i + 1] = n;
+		for (t = 0; cnt && t < S->nt; t++)
+			if (tet_comp(op, t) == cc)
+				b[t] -= (double)(s / cnt) * op->orient[t];
 	}
-	for (i = 0; i < nt; i++) {
-		if (pin[i]) {
-			A->j[n] = nf + i;
-			A->x[n++] = 1;
-		} else
-			for (q = Dx.p[i]; q < Dx.p[i + 1]; q++) {
-				A->j[n] = Dx.j[q];
-				A->x[n++] = Dx.x[q];
-			}
-		A->p[nf + i + 1] = n;
+}
+
+/* PCG for K g = b (g starts at 0); *rel the final |b - K g| / |b|. */
+static int
+pcg(hodge_ctx *c, saddle *S, const double *b, double *g, double *rel,
+    int *iters)
+{
+	int nt = S->nt, t, it, rc = -1;
+	double *r = hodge_malloc(c, nt + 1, sizeof *r);
+	double *z = hodge_malloc(c, nt + 1, sizeof *z);
+	double *p = hodge_malloc(c, nt + 1, sizeof *p);
+	double *q = hodge_malloc(c, nt + 1, sizeof *q);
+	double nb, rz, nr = 0;
+
+	*iters = 0;
+	if (!r || !z || !p || !q)
+		goto out;
+	memcpy(r, b, nt * sizeof *r);
+	memset(g, 0, nt * sizeof *g);
+	nb = hodge_norm2(b, nt);
+	*rel = 0;
+	if (nb == 0) {
+		rc = 0;
+		goto out;
+	}
+	if (precond(c, S, r, z) < 0)
+		goto out;
+	memcpy(p, z, nt * sizeof *p);
+	rz = 0;
+	for (t = 0; t < nt; t++)
+		rz += r[t] * z[t];
+	for (it = 1; it <= SADDLE_MAXIT; it++) {
+		double pq = 0, a, rz1 = 0;
+		if (kmul(c, S, p, q) < 0)
+			goto out;
+		for (t = 0; t < nt; t++)
+			pq += p[t] * q[t];
+		if (!(pq > 0))
+			break;
+		a = rz / pq;
+		for (t = 0; t < nt; t++) {
+			g[t] += a * p[t];
+			r[t] -= a * q[t];
+		}
+		deflate(S, r);
+		nr = hodge_norm2(r, nt);
+		*iters = it;
+		hodge_progress_update(c, "mixed: %d iterations, residual %.2g",
+		    it, nr / nb);
+		if (nr <= SADDLE_TOL * nb)
+			break;
+		if (precond(c, S, r, z) < 0)
+			goto out;
+		for (t = 0; t < nt; t++)
+			rz1 += r[t] * z[t];
+		for (t = 0; t < nt; t++)
+			p[t] = z[t] + rz1 / rz * p[t];
+		rz = rz1;
+	}
+	/* the true residual, not the recurrence's */
+	if (kmul(c, S, g, q) < 0)
+		goto out;
+	for (t = 0; t < nt; t++)
+		r[t] = b[t] - q[t];
+	deflate(S, r);
+	*rel = hodge_norm2(r, nt) / nb;
+	/* what CG in double reaches: a few eps times the conditioning of
+	 * the preconditioned K, bounded on every mesh */
+	if (!(*rel <= 1e-11)) {
+		hodge_fail(c, HODGE_ENUM, "the mixed tet-graph solve reached "
+		    "a relative residual of %.3g only (%d iterations)", *rel,
+		    *iters);
+		goto out;
 	}
 	rc = 0;
 out:
-	hodge_csr_free(&M);
-	hodge_csr_free(&Dx);
-	hodge_csr_free(&Dt);
+	free(r);
+	free(z);
+	free(p);
+	free(q);
 	return rc;
-}
-
-/* y = b - A z in long double, one column. */
-static void
-residual(const hodge_csr *A, const double *z, const double *b, double *y)
-{
-	int i;
-	long q;
-
-	for (i = 0; i < A->nrows; i++) {
-		long double s = b[i];
-		for (q = A->p[i]; q < A->p[i + 1]; q++)
-			s -= (long double)A->x[q] * z[A->j[q]];
-		y[i] = (double)s;
-	}
 }
 
 int
@@ -103,109 +188,102 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
     const double *f, const double *x, int m, double *y, double *g,
     double *resid)
 {
-	hodge_csr A;
-	hodge_lu *lu = NULL;
-	unsigned char *pin = NULL;
-	double *b = NULL, *z = NULL, *d = NULL, worst = 0;
-	int nf = r->n[2], nt = op->n[3], n = nf + nt, j, i, t, rc = -1;
-	int normal = r->bc != HODGE_BC_TANGENTIAL;
+	saddle S;
+	hodge_csr Mx, Ml, L3;
+	hodge_harm_info info;
+	double *K = NULL, *w = NULL, *b = NULL, *gg = NULL, worst = 0, rel;
+	int j, i, t, rc = -1, it, total = 0;
 
-	memset(&A, 0, sizeof A);
+	memset(&S, 0, sizeof S);
+	memset(&Mx, 0, sizeof Mx);
+	memset(&Ml, 0, sizeof Ml);
+	memset(&L3, 0, sizeof L3);
+	memset(&info, 0, sizeof info);
 	if (!hodge_star_sparse(op, 2))
 		return hodge_fail(c, HODGE_EDATA, "the mixed tet-graph solve "
 		    "is for a sparse S2");
 	if (r->bc == HODGE_BC_REGION)
 		return hodge_star_diagonal(c, op, 2, "mixed boundary "
 		    "conditions");
-	pin = hodge_calloc(c, nt + 1, 1);
-	b = hodge_malloc(c, (size_t)n + 1, sizeof *b);
-	z = hodge_malloc(c, (size_t)n + 1, sizeof *z);
-	d = hodge_malloc(c, (size_t)n + 1, sizeof *d);
-	if (!pin || !b || !z || !d)
+	if (hodge_star_diagonal(c, op, 3, "the mixed tet-graph solve") < 0)
+		return -1;
+	S.op = op;
+	S.nf = r->n[2];
+	S.nt = op->n[3];
+	S.normal = r->bc != HODGE_BC_TANGENTIAL;
+	S.u = hodge_malloc(c, (size_t)S.nf + 1, sizeof *S.u);
+	b = hodge_malloc(c, (size_t)S.nt + 1, sizeof *b);
+	gg = hodge_malloc(c, (size_t)S.nt + 1, sizeof *gg);
+	if (!S.u || !b || !gg ||
+	    hodge_csr_select(c, &op->D[2], NULL, 0, r->map[2], S.nf,
+	    &S.Dx) < 0 ||
+	    hodge_csr_select(c, &op->M[2], r->map[2], S.nf, r->map[2], S.nf,
+	    &Mx) < 0 || hodge_csr_lower(c, &Mx, 1, &Ml) < 0 ||
+	    !(S.M = hodge_solver_setup(c, &Ml, NULL, 0, NULL, m + 1)))
 		goto out;
-	if (normal) {
-		int *seen = hodge_calloc(c, op->ncomp + 1, sizeof *seen);
-		if (!seen)
+	/* the preconditioner: L3~ (the substitute for S2^{-1}) with the
+	 * kernel of L3 under r */
+	if (hodge_laplacian(c, op, r, 3, &L3) < 0)
+		goto out;
+	if (S.normal) {
+		if (hodge_harm_basis(c, op, 3, HODGE_BC_NORMAL,
+		    HODGE_HARM_FREE, &info, &K) < 0 ||
+		    !(w = hodge_star_kept(c, op, r, 3, 0)))
 			goto out;
-		for (t = 0; t < nt; t++)
-			if (!seen[tet_comp(op, t)]++)
-				pin[t] = 1;
-		free(seen);
 	}
-	if (assemble(c, op, r, pin, &A) < 0 || !(lu = hodge_lu_factor(c, &A)))
+	if (!(S.P = hodge_solver_setup(c, &L3, K, S.normal ? info.dim : 0, w,
+	    1)))
 		goto out;
 	hodge_phase(c, "factor", NULL);
 	for (j = 0; j < m; j++) {
-		double nb, best = INFINITY;
-		int step;
-
-		for (i = 0; i < nf; i++)
-			b[i] = f ? f[(size_t)j * nf + i] : 0;
-		for (t = 0; t < nt; t++)
-			b[nf + t] = x ? x[(size_t)j * nt + t] : 0;
-		if (normal) {
-			/* off the oriented constants of each component */
-			for (int cc = 0; cc < op->ncomp; cc++) {
-				long double s = 0;
-				long cnt = 0;
-				for (t = 0; t < nt; t++)
-					if (tet_comp(op, t) == cc) {
-						s += (long double)op->orient[t] *
-						    b[nf + t];
-						cnt++;
-					}
-				for (t = 0; cnt && t < nt; t++)
-					if (tet_comp(op, t) == cc)
-						b[nf + t] -= (double)(s / cnt) *
-						    op->orient[t];
-			}
-			for (t = 0; t < nt; t++)
-				if (pin[t])
-					b[nf + t] = 0;
+		/* b = D2_X S2_X^{-1} f - x */
+		memset(b, 0, S.nt * sizeof *b);
+		if (f) {
+			memcpy(S.u, f + (size_t)j * S.nf, S.nf * sizeof *S.u);
+			if (hodge_solver_solve(c, S.M, S.u, 1, NULL, NULL) < 0)
+				goto out;
+			hodge_csr_mul(&S.Dx, S.u, 1, b);
 		}
-		nb = hodge_norm2(b, n);
-		memcpy(z, b, n * sizeof *z);
-		if (hodge_lu_solve(c, lu, z, 1) < 0)
+		for (t = 0; x && t < S.nt; t++)
+			b[t] -= x[(size_t)j * S.nt + t];
+		deflate(&S, b);
+		if (pcg(c, &S, b, gg, &rel, &it) < 0)
 			goto out;
-		/* refinement while it helps */
-		for (step = 0; step < 5; step++) {
-			double nr;
-			residual(&A, z, b, d);
-			nr = hodge_norm2(d, n);
-			if (!(nr < 0.5 * best) || nr == 0) {
-				if (nr < best)
-					best = nr;
-				break;
-			}
-			best = nr;
-			if (hodge_lu_solve(c, lu, d, 1) < 0)
-				goto out;
-			for (i = 0; i < n; i++)
-				z[i] += d[i];
-		}
-		if (nb > 0 && best / nb > worst)
-			worst = best / nb;
-		for (i = 0; i < n; i++)
-			if (!isfinite(z[i])) {
-				hodge_fail(c, HODGE_ENUM, "the mixed tet-graph "
-				    "solve is not finite (column %d)", j + 1);
-				goto out;
-			}
-		if (y)
-			memcpy(y + (size_t)j * nf, z, nf * sizeof *y);
+		total += it;
+		if (rel > worst)
+			worst = rel;
 		if (g)
-			memcpy(g + (size_t)j * nt, z + nf, nt * sizeof *g);
+			memcpy(g + (size_t)j * S.nt, gg, S.nt * sizeof *g);
+		if (y) {
+			/* y = S2_X^{-1} (f - D2_X^T g) */
+			double *yj = y + (size_t)j * S.nf;
+			hodge_csr_tmul(&S.Dx, gg, 1, yj);
+			for (i = 0; i < S.nf; i++)
+				yj[i] = (f ? f[(size_t)j * S.nf + i] : 0) - yj[i];
+			if (hodge_solver_solve(c, S.M, yj, 1, NULL, NULL) < 0)
+				goto out;
+		}
 	}
 	if (resid)
 		*resid = worst;
+	if (c->verbose)
+		hodge_warn(c, "mixed tet-graph solve: %d faces, %d tets, %d "
+		    "columns, %d PCG iterations, residual %.3g", S.nf, S.nt, m,
+		    total, worst);
 	hodge_phase(c, "solve", NULL);
 	rc = 0;
 out:
-	hodge_lu_free(lu);
-	hodge_csr_free(&A);
-	free(pin);
+	hodge_solver_free(S.M);
+	hodge_solver_free(S.P);
+	hodge_csr_free(&S.Dx);
+	hodge_csr_free(&Mx);
+	hodge_csr_free(&Ml);
+	hodge_csr_free(&L3);
+	hodge_harm_info_free(&info);
+	free(S.u);
+	free(K);
+	free(w);
 	free(b);
-	free(z);
-	free(d);
+	free(gg);
 	return rc;
 }
