@@ -82,7 +82,7 @@ galstream() {
 	run galcheck split "$T/paper"
 	assert_success
 	# beta solves its system to round-off
-	awk '/residual alpha/ { sub(";", "", $15); if (!($15 < 1e-12)) exit 1 }' "$T/rep"
+	awk '/residual alpha/ { x = $15; sub(";", "", x); if (!(x + 0 < 1e-12)) exit 1 }' "$T/rep"
 }
 
 @test "galerkin: harmonic bases by both routes, in S1; the eigen route counts the Betti numbers" {
@@ -178,7 +178,7 @@ galstream() {
 		grep -q "bases H2t 1 H2n 1 (stream); potentials stream, $a route" "$T/rep"
 		# the stream potentials' residuals, checked without S2^-1
 		awk '/residual/ { for (i = 1; i <= NF; i++) if ($i == "beta") {
-			x = $(i + 1); sub(";", "", x); if (!(x < 1e-12)) exit 1 } }' "$T/rep"
+			x = $(i + 1); sub(";", "", x); if (!(x + 0 < 1e-12)) exit 1 } }' "$T/rep"
 		run galcheck routes "$T/p1" "$T/p2"
 		assert_success
 	done
