@@ -247,12 +247,17 @@ void hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y);
 
 /* ---- the operators of a mesh (dec/ops.c) ----------------------------- */
 
-/* D_k, diagonal S_k, boundary masks and face tags taken from a set and
- * checked against each other (sizes, diagonality). */
+/* D_k, S_k, boundary masks and face tags taken from a set and checked
+ * against each other (sizes, symmetry).  A star is diagonal (S[d]) or
+ * sparse symmetric (M[d], the Galerkin star of Sec. 5.5), never both:
+ * code that needs a diagonal star asks hodge_star_diagonal first. */
 typedef struct hodge_ops {
 	int n[4];                 /* nv, ne, nf, nt */
 	hodge_csr D[3];           /* D0, D1, D2 */
-	double *S[4];             /* diagonals of S0..S3 */
+	double *S[4];             /* diagonals of S0..S3 (NULL if sparse) */
+	/* a star with off-diagonal entries: both triangles, rows sorted;
+	 * M[d].p NULL when S_d is diagonal */
+	hodge_csr M[4];
 	char kind[4][HODGE_NAMELEN]; /* star kind per dimension */
 	unsigned char *bnd[4];    /* boundary masks (bnd[3] all 0) */
 	int nb[4];                /* boundary simplices per dimension */
@@ -268,8 +273,25 @@ typedef struct hodge_ops {
 
 void hodge_ops_free(hodge_ops *op);
 /* First entry of S_d that is not positive with a finite inverse (-1 if
- * none); count if non-NULL. */
+ * none); count if non-NULL.  Of a sparse star: its diagonal. */
 long hodge_ops_nonpos(const hodge_ops *op, int d, long *count);
+/* The value hodge_ops_nonpos looked at: S_d's i-th diagonal entry. */
+double hodge_star_entry(const hodge_ops *op, int d, long i);
+
+/*
+ * Applying a star, diagonal or sparse, so that one code serves both:
+ * with a diagonal star every function does the arithmetic of the plain
+ * loop it replaces (w[i] * x[i], bit for bit).
+ */
+/* S_d has off-diagonal entries. */
+int hodge_star_sparse(const hodge_ops *op, int d);
+/* 0 if S_d is diagonal, else HODGE_EDATA: "S<d> is not diagonal (kind
+ * K): WHAT is not supported with a non-diagonal star yet". */
+int hodge_star_diagonal(hodge_ctx *c, const hodge_ops *op, int d,
+    const char *what);
+/* y = S_d x for m columns of n_d rows (x and y distinct). */
+void hodge_star_apply(const hodge_ops *op, int d, const double *x, int m,
+    double *y);
 
 /* ---- Laplacians (dec/lap.c) ------------------------------------------ */
 
@@ -293,7 +315,10 @@ typedef struct hodge_restrict {
 int hodge_restrict_make(hodge_ctx *c, const hodge_ops *op, hodge_bc bc,
     const unsigned char *region, hodge_restrict *r);
 void hodge_restrict_free(hodge_restrict *r);
-/* L_{k,X}, lower triangle, indexed by the kept k-simplices of r. */
+/* L_{k,X}, lower triangle, indexed by the kept k-simplices of r.  With
+ * a sparse S_{k-1}, its inverse is the diagonal substitute of Sec. 5.5
+ * (1 / the row sums of |S_{k-1}|): the kernel is the true one, and so
+ * are the eigenpairs with D_{k-1,X}^T S_{k,X} h = 0 (dec/lap.c). */
 int hodge_laplacian(hodge_ctx *c, const hodge_ops *op,
     const hodge_restrict *r, int k, hodge_csr *L);
 
@@ -388,6 +413,12 @@ int hodge_eig_near(hodge_ctx *c, const hodge_csr *A, const double *m,
  */
 int hodge_betti_relative(hodge_ctx *c, const hodge_ops *op,
     const unsigned char *region, int betti[4]);
+
+/* The same against S_k on the k-simplices kept by r, diagonal or sparse
+ * (the Galerkin star: A - sigma S_k factored as a whole). */
+int hodge_eig_star(hodge_ctx *c, const hodge_csr *A, const hodge_ops *op,
+    const hodge_restrict *r, int k, int nev, double sigma, double *vals,
+    double *vecs);
 
 /* ---- cohomology generators (solve/cohom.c) --------------------------- */
 

@@ -1,7 +1,8 @@
 /*
  * split.c - the five parts of a k-form V (k = 1, 2; paper Sec. 3.7):
  *   d alpha    = D_{k-1} P_{k-1}^T alpha        (exact, alpha = 0 on the boundary)
- *   delta beta = S_k^{-1} D_k^T S_{k+1} beta    (coexact, beta tangential)
+ *   delta beta = S_k^{-1} D_k^T S_{k+1} beta    (coexact, beta tangential;
+ *                S_k^{-1} a sparse solve when S_k is not diagonal)
  *   h_t        = H_{k,t} H_{k,t}^T S_k V
  *   h_n        = P_k^T H_{k,n} H_{k,n}^T P_k S_k V
  *   eta        = V - the other four             (exact and coexact)
@@ -38,7 +39,7 @@ hodge_split_free(hodge_split *s)
 
 /* H H^T S x for the m columns of x (n rows), into y (n x m). */
 static void
-project(const double *H, int n, int q, const double *w, const double *x,
+project(const double *H, int n, int q, const hodge_wt *W, const double *x,
     int m, double *y)
 {
 	int j, a, i;
@@ -47,9 +48,7 @@ project(const double *H, int n, int q, const double *w, const double *x,
 	for (j = 0; j < m; j++)
 		for (a = 0; a < q; a++) {
 			const double *h = H + (size_t)a * n;
-			double s = 0;
-			for (i = 0; i < n; i++)
-				s += h[i] * w[i] * x[(size_t)j * n + i];
+			double s = hodge_wt_dot(W, h, x + (size_t)j * n);
 			for (i = 0; i < n; i++)
 				y[(size_t)j * n + i] += s * h[i];
 		}
@@ -83,6 +82,59 @@ sumsq(const double *x, int n, const unsigned char *skip)
  *           d alpha = P2^T (P2 V - c_n - h_n).
  * Called with d alpha (k = 1) or delta beta (k = 2), h_t, h_n in place.
  */
+/*
+ * d alpha of the scalar route for a sparse S2: the interior faces with
+ * the inner product of S2_int = P2 S2 P2^T, onto which V projects (in
+ * S2) as S2_int^{-1} P2 S2 V; less the coexact c_n = S2_int^{-1}
+ * D2_int^T S3 beta_n and h_n:
+ *   d alpha = P2^T (S2_int^{-1} (P2 S2 V - D2_int^T S3 beta_n) - h_n),
+ * one sparse solve with S2_int (refined).  g: D2^T S3 beta_n (all
+ * faces).
+ */
+static int
+sparse_dalpha(hodge_ctx *c, const hodge_ops *op, const double *V, int m,
+    const double *g, hodge_split *s)
+{
+	hodge_restrict rn;
+	hodge_csr Mi, Ml;
+	double *sv = NULL, *u = NULL;
+	int nf = op->n[2], ni, j, i, rc = -1;
+
+	memset(&Mi, 0, sizeof Mi);
+	memset(&Ml, 0, sizeof Ml);
+	if (hodge_restrict_make(c, op, HODGE_BC_NORMAL, NULL, &rn) < 0)
+		return -1;
+	ni = rn.n[2];
+	sv = hodge_malloc(c, (size_t)nf * m + 1, sizeof *sv);
+	u = hodge_malloc(c, (size_t)ni * m + 1, sizeof *u);
+	if (!sv || !u || hodge_csr_select(c, &op->M[2], rn.map[2], ni,
+	    rn.map[2], ni, &Mi) < 0 || hodge_csr_lower(c, &Mi, 1, &Ml) < 0)
+		goto out;
+	hodge_star_apply(op, 2, V, m, sv);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < ni; i++) {
+			size_t x = (size_t)j * nf + rn.idx[2][i];
+			u[(size_t)j * ni + i] = sv[x] - g[x];
+		}
+	hodge_progress_step(c, "d_alpha");
+	if (hodge_solve_refined(c, &Ml, NULL, 0, NULL, u, m, NULL, NULL) < 0)
+		goto out;
+	hodge_progress_step(c, NULL);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < ni; i++) {
+			size_t x = (size_t)j * nf + rn.idx[2][i];
+			s->part[0][x] = u[(size_t)j * ni + i] - s->part[3][x];
+		}
+	rc = 0;
+out:
+	hodge_restrict_free(&rn);
+	hodge_csr_free(&Mi);
+	hodge_csr_free(&Ml);
+	free(sv);
+	free(u);
+	return rc;
+}
+
 static int
 scalar_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
     int m, const hodge_potentials *p, hodge_split *s)
@@ -108,6 +160,11 @@ scalar_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		free(g);
 		return 0;
 	}
+	if (hodge_star_diagonal(c, op, 3, "the scalar route's d alpha of a "
+	    "2-form") < 0) {
+		free(g);
+		return -1;
+	}
 	if (!(t = hodge_malloc(c, (size_t)op->n[3] * m + 1, sizeof *t))) {
 		free(g);
 		return -1;
@@ -118,6 +175,12 @@ scalar_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			t[x] = op->S[3][i] * p->scal[x];
 		}
 	hodge_csr_tmul(&op->D[2], t, m, g);
+	if (hodge_star_sparse(op, 2)) {
+		free(t);
+		x = sparse_dalpha(c, op, V, m, g, s) < 0;
+		free(g);
+		return x ? -1 : 0;
+	}
 	for (j = 0; j < m; j++)
 		for (i = 0; i < nf; i++) {
 			x = (size_t)j * nf + i;
@@ -136,12 +199,17 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 {
 	int n = op->n[k], nkm = op->n[k - 1], j, i, rc = -1;
 	double *full = NULL, *xi = NULL, *yi = NULL;
-	const double *w = op->S[k];
 	hodge_restrict rn;
+	hodge_wt W, Wi;
 
 	memset(s, 0, sizeof *s);
+	memset(&W, 0, sizeof W);
+	memset(&Wi, 0, sizeof Wi);
 	if (hodge_restrict_make(c, op, HODGE_BC_NORMAL, NULL, &rn) < 0)
 		return -1;
+	if (hodge_wt_make(c, op, NULL, k, &W) < 0 ||
+	    hodge_wt_make(c, op, &rn, k, &Wi) < 0)
+		goto out;
 	s->k = k;
 	s->n = n;
 	s->m = m;
@@ -164,31 +232,51 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	if (p->alpha)
 		hodge_csr_mul(&op->D[k - 1], full, m, s->part[0]);
 	/* delta beta: S_k^{-1} D_k^T S_{k+1} beta */
-	for (j = 0; p->beta && j < m; j++)
-		for (i = 0; i < p->nb; i++)
-			full[(size_t)j * p->nb + i] = op->S[k + 1][i] *
-			    p->beta[(size_t)j * p->nb + i];
-	if (p->beta)
+	if (p->beta) {
+		hodge_star_apply(op, k + 1, p->beta, m, full);
 		hodge_csr_tmul(&op->D[k], full, m, s->part[1]);
-	for (j = 0; p->beta && j < m; j++)
-		for (i = 0; i < n; i++)
-			s->part[1][(size_t)j * n + i] /= w[i];
-	/* h_t on all simplices, h_n on the interior ones */
-	project(Ht, n, qt, w, V, m, s->part[2]);
+	}
+	if (p->beta && hodge_star_sparse(op, k)) {
+		/* S_k^{-1} of a sparse star: a sparse solve, refined */
+		hodge_csr Ml;
+		int r;
+
+		if (hodge_csr_lower(c, &op->M[k], 1, &Ml) < 0)
+			goto out;
+		hodge_progress_step(c, "delta_beta");
+		r = hodge_solve_refined(c, &Ml, NULL, 0, NULL, s->part[1], m,
+		    NULL, NULL);
+		hodge_progress_step(c, NULL);
+		hodge_csr_free(&Ml);
+		if (r < 0)
+			goto out;
+	} else
+		for (j = 0; p->beta && j < m; j++)
+			for (i = 0; i < n; i++)
+				s->part[1][(size_t)j * n + i] /= op->S[k][i];
+	/* h_t on all simplices, h_n on the interior ones, each the
+	 * S_k-orthogonal projection (S_{k,int} = P_k S_k P_k^T for h_n) */
+	project(Ht, n, qt, &W, V, m, s->part[2]);
 	for (j = 0; j < m; j++)
 		for (i = 0; i < rn.n[k]; i++)
 			xi[(size_t)j * rn.n[k] + i] =
 			    V[(size_t)j * n + rn.idx[k][i]];
-	{
-		double *wi = hodge_malloc(c, rn.n[k] + 1, sizeof *wi);
-		if (!wi)
+	if (!Wi.M.p)
+		project(Hn, rn.n[k], qn, &Wi, xi, m, yi);
+	else if (qn > 0) {
+		/* a sparse S_k couples interior and boundary simplices:
+		 * the coefficients are <h, V>_{S_k} of h extended by 0 */
+		double *he = hodge_calloc(c, (size_t)n * qn, sizeof *he);
+		if (!he)
 			goto out;
-		for (i = 0; i < rn.n[k]; i++)
-			wi[i] = w[rn.idx[k][i]];
-		project(Hn, rn.n[k], qn, wi, xi, m, yi);
-		free(wi);
+		for (j = 0; j < qn; j++)
+			for (i = 0; i < rn.n[k]; i++)
+				he[(size_t)j * n + rn.idx[k][i]] =
+				    Hn[(size_t)j * rn.n[k] + i];
+		project(he, n, qn, &W, V, m, s->part[3]);
+		free(he);
 	}
-	for (j = 0; j < m; j++)
+	for (j = 0; !Wi.M.p && j < m; j++)
 		for (i = 0; i < rn.n[k]; i++)
 			s->part[3][(size_t)j * n + rn.idx[k][i]] =
 			    yi[(size_t)j * rn.n[k] + i];
@@ -221,6 +309,8 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	rc = 0;
 out:
 	hodge_restrict_free(&rn);
+	hodge_wt_free(&W);
+	hodge_wt_free(&Wi);
 	free(full);
 	free(xi);
 	free(yi);
@@ -250,21 +340,19 @@ measure_column(const hodge_ops *op, int k, const double *V, int j,
     hodge_split *s, double *buf)
 {
 	int n = op->n[k], nkm = op->n[k - 1], nk1 = op->n[k + 1], a, b, i;
-	const double *w = op->S[k], *v = V + (size_t)j * n, *p[HODGE_NPARTS];
+	const double *v = V + (size_t)j * n, *p[HODGE_NPARTS];
 	double *Sp[HODGE_NPARTS], *Sv = buf + (size_t)HODGE_NPARTS * n;
 	double *dv = Sv + n, *de = dv + nk1, *gv = de + nk1, *ge = gv + nkm;
 	long double e, G[HODGE_NPARTS][HODGE_NPARTS], nrm[HODGE_NPARTS];
 	long double a1, a2, b1, b2, vv = 0, svv = 0, fl;
 
-	/* S_k applied once to V and to each part; then the Gram matrix of
-	 * the parts, its upper triangle */
-	for (i = 0; i < n; i++)
-		Sv[i] = w[i] * v[i];
+	/* S_k (diagonal or sparse) applied once to V and to each part;
+	 * then the Gram matrix of the parts, its upper triangle */
+	hodge_star_apply(op, k, v, 1, Sv);
 	for (a = 0; a < HODGE_NPARTS; a++) {
 		p[a] = s->part[a] + (size_t)j * n;
 		Sp[a] = buf + (size_t)a * n;
-		for (i = 0; i < n; i++)
-			Sp[a][i] = w[i] * p[a][i];
+		hodge_star_apply(op, k, p[a], 1, Sp[a]);
 	}
 	e = ldot(v, Sv, n);
 	for (a = 0; a < HODGE_NPARTS; a++)
@@ -381,6 +469,10 @@ hodge_split_newton(hodge_ctx *c, const hodge_ops *op, int k, int normal,
 	memset(s, 0, sizeof *s);
 	memset(&Dm, 0, sizeof Dm);
 	memset(&Dk, 0, sizeof Dk);
+	for (i = k - 1; i <= k + 1; i++)
+		if (hodge_star_diagonal(c, op, i, normal ? "-m normal" :
+		    "-m tangential") < 0)
+			return -1;
 	s->k = k;
 	s->n = n;
 	s->m = m;

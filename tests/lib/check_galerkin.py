@@ -12,6 +12,49 @@ independently with scipy.
                   against S1 on interior simplices) and the lowest
                   Dirichlet scalar eigenvalue (D0^T S1 D0 against S0),
                   printed: "maxwell l1 ... lN dirichlet l0".
+  split STREAM [TOL]
+                  the five parts of the 1-form V that hodge-split wrote
+                  into STREAM with the Galerkin S1, against an independent
+                  decomposition: d alpha and D0 alpha_t by sparse LU
+                  (alpha_t pinned), the harmonic bases as the kernels of
+                  D1^T S2 D1 + S1 D0 D0^T S1 (the identity standing for
+                  S0^-1, so another substitute than the C code's) by
+                  shift-invert eigsh against S1, their dimensions equal
+                  to the Betti numbers; every part within TOL (1e-10) of
+                  |V| in S1, and the stream's parts pairwise S1-orthogonal
+                  (normalized, 1e-12) and summing to V.  Prints the
+                  largest difference and inner product.
+  split2 STREAM [TOL]
+                  the same for the 2-form W with the Galerkin S2: delta
+                  beta from the saddle-point system [S2 D2^T; D2 0] by
+                  sparse LU, d alpha the S2-projection on D1 of the
+                  interior edges (L1n with the identity for S0^-1,
+                  bordered by its kernel), the harmonic bases the kernels
+                  of D2^T S3 D2 + S2 D1 D1^T S2 (all faces, interior
+                  faces) against S2; every part within TOL (1e-10) of |W|
+                  in S2, the stream's parts pairwise S2-orthogonal
+                  (1e-12).
+  extra STREAM K  the potentials of hodge-solve -e -p (with the parts of
+                  hodge-split in STREAM) reproduce their fields with the
+                  sparse stars: D e = the field (all rows), and (S_k x)_X =
+                  D_X^T S_{k+1,X} e on the interior rows X (the codifferential
+                  without S^-1); relative 1e-9.
+  routes STREAM1 STREAM2 [TOL]
+                  the parts of both agree in S_k (S1 or S2, by their
+                  rows) to TOL (1e-10) of |V|.
+  harm STREAM     H1t, H1n, H2t, H2n of the stream, those present (from
+                  hodge-harm, either route): S_k-orthonormal (1e-12),
+                  closed and coclosed (D_k h, D_{k-1}^T S_k h at the kept
+                  simplices, relative 1e-10), the Betti numbers as
+                  dimensions.
+  lap STREAM      L0t, L1t, L1n, L2t of hodge-lap: D_k^T S_{k+1} D_k +
+                  S_k D_{k-1} S~^-1 D_{k-1}^T S_k with the true sparse
+                  stars and S~ the row sums of |S_{k-1}| (relative 1e-13).
+  corrupt STREAM asym|nodiag
+                  the stream on stdout with S1 broken: written as a general
+                  object with its first off-diagonal entry (i,j), i > j,
+                  changed and (j,i) not (asym; named on stderr), or without the
+                  diagonal entry (6,6) (nodiag).
 """
 import sys
 
@@ -75,10 +118,339 @@ def spectrum(path, nev):
     return []
 
 
+def kernel(A, M, want, name, bad):
+    """An M-orthonormal basis of ker A (A, M SPD on the complement), its
+    dimension found from the spectrum: near-zero values against the
+    first nonzero ones."""
+    k = min(want + 3, A.shape[0] - 1)
+    scale = A.diagonal().sum() / M.diagonal().sum()
+    lam, X = sl.eigsh(A.tocsc(), k=k, M=M.tocsc(), sigma=-1e-3 * scale,
+                      which="LM", tol=0)
+    order = np.argsort(lam)
+    lam, X = lam[order], X[:, order]
+    nz = int(np.sum(abs(lam) < 1e-8 * scale))
+    if nz != want:
+        bad.append("%s: %d near-zero eigenvalues (%s), the Betti number is "
+                   "%d" % (name, nz, " ".join("%.3g" % x for x in lam), want))
+    H = X[:, :nz]
+    # eigsh's vectors are M-orthonormal up to its tolerance: once more
+    G = H.T @ (M @ H)
+    if nz:
+        H = H @ np.linalg.inv(np.linalg.cholesky(G)).T
+    return H
+
+
+def split(path, tol=1e-10):
+    o = hodgeio.load(path)
+    S = stars(o)
+    D = [sp.csr_matrix(o["D%d" % d][1]).astype(float) for d in range(3)]
+    b = [np.asarray(o["boundary%d" % d][1]).ravel() != 0 for d in range(3)]
+    b0, b1, b2, _ = np.asarray(o["betti"][1]).ravel().astype(int)
+    iv, ie, iff = (np.where(~b[d])[0] for d in range(3))
+    V = np.asarray(o["V"][1], float)
+    if V.ndim == 1:
+        V = V[:, None]
+    M1, M2 = S[1], S[2]
+    bad = []
+    # harmonic bases, independently: kernels with the identity for S0^-1
+    At = D[1].T @ M2 @ D[1] + M1 @ D[0] @ D[0].T @ M1
+    Ht = kernel(At, M1, b1, "ker L1t", bad)
+    D1i, D0i = D[1][iff][:, ie], D[0][ie][:, iv]
+    M1i = M1[ie][:, ie]
+    An = D1i.T @ M2[iff][:, iff] @ D1i + M1i @ D0i @ D0i.T @ M1i
+    Hn = np.zeros((len(ie), 0))
+    Hn = kernel(An, M1i, b2, "ker L1n", bad)
+    Hne = np.zeros((V.shape[0], Hn.shape[1]))
+    Hne[ie] = Hn
+    # d alpha: the S1-projection on D0 of the interior vertices
+    Da = D[0][:, iv]
+    La = (Da.T @ M1 @ Da).tocsc()
+    # im D0: alpha_t pinned at one vertex per component
+    comp = np.asarray(o["component"][1]).ravel().astype(int)
+    pins = [np.where(comp == c)[0][0] for c in range(1, b0 + 1)]
+    keep = np.setdiff1d(np.arange(D[0].shape[1]), pins)
+    Dt = D[0][:, keep]
+    Lt = (Dt.T @ M1 @ Dt).tocsc()
+    fa, ft = sl.splu(La), sl.splu(Lt)
+    worst = wi = 0
+    for j in range(V.shape[1]):
+        v = V[:, j]
+        sv = M1 @ v
+        nv = np.sqrt(v @ sv)
+        da = Da @ fa.solve(Da.T @ sv)
+        g = Dt @ ft.solve(Dt.T @ sv)
+        ht = Ht @ (Ht.T @ sv)
+        hn = Hne @ (Hne.T @ sv)
+        P = {"d_alpha": da, "delta_beta": v - g - ht, "h_t": ht, "h_n": hn,
+             "eta": g - da - hn}
+        got = {n: np.asarray(o[n][1], float).reshape(V.shape)[:, j]
+               for n in P}
+        for n in P:
+            d = got[n] - P[n]
+            e = np.sqrt(d @ (M1 @ d)) / nv
+            worst = max(worst, e)
+            if not e <= tol:
+                bad.append("column %d: %s differs from scipy's by %.3g of "
+                           "|V| in S1" % (j + 1, n, e))
+        tot = sum(got.values()) - v
+        if np.sqrt(tot @ (M1 @ tot)) > 1e-12 * nv:
+            bad.append("column %d: the parts do not sum to V" % (j + 1))
+        names = list(P)
+        for a in range(5):
+            for c in range(a + 1, 5):
+                x, y = got[names[a]], got[names[c]]
+                nx, ny = np.sqrt(x @ (M1 @ x)), np.sqrt(y @ (M1 @ y))
+                if nx * nx <= 1e-20 * nv * nv or ny * ny <= 1e-20 * nv * nv:
+                    continue
+                ip = abs(x @ (M1 @ y)) / (nx * ny)
+                wi = max(wi, ip)
+                if not ip <= 1e-12:
+                    bad.append("column %d: <%s,%s> = %.3g in S1" %
+                               (j + 1, names[a], names[c], ip))
+    print("max difference %.3g max inner %.3g dims %d %d" %
+          (worst, wi, Ht.shape[1], Hn.shape[1]))
+    return bad
+
+
+def compare(o, got_names, P, M, V, j, tol, bad, acc):
+    """Part by part against P, pairwise inner products, in M."""
+    v = V[:, j]
+    nv = np.sqrt(v @ (M @ v))
+    got = {n: np.asarray(o[n][1], float).reshape(V.shape)[:, j]
+           for n in got_names}
+    for n in got_names:
+        d = got[n] - P[n]
+        e = np.sqrt(d @ (M @ d)) / nv
+        acc[0] = max(acc[0], e)
+        if not e <= tol:
+            bad.append("column %d: %s differs from scipy's by %.3g of |V|"
+                       % (j + 1, n, e))
+    tot = sum(got.values()) - v
+    if np.sqrt(tot @ (M @ tot)) > 1e-12 * nv:
+        bad.append("column %d: the parts do not sum to the field" % (j + 1))
+    for a in range(5):
+        for c in range(a + 1, 5):
+            x, y = got[got_names[a]], got[got_names[c]]
+            nx, ny = np.sqrt(x @ (M @ x)), np.sqrt(y @ (M @ y))
+            if nx * nx <= 1e-20 * nv * nv or ny * ny <= 1e-20 * nv * nv:
+                continue
+            ip = abs(x @ (M @ y)) / (nx * ny)
+            acc[1] = max(acc[1], ip)
+            if not ip <= 1e-12:
+                bad.append("column %d: <%s,%s> = %.3g" %
+                           (j + 1, got_names[a], got_names[c], ip))
+
+
+def split2(path, tol=1e-10):
+    o = hodgeio.load(path)
+    S, D, b = ops(o)
+    b0, b1, b2, _ = np.asarray(o["betti"][1]).ravel().astype(int)
+    iv, ie, iff = (np.where(~b[d])[0] for d in range(3))
+    V = np.asarray(o["W"][1], float)
+    V = V.reshape(V.shape[0], -1)
+    M1, M2, S3 = S[1], S[2], S[3]
+    bad = []
+    At = D[2].T @ S3 @ D[2] + M2 @ D[1] @ D[1].T @ M2
+    Ht = kernel(At, M2, b2, "ker L2t", bad)
+    D2i, D1i, M2i = D[2][:, iff], D[1][iff][:, ie], M2[iff][:, iff]
+    An = D2i.T @ S3 @ D2i + M2i @ D1i @ D1i.T @ M2i
+    Hn = kernel(An, M2i, b1, "ker L2n", bad)
+    Hne = np.zeros((V.shape[0], Hn.shape[1]))
+    Hne[iff] = Hn
+    # d alpha: L1n with the identity for S0^-1, bordered by its kernel
+    Da = D[1][:, ie]
+    D0i, M1i = D[0][ie][:, iv], M1[ie][:, ie]
+    La = Da.T @ M2 @ Da + M1i @ D0i @ D0i.T @ M1i
+    K = kernel(La, M1i, b2, "ker L1n", bad)
+    U = sp.csr_matrix(M1i @ K)
+    fa = sl.splu(sp.bmat([[La, U], [U.T, None]]).tocsc())
+    # delta beta: the saddle point system, all faces (definite K)
+    nf, nt = M2.shape[0], S3.shape[0]
+    fs = sl.splu(sp.bmat([[M2, D[2].T], [D[2], None]]).tocsc())
+    acc = [0, 0]
+    names = ["d_alpha", "delta_beta", "h_t", "h_n", "eta"]
+    for j in range(V.shape[1]):
+        v = V[:, j]
+        sv = M2 @ v
+        a = fa.solve(np.concatenate([Da.T @ sv, np.zeros(K.shape[1])]))
+        da = Da @ a[:len(ie)]
+        db = fs.solve(np.concatenate([np.zeros(nf), D[2] @ v]))[:nf]
+        ht = Ht @ (Ht.T @ sv)
+        hn = Hne @ (Hne.T @ sv)
+        P = {"d_alpha": da, "delta_beta": db, "h_t": ht, "h_n": hn,
+             "eta": v - da - db - ht - hn}
+        compare(o, names, P, M2, V, j, tol, bad, acc)
+    print("max difference %.3g max inner %.3g dims %d %d" %
+          (acc[0], acc[1], Ht.shape[1], Hn.shape[1]))
+    return bad
+
+
+def extra(path, k):
+    o = hodgeio.load(path)
+    S, D, b = ops(o)
+    k = int(k)
+    iv, ie, iff = (np.where(~b[d])[0] for d in range(3))
+    bad = []
+    A = lambda n: np.asarray(o[n][1], float).reshape(o[n][1].shape[0], -1)
+
+    def close(name, got, want):
+        err = abs(got - want).max() / max(abs(want).max(), 1e-300)
+        if not err <= 1e-9:
+            bad.append("%s reproduces its field only to %.3g" % (name, err))
+    if k == 1:
+        close("e_scalar", D[0] @ A("e_scalar"), A("eta"))
+        close("phi_h_n", D[0] @ A("phi_h_n"), A("h_n"))
+        D1i, M2i = D[1][iff][:, ie], S[2][iff][:, iff]
+        for e, f in (("e_vector", "eta"), ("psi_h_t", "h_t")):
+            close(e, D1i.T @ (M2i @ A(e)), (S[1] @ A(f))[ie])
+    else:
+        close("e_vector", D[1] @ A("e_vector"), A("eta"))
+        close("psi_h_n", D[1] @ A("psi_h_n"), A("h_n"))
+        D2i, M2i = D[2][:, iff], S[2][iff][:, iff]
+        for e, f in (("e_scalar", "eta"), ("phi_h_t", "h_t")):
+            close(e, D2i.T @ (S[3] @ A(e)), (S[2] @ A(f))[iff])
+    print("ok")
+    return bad
+
+
+def routes(p1, p2, tol=1e-10):
+    a, b = hodgeio.load(p1), hodgeio.load(p2)
+    names = ["d_alpha", "delta_beta", "h_t", "h_n", "eta"]
+    V = sum(np.asarray(a[n][1], float) for n in names)
+    V = V.reshape(V.shape[0], -1)
+    # S1 or S2, by the rows of the parts
+    M1 = [m for m in stars(a)[1:3] if m.shape[0] == V.shape[0]][0]
+    worst, bad = 0, []
+    for n in names:
+        x = np.asarray(a[n][1], float).reshape(V.shape)
+        y = np.asarray(b[n][1], float).reshape(V.shape)
+        for j in range(V.shape[1]):
+            d, v = x[:, j] - y[:, j], V[:, j]
+            e = np.sqrt(d @ (M1 @ d)) / np.sqrt(v @ (M1 @ v))
+            worst = max(worst, e)
+            if not e <= tol:
+                bad.append("%s column %d: the routes differ by %.3g of |V|"
+                           % (n, j + 1, e))
+    print("%.3g" % worst)
+    return bad
+
+
+def ops(o):
+    S = stars(o)
+    D = [sp.csr_matrix(o["D%d" % d][1]).astype(float) for d in range(3)]
+    b = [np.asarray(o["boundary%d" % d][1]).ravel() != 0 for d in range(3)]
+    return S, D, b
+
+
+def harm(path):
+    o = hodgeio.load(path)
+    S, D, b = ops(o)
+    b0, b1, b2, _ = np.asarray(o["betti"][1]).ravel().astype(int)
+    bad = []
+    done = []
+    for k, bc, want in ((1, "t", b1), (1, "n", b2), (2, "t", b2),
+                        (2, "n", b1)):
+        name = "H%d%s" % (k, bc)
+        if name not in o:
+            continue
+        done.append(name)
+        H = np.asarray(o[name][1], float).reshape(-1, want)
+        keep = [np.arange(S[d].shape[0]) if bc == "t" or d == 3 else
+                np.where(~b[d])[0] for d in range(4)]
+        M = S[k][keep[k]][:, keep[k]]
+        Dk = D[k][keep[k + 1]][:, keep[k]]
+        Dm = D[k - 1][keep[k]][:, keep[k - 1]]
+        G = H.T @ (M @ H)
+        if want and abs(G - np.eye(want)).max() > 1e-12:
+            bad.append("%s: H^T S%d H - I is %.3g" % (name, k, abs(G -
+                       np.eye(want)).max()))
+        for j in range(want):
+            h = H[:, j]
+            sh = M @ h
+            c1 = np.linalg.norm(Dk @ h) / np.linalg.norm(h)
+            c2 = np.linalg.norm(Dm.T @ sh) / np.linalg.norm(sh)
+            if not (c1 <= 1e-10 and c2 <= 1e-10):
+                bad.append("%s column %d: |D%d h| %.3g, |D%d^T S%d h| %.3g "
+                           "(relative)" % (name, j + 1, k, c1, k - 1, k, c2))
+    print(" ".join(done))
+    return bad
+
+
+def lap(path):
+    o = hodgeio.load(path)
+    S, D, b = ops(o)
+    bad = []
+    for k, bc in ((0, "t"), (1, "t"), (1, "n"), (2, "t")):
+        keep = [np.arange(S[d].shape[0]) if bc == "t" else
+                np.where(~b[d])[0] if d < 3 else np.arange(S[3].shape[0])
+                for d in range(4)]
+        Dk = D[k][keep[k + 1]][:, keep[k]]
+        L = Dk.T @ S[k + 1][keep[k + 1]][:, keep[k + 1]] @ Dk
+        if k > 0:
+            Dm = D[k - 1][keep[k]][:, keep[k - 1]]
+            Sk = S[k][keep[k]][:, keep[k]]
+            sub = abs(S[k - 1]).sum(axis=1).A1[keep[k - 1]]
+            L = L + Sk @ Dm @ sp.diags(1 / sub) @ Dm.T @ Sk
+        got = sp.csr_matrix(o["L%d%s" % (k, bc)][1])
+        err = abs(got - L).max() / abs(L).max()
+        if not err <= 1e-13:
+            bad.append("L%d%s differs by %.3g (relative)" % (k, bc, err))
+    print("ok")
+    return bad
+
+
+def corrupt(path, how):
+    text = open(path).read()
+    lines = text.splitlines(keepends=True)
+    out, i = [], 0
+    while i < len(lines):
+        if (lines[i].startswith("%%MatrixMarket") and i + 1 < len(lines)
+                and lines[i + 1].startswith("%hodge name=S1 ")):
+            meta = lines[i + 1]
+            nr, nc, nnz = map(int, lines[i + 2].split())
+            ent = [ln.split() for ln in lines[i + 3:i + 3 + nnz]]
+            i += 3 + nnz
+            if how == "asym":
+                rows, done = [], False
+                for a, b, v in ent:
+                    if a != b:
+                        rows.append([b, a, v])
+                        if not done:  # the first off-diagonal entry
+                            v, done = repr(float(v) * 1.5), True
+                            sys.stderr.write("changed (%s,%s)\n" % (a, b))
+                    rows.append([a, b, v])
+                out.append("%%MatrixMarket matrix coordinate real general\n")
+            else:
+                rows = [r for r in ent if not (r[0] == "6" and r[1] == "6")]
+                out.append(lines[i - 3 - nnz])
+            out.append(meta)
+            out.append("%d %d %d\n" % (nr, nc, len(rows)))
+            out.extend(" ".join(r) + "\n" for r in rows)
+            continue
+        out.append(lines[i])
+        i += 1
+    sys.stdout.write("".join(out))
+    return []
+
+
 def main():
     what, path = sys.argv[1], sys.argv[2]
     if what == "energy":
         bad = energy(path, np.array([float(x) for x in sys.argv[3:6]]))
+    elif what == "split":
+        bad = split(path, *[float(x) for x in sys.argv[3:4]])
+    elif what == "split2":
+        bad = split2(path, *[float(x) for x in sys.argv[3:4]])
+    elif what == "extra":
+        bad = extra(path, sys.argv[3])
+    elif what == "routes":
+        bad = routes(path, sys.argv[3], *[float(x) for x in sys.argv[4:5]])
+    elif what == "harm":
+        bad = harm(path)
+    elif what == "lap":
+        bad = lap(path)
+    elif what == "corrupt":
+        bad = corrupt(path, sys.argv[3])
     else:
         bad = spectrum(path, int(sys.argv[3]))
     for b in bad:
