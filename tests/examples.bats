@@ -3,8 +3,9 @@
 # it (make SMALL=1, the committed coarse meshes, no gmsh), and the errors
 # and orders it finds checked against what was measured (see
 # examples/convergence/README: with the default diagonal star the errors
-# do not converge on these Gmsh meshes; the checks guard the measured
-# levels, not an order that is not there).
+# do not converge on these Gmsh meshes, and those checks guard the
+# measured levels; with the Galerkin star they converge, and its test
+# checks the orders); examples/fig1.
 
 load common
 
@@ -64,6 +65,26 @@ setup_file() {
 	run awk '$2 == 1 && ($4 == "h_t" || $4 == "h_n") && $3 < 0.2 && $6 > 0.12' \
 		"$O/errors.dat"
 	assert_output ""
+}
+
+@test "examples/convergence SMALL=1 STAR=galerkin: the parts converge with the Galerkin star, where the default star's level off" {
+	O=$T/gal
+	make -s -C "$TOP/examples/convergence" SMALL=1 STAR=galerkin OUT="$O" \
+		BIN="$HODGE_BIN" PYTHON="$PYTHON" orders > "$T/log" 2>&1 ||
+		fail "$(cat "$T/log")"
+	# measured (README): median fitted slope 1.29 over the 16 cases and
+	# parts, every finest error below 0.27, and these decrease at every
+	# refinement; the torus' 1-form d_alpha is the exception (its
+	# coarsest mesh is lucky), checked by the median only
+	run "$PYTHON" "$TOP/examples/convergence/errors.py" orders -e 0.3 -M 1.2 \
+		-p shell:eta=1 -p shell:delta_beta=1 -p shell:h_t=1.5 \
+		-p torus:eta=1 -p torus:h_t=1 -p torus:h_n=1.2 "$O/errors.dat"
+	assert_success
+	# the same check fails on the default star's errors
+	run "$PYTHON" "$TOP/examples/convergence/errors.py" orders -M 1.2 \
+		"$BATS_FILE_TMPDIR/out/errors.dat"
+	assert_failure
+	assert_output --partial "median slope"
 }
 
 @test "examples/convergence: a changed field file rebuilds the fields and what follows, not the meshes or operators" {

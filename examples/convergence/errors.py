@@ -4,7 +4,8 @@ observed orders of a study.
 
 usage: errors.py part OPS PARTS EXACT NAMES LABEL > file.err
        errors.py table FILE.err ... > errors.dat
-       errors.py orders [-e MAX] [-m MIN] [-p [CASE:]PART=MIN ...] errors.dat
+       errors.py orders [-e MAX] [-m MIN] [-M MED] [-p [CASE:]PART=MIN ...]
+                        errors.dat
 
 part    OPS is the stream of hodge-ops (vertices, edges, stars), PARTS what
         hodge-split -N wrote, EXACT one object of hodge-field -N whose
@@ -19,8 +20,9 @@ orders  per case and part, the observed order between successive meshes,
         log(e1/e2) / log(h1/h2), and the least-squares slope of log e
         against log h.  Checks (the test suite's), each failure named on
         standard error, exit 1: -e an error above MAX on the finest mesh;
-        -m a fitted slope below MIN, for every part; -p for PART (of every
-        case, or of CASE) a slope below MIN or an error that does not
+        -m a fitted slope below MIN, for every part; -M the median of the
+        fitted slopes of all cases and parts below MED; -p for PART (of
+        every case, or of CASE) a slope below MIN or an error that does not
         decrease from one mesh to the next.
 """
 import io
@@ -28,6 +30,7 @@ import sys
 
 import numpy as np
 import scipy.io
+import scipy.sparse
 
 
 def die(msg):
@@ -42,9 +45,14 @@ def objects(path, want):
     def flush():
         if name in want and chunk is not None:
             m = scipy.io.mmread(io.StringIO("".join(chunk)))
-            # a star is a sparse diagonal: keep its diagonal only
-            found[name] = m.diagonal() if hasattr(m, "diagonal") and \
-                hasattr(m, "tocsr") else m
+            # a diagonal star: its diagonal; a Galerkin star (hodge-ops
+            # -s galerkin, symmetric sparse): the whole matrix
+            if hasattr(m, "tocsr"):
+                m = m.tocsr()
+                found[name] = m.diagonal() if m.nnz == m.shape[0] and \
+                    (m - scipy.sparse.diags(m.diagonal())).nnz == 0 else m
+            else:
+                found[name] = m
     with open(path) as f:
         for line in f:
             if line.startswith("%%MatrixMarket"):
@@ -81,13 +89,18 @@ def part(ops, parts, exact, names, label):
         die("%s: %d columns for %d names" % (exact, ex.shape[1], len(names)))
     n = ex.shape[0]
     k = 1 if n == len(ed) else 2
-    s = np.asarray(o["S%d" % k]).ravel()
+    S = o["S%d" % k]
+    if scipy.sparse.issparse(S):
+        star = S.dot
+    else:
+        s = np.asarray(S).ravel()
+        star = lambda x: s * x
     for i, nm in enumerate(names):
         ph = np.asarray(p[nm]).ravel()
         pe = ex[:, i]
-        ne = np.sqrt(pe @ (s * pe))
+        ne = np.sqrt(pe @ star(pe))
         d = ph - pe
-        err = np.sqrt(d @ (s * d)) / ne
+        err = np.sqrt(d @ star(d)) / ne
         print("%s %d %.6g %s %.6e %.6e" % (label, k, h, nm, ne, err))
 
 
@@ -104,13 +117,15 @@ def table(files):
 
 
 def orders(argv):
-    mins, default, emax = {}, None, None
+    mins, default, emax, med = {}, None, None, None
     args = []
     i = 0
     while i < len(argv):
-        if argv[i] in ("-m", "-p", "-e") and i + 1 < len(argv):
+        if argv[i] in ("-m", "-M", "-p", "-e") and i + 1 < len(argv):
             if argv[i] == "-m":
                 default = float(argv[i + 1])
+            elif argv[i] == "-M":
+                med = float(argv[i + 1])
             elif argv[i] == "-e":
                 emax = float(argv[i + 1])
             else:
@@ -127,7 +142,7 @@ def orders(argv):
                 continue
             c, k, h, nm, ne, err = l.split()
             groups.setdefault((c, k, nm), []).append((float(h), float(err)))
-    bad = []
+    bad, slopes = [], []
     print("# case k part  h:error ...  pairwise orders  fitted slope")
     for (c, k, nm), v in sorted(groups.items()):
         v.sort(reverse=True)
@@ -139,6 +154,7 @@ def orders(argv):
         print("%s k=%s %-10s %s  orders %s  slope %.2f" % (
             c, k, nm, " ".join("%.3g:%.3e" % t for t in v),
             " ".join("%.2f" % q for q in pair), slope))
+        slopes.append(slope)
         if not np.isfinite(es).all():
             bad.append("%s k=%s %s: an error is not finite" % (c, k, nm))
         if emax is not None and not es[-1] <= emax:
@@ -154,6 +170,10 @@ def orders(argv):
             if not slope >= lim:
                 bad.append("%s k=%s %s: slope %.2f below %g" % (
                     c, k, nm, slope, lim))
+    if slopes:
+        print("median slope %.2f of %d" % (np.median(slopes), len(slopes)))
+    if med is not None and not np.median(slopes) >= med:
+        bad.append("median slope %.2f below %g" % (np.median(slopes), med))
     for b in bad:
         sys.stderr.write("errors.py: %s\n" % b)
     sys.exit(1 if bad else 0)
