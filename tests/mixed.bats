@@ -336,3 +336,21 @@ orthogonal() {
 	hodge-split -q -N -F "$T/V.mtx" -B bc -i "$T/lab2" > "$T/d"
 	splitcheck same "$T/c" "$T/d"
 }
+
+@test "mixed split: each part vanishes where its region makes it normal (d_alpha, h_n on N+U; delta_beta, h_t on N)" {
+	mixcheck() { "$PYTHON" "$TESTS/lib/check_mixed.py" "$@"; }
+	for c in "torus-cut:n=2 t=1:2:2" "torus-cut:u=2 t=1:-:2" \
+	    "tee:t=1 n=4 u=2,3:4:2,3,4" "shell2:n=2 u=1:2:all"; do
+		IFS=: read -r m regs an anu <<< "$c"
+		set -- $regs
+		for k in 1 2; do
+			betti "$m" "$k" "$@" > /dev/null
+			mixcheck vanish "$T/$m.ops" "$T/out" "$an" "$anu"
+			orthogonal
+		done
+	done
+	# the check can fail: the parts of another setting
+	betti torus-cut 1 t=rest > /dev/null
+	run mixcheck vanish "$T/torus-cut.ops" "$T/out" 2 2
+	assert_failure
+}

@@ -9,6 +9,12 @@ C code.  A is given by face tags as in relbetti.py ('-' none, 'all').
   check_mixed.py angles OPS STREAM1 STREAM2 NAME [TOL]
       the sines of the principal angles between NAME of both streams (in
       S_k) are below TOL (default 1e-8); prints the largest
+  check_mixed.py vanish OPS PARTS NTAGS NUTAGS
+      the essential conditions of the mixed parts (Sec. 5.3, form
+      convention): d_alpha and h_n vanish on the k-simplices of the
+      closure of N+U, delta_beta and h_t on those of N (1e-12 of the
+      part's largest value); h_n only when h_t is 0, since it is taken
+      in the complement of h_t within their span otherwise
 """
 import sys
 
@@ -98,8 +104,27 @@ def angles(ops, s1, s2, name, tol="1e-8"):
         die("%s: principal angle with sine %g" % (name, sines.max()))
 
 
+def vanish(ops, parts, ntags, nutags):
+    o, p = hodgeio.load(ops), hodgeio.load(parts)
+    k = 1 if np.asarray(p["h_t"][1]).shape[0] == o["D0"][1].shape[0] else 2
+    _, keep_n = keep_sets(o, ntags)
+    _, keep_nu = keep_sets(o, nutags)
+    ht = np.asarray(p["h_t"][1], float)
+    for name, keep in (("d_alpha", keep_nu), ("h_n", keep_nu),
+                       ("delta_beta", keep_n), ("h_t", keep_n)):
+        if name == "h_n" and abs(ht).max() > 0:
+            continue
+        x = np.asarray(p[name][1], float)
+        big = abs(x).max()
+        off = abs(x[~keep[k]]).max() if (~keep[k]).any() else 0
+        if big > 0 and off > 1e-12 * big:
+            die("%s is %g (relative) on the %d-simplices where it must "
+                "vanish" % (name, off / big, k))
+    print("ok")
+
+
 if __name__ == "__main__":
-    cmds = {"basis": basis, "angles": angles}
+    cmds = {"basis": basis, "angles": angles, "vanish": vanish}
     if len(sys.argv) < 2 or sys.argv[1] not in cmds:
         sys.exit(__doc__)
     cmds[sys.argv[1]](*sys.argv[2:])
