@@ -197,16 +197,21 @@ galstream() {
 @test "galerkin: what the stages cannot do with a sparse star yet fails cleanly, naming the star" {
 	galstream torus-cavity.msh "$T/s"
 	fails_cleanly 1 hodge-split -m tangential -i "$T/s"
-	[[ "$stderr" == "hodge-split: S0 is not diagonal (kind galerkin): -m tangential is not supported"* ]] ||
+	[[ "$stderr" == "hodge-split: S0 is not diagonal (kind galerkin): -m tangential: not supported"* ]] ||
 		fail "$stderr"
 	fails_cleanly 1 hodge-split -m normal -f W -i "$T/s"
-	[[ "$stderr" == *"is not diagonal (kind galerkin): -m normal is not supported"* ]] ||
+	[[ "$stderr" == *"is not diagonal (kind galerkin): -m normal: not supported"* ]] ||
 		fail "$stderr"
 	fails_cleanly 1 hodge-split -b n=1 -i "$T/s"
 	[[ "$stderr" == *"is not diagonal (kind galerkin): mixed boundary conditions"* ]] ||
 		fail "$stderr"
+	for c in hodge-harm hodge-solve; do
+		fails_cleanly 1 $c -b n=1 -i "$T/s"
+		[[ "$stderr" == "$c: S0 is not diagonal (kind galerkin): mixed boundary conditions"*": not supported with a non-diagonal star yet" ]] ||
+			fail "$stderr"
+	done
 	fails_cleanly 1 hodge-solve -w t -i "$T/s"
-	[[ "$stderr" == *"(kind galerkin): the Newtonian potential of Sec. 5.2 is not supported"* ]] ||
+	[[ "$stderr" == *"(kind galerkin): the Newtonian potential of Sec. 5.2: not supported"* ]] ||
 		fail "$stderr"
 }
 

@@ -76,7 +76,7 @@ hodge_star_diagonal(hodge_ctx *c, const hodge_ops *op, int d,
 	if (!hodge_star_sparse(op, d))
 		return 0;
 	return hodge_fail(c, HODGE_EDATA, "S%d is not diagonal (kind %s): "
-	    "%s is not supported with a non-diagonal star yet", d,
+	    "%s: not supported with a non-diagonal star yet", d,
 	    op->kind[d][0] ? op->kind[d] : "none", what);
 }
 
