@@ -194,14 +194,27 @@ galstream() {
 	assert_success
 }
 
+@test "galerkin: -m tangential and normal give the five parts' sums (1- and 2-forms)" {
+	galstream torus-cavity.msh "$T/s"
+	for k in 1 2; do
+		f=V; [ $k = 1 ] || f=W
+		hodge-split -q -f $f -i "$T/s" > "$T/five"
+		hodge-split -q -m tangential -f $f -i "$T/s" > "$T/t"
+		run galcheck newton "$T/five" "$T/t" $k tangential
+		assert_success
+		# a normal field: d_alpha + h_n of the five parts
+		"$PYTHON" -c "import sys, numpy, scipy.io, hodgeio
+a = hodgeio.load(sys.argv[1])
+scipy.io.mmwrite(sys.argv[2], numpy.asarray(a['d_alpha'][1], float) +
+                 numpy.asarray(a['h_n'][1], float))" "$T/five" "$T/x.mtx"
+		hodge-split -q -m normal -k $k -F "$T/x.mtx" -i "$T/s" > "$T/n"
+		run galcheck newton "$T/five" "$T/n" $k normal
+		assert_success
+	done
+}
+
 @test "galerkin: what the stages cannot do with a sparse star yet fails cleanly, naming the star" {
 	galstream torus-cavity.msh "$T/s"
-	fails_cleanly 1 hodge-split -m tangential -i "$T/s"
-	[[ "$stderr" == "hodge-split: S0 is not diagonal (kind galerkin): -m tangential is not supported"* ]] ||
-		fail "$stderr"
-	fails_cleanly 1 hodge-split -m normal -f W -i "$T/s"
-	[[ "$stderr" == *"is not diagonal (kind galerkin): -m normal is not supported"* ]] ||
-		fail "$stderr"
 	fails_cleanly 1 hodge-split -b n=1 -i "$T/s"
 	[[ "$stderr" == *"is not diagonal (kind galerkin): mixed boundary conditions"* ]] ||
 		fail "$stderr"

@@ -440,6 +440,125 @@ out:
 }
 
 /*
+ * The specialized inputs with sparse stars: the Newtonian system
+ * L_{k,X} w = S_{k,X} (x - h), x = V on the kept rows, h its harmonic
+ * part (in S_k), with the substitute S~ for S_{k-1}^{-1} of
+ * hodge_laplacian.  Multiplied by S_{k,X}^{-1} it reads
+ *   x - h = S_{k,X}^{-1} D_{k,X}^T S_{k+1,X} D_{k,X} w
+ *         + D_{k-1,X} S~ D_{k-1,X}^T S_{k,X} w,
+ * a curl and a gradient (for k = 1; the other way round for 2-forms),
+ * S_k-orthogonal: the unique split of x - h, whatever S~ is.  So
+ *   part[0] = D_{k-1,X} S~ D_{k-1,X}^T S_{k,X} w   (d delta w)
+ *   part[1] = x - h - part[0]                      (delta d w)
+ * with no inverse of a star; w itself is the substitute's (its D_k w
+ * is the true one), which is why hodge-solve -w refuses a sparse star.
+ */
+static int
+newton_sparse(hodge_ctx *c, const hodge_ops *op, int k, int normal,
+    const double *V, int m, const double *H, int q, hodge_split *s)
+{
+	hodge_restrict r;
+	hodge_csr L, Dm;
+	hodge_wt W;
+	double *own = NULL, *x = NULL, *h = NULL, *b = NULL, *sw = NULL;
+	double *g = NULL, *ws = NULL, *wk = NULL, resid;
+	int n = op->n[k], nx, nm, i, j, a, rc = -1;
+
+	memset(&L, 0, sizeof L);
+	memset(&Dm, 0, sizeof Dm);
+	memset(&W, 0, sizeof W);
+	s->k = k;
+	s->n = n;
+	s->m = m;
+	if (hodge_restrict_make(c, op, normal ? HODGE_BC_NORMAL :
+	    HODGE_BC_TANGENTIAL, NULL, &r) < 0)
+		return -1;
+	nx = r.n[k];
+	nm = r.n[k - 1];
+	if (!H) {
+		hodge_harm_info info;
+
+		if (hodge_harm_basis(c, op, k, r.bc, HODGE_HARM_FREE, &info,
+		    &own) < 0)
+			goto out;
+		q = info.dim;
+		hodge_harm_info_free(&info);
+		H = own;
+	}
+	for (i = 0; i < HODGE_NPARTS; i++)
+		if (!(s->part[i] = hodge_calloc(c, (size_t)n * m + 1,
+		    sizeof *s->part[i])))
+			goto out;
+	x = hodge_malloc(c, (size_t)nx * m + 1, sizeof *x);
+	h = hodge_calloc(c, (size_t)nx * m + 1, sizeof *h);
+	b = hodge_malloc(c, (size_t)nx * m + 1, sizeof *b);
+	sw = hodge_malloc(c, (size_t)nx * m + 1, sizeof *sw);
+	g = hodge_malloc(c, (size_t)nm * m + 1, sizeof *g);
+	if (!x || !h || !b || !sw || !g || hodge_wt_make(c, op, &r, k, &W) < 0)
+		goto out;
+	for (j = 0; j < m; j++)
+		for (i = 0; i < nx; i++)
+			x[(size_t)j * nx + i] = V[(size_t)j * n + r.idx[k][i]];
+	/* h = H H^T S_X x; b = S_X (x - h) */
+	hodge_wt_mul(&W, x, m, b);
+	for (j = 0; j < m; j++)
+		for (a = 0; a < q; a++) {
+			const double *ha = H + (size_t)a * nx;
+			double d = 0;
+			for (i = 0; i < nx; i++)
+				d += ha[i] * b[(size_t)j * nx + i];
+			for (i = 0; i < nx; i++)
+				h[(size_t)j * nx + i] += d * ha[i];
+		}
+	for (size_t z = 0; z < (size_t)nx * m; z++)
+		sw[z] = x[z] - h[z];
+	hodge_wt_mul(&W, sw, m, b);
+	/* L_{k,X} w = b (in b), its kernel H */
+	if (!(wk = hodge_star_subst(c, op, &r, k, 0)) ||
+	    hodge_laplacian(c, op, &r, k, &L) < 0 ||
+	    hodge_solve_kernel(c, &L, H, q, wk, b, m, &resid) < 0)
+		goto out;
+	/* d delta w = D_{k-1,X} S~ D_{k-1,X}^T S_{k,X} w */
+	if (hodge_csr_select(c, &op->D[k - 1], r.map[k], nx, r.map[k - 1], nm,
+	    &Dm) < 0 || !(ws = hodge_star_subst(c, op, &r, k - 1, 1)))
+		goto out;
+	hodge_wt_mul(&W, b, m, sw);
+	hodge_csr_tmul(&Dm, sw, m, g);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < nm; i++)
+			g[(size_t)j * nm + i] *= ws[i];
+	hodge_csr_mul(&Dm, g, m, sw);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < nx; i++) {
+			size_t z = (size_t)j * nx + i, y = (size_t)j * n +
+			    r.idx[k][i];
+			s->part[0][y] = sw[z];
+			s->part[2][y] = h[z];
+			s->part[1][y] = x[z] - h[z] - sw[z];
+		}
+	for (size_t z = 0; z < (size_t)n * m; z++)
+		s->part[4][z] = V[z] - s->part[0][z] - s->part[1][z] -
+		    s->part[2][z];
+	rc = hodge_split_measure(c, op, k, V, m, s);
+out:
+	hodge_restrict_free(&r);
+	hodge_csr_free(&L);
+	hodge_csr_free(&Dm);
+	hodge_wt_free(&W);
+	free(own);
+	free(x);
+	free(h);
+	free(b);
+	free(sw);
+	free(g);
+	free(ws);
+	free(wk);
+	if (rc < 0)
+		hodge_split_free(s);
+	return rc;
+}
+
+/*
  * Specialized inputs (paper Sec. 5.2): a k-form known to be tangential
  * (normal) is V = dd*w + d*d w + h, with the Newtonian potential w of
  * hodge_potential_extra, in three S_k-orthogonal parts
@@ -463,10 +582,9 @@ hodge_split_newton(hodge_ctx *c, const hodge_ops *op, int k, int normal,
 	memset(s, 0, sizeof *s);
 	memset(&Dm, 0, sizeof Dm);
 	memset(&Dk, 0, sizeof Dk);
-	for (i = k - 1; i <= k + 1; i++)
-		if (hodge_star_diagonal(c, op, i, normal ? "-m normal" :
-		    "-m tangential") < 0)
-			return -1;
+	if (hodge_star_sparse(op, k - 1) || hodge_star_sparse(op, k) ||
+	    hodge_star_sparse(op, k + 1))
+		return newton_sparse(c, op, k, normal, V, m, H, q, s);
 	s->k = k;
 	s->n = n;
 	s->m = m;

@@ -39,6 +39,14 @@ independently with scipy.
                   sparse stars: D e = the field (all rows), and (S_k x)_X =
                   D_X^T S_{k+1,X} e on the interior rows X (the codifferential
                   without S^-1); relative 1e-9.
+  newton FIVE SPEC K MODE
+                  the three parts of hodge-split -m tangential|normal in
+                  SPEC against the five parts of hodge-split in FIVE, in
+                  S_k, to 1e-10 of the field: tangential: the first =
+                  d_alpha + h_n + eta, the second = delta_beta, h_t = h_t
+                  (the field is all of FIVE's); normal (the field was
+                  d_alpha + h_n of FIVE): the first = d_alpha, the second
+                  = 0, h_n = h_n.
   routes STREAM1 STREAM2 [TOL]
                   the parts of both agree in S_k (S1 or S2, by their
                   rows) to TOL (1e-10) of |V|.
@@ -313,6 +321,37 @@ def extra(path, k):
     return bad
 
 
+def newton(five, spec, k, mode):
+    a, b = hodgeio.load(five), hodgeio.load(spec)
+    k = int(k)
+    M = stars(a)[k]
+    F = {n: np.asarray(a[n][1], float) for n in
+         ("d_alpha", "delta_beta", "h_t", "h_n", "eta")}
+    first, second = ("grad", "curl") if k == 1 else ("curl", "grad")
+    if mode == "tangential":
+        want = {first: F["d_alpha"] + F["h_n"] + F["eta"],
+                second: F["delta_beta"], "h_t": F["h_t"]}
+        v = sum(F.values())
+    else:
+        want = {first: F["d_alpha"], second: 0 * F["d_alpha"],
+                "h_n": F["h_n"]}
+        v = F["d_alpha"] + F["h_n"]
+    v = v.reshape(v.shape[0], -1)
+    bad, worst = [], 0
+    for n, w in want.items():
+        got = np.asarray(b[n][1], float).reshape(v.shape)
+        w = w.reshape(v.shape)
+        for j in range(v.shape[1]):
+            d = got[:, j] - w[:, j]
+            e = np.sqrt(d @ (M @ d)) / np.sqrt(v[:, j] @ (M @ v[:, j]))
+            worst = max(worst, e)
+            if not e <= 1e-10:
+                bad.append("%s column %d: %.3g of the field off" %
+                           (n, j + 1, e))
+    print("%.3g" % worst)
+    return bad
+
+
 def routes(p1, p2, tol=1e-10):
     a, b = hodgeio.load(p1), hodgeio.load(p2)
     names = ["d_alpha", "delta_beta", "h_t", "h_n", "eta"]
@@ -443,6 +482,8 @@ def main():
         bad = split2(path, *[float(x) for x in sys.argv[3:4]])
     elif what == "extra":
         bad = extra(path, sys.argv[3])
+    elif what == "newton":
+        bad = newton(path, sys.argv[3], sys.argv[4], sys.argv[5])
     elif what == "routes":
         bad = routes(path, sys.argv[3], *[float(x) for x in sys.argv[4:5]])
     elif what == "harm":
