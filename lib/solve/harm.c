@@ -221,9 +221,15 @@ hodge_scalar_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		goto out;
 	if ((d == 0 && bc == HODGE_BC_TANGENTIAL) ||
 	    (d == 3 && bc == HODGE_BC_NORMAL)) {
+		/* the basis names its own step and clears it after: the
+		 * caller's ("alpha_t") goes on naming the solve */
+		char step[sizeof c->pstep];
+
+		memcpy(step, c->pstep, sizeof step);
 		if (hodge_harm_basis(c, op, d, bc, HODGE_HARM_FREE, &info,
 		    &K) < 0 || !(w = hodge_star_subst(c, op, r, d, 0)))
 			goto out;
+		hodge_progress_step(c, step[0] ? step : NULL);
 		q = info.dim;
 	}
 	if (mark)
