@@ -171,7 +171,7 @@ def orders(argv):
                 bad.append("%s k=%s %s: slope %.2f below %g" % (
                     c, k, nm, slope, lim))
     if slopes:
-        print("median slope %.2f of %d" % (np.median(slopes), len(slopes)))
+        print("# median slope %.2f of %d" % (np.median(slopes), len(slopes)))
     if med is not None and not np.median(slopes) >= med:
         bad.append("median slope %.2f below %g" % (np.median(slopes), med))
     for b in bad:
