@@ -210,7 +210,7 @@ EOF
 	cmp "$T/a" "$T/b"
 	# raw appended zlib data of L (offset 0), several blocks of 1000
 	# bytes: a byte of the first block changed, then the block size
-	edit() { "$PYTHON" - "$F/zlib-raw.vtu" "$1" "$2" <<'EOF'
+	edit() { "$PYTHON" - "$F/zlib-raw.vtu" "$@" <<'EOF'
 import struct, sys
 b = bytearray(open(sys.argv[1], "rb").read())
 at = b.index(b"_", b.index(b"<AppendedData")) + 1
@@ -218,8 +218,11 @@ nb = struct.unpack_from("<I", b, at)[0]
 assert nb > 1, "L is one block: the test wants several"
 if sys.argv[3] == "block":
     b[at + 4 * (3 + nb) + 5] ^= 0xff
-else:
+elif sys.argv[3] == "size":
     struct.pack_into("<I", b, at + 4, 1)
+else:   # blocks of one byte, as many as the array's bytes
+    want = 3 * 8 * int(sys.argv[4])
+    struct.pack_into("<III", b, at, want, 1, 1)
 open(sys.argv[2], "wb").write(b)
 print(nb)
 EOF
@@ -230,6 +233,12 @@ EOF
 	nb=$(edit "$T/h.vtu" size)
 	fails_cleanly 1 hodge-field -i "$F/ops" -P "$T/h.vtu:L"
 	assert_stderr_has "point array 'L': compressed header of $nb blocks of 1 bytes"
+	# blocks of one byte, as many as the array has: their sizes, read
+	# from what follows, run past the file
+	edit "$T/c.vtu" count "$(hodge-get -i "$F/ops" -l | awk '$1 == "vertices" { split($5, a, "x"); print a[1] }')" > /dev/null
+	fails_cleanly 1 hodge-field -i "$F/ops" -P "$T/c.vtu:L"
+	assert_stderr_has "hodge-field: $T/c.vtu:5: point array 'L': "
+	assert_stderr_has "more than the file"
 }
 
 # broken FILE: a variant of $F/ascii.vtu, $F/binary.vtu or $F/raw.vtu made by a

@@ -364,6 +364,10 @@ bytes_of(struct vtu *f, int e, struct b64 *s, long off, size_t want,
 		    (unsigned long long)bs, (unsigned long long)w[2], want);
 	if (nb == 0)
 		return 0;
+	/* the sizes of nb blocks must fit in the file before they are read */
+	if (nb > f->d.len / (size_t)f->hsize)
+		return bad(f, e, "%s: compressed header of %llu blocks, more "
+		    "than the file holds", lab, (unsigned long long)nb);
 	if (!(csz = hodge_malloc(f->d.c, (size_t)nb, sizeof *csz)))
 		return -1;
 	for (b = 0; b < nb; b++) {
