@@ -50,6 +50,9 @@ typedef struct hodge_ctx {
 	FILE *log;        /* where warnings and notes go (stderr) */
 	int verbose;      /* -v: a line per phase on the log (hodge_phase) */
 	int solver;       /* hodge_solver_method of the scalar solves */
+	int indefinite;   /* a star with negative entries is in use: the
+	                   * Laplacians are symmetric indefinite (auto
+	                   * solver: umfpack; no eigen route) */
 	double t0;        /* wall clock of the last phase mark */
 	int caching;      /* hodge_cache_begin: keep solvers for reuse */
 	struct hodge_solver *cache; /* those kept, newest first */
@@ -275,6 +278,9 @@ void hodge_ops_free(hodge_ops *op);
 /* First entry of S_d that is not positive with a finite inverse (-1 if
  * none); count if non-NULL.  Of a sparse star: its diagonal. */
 long hodge_ops_nonpos(const hodge_ops *op, int d, long *count);
+/* The same for the entries that are 0 or not finite, or whose inverse
+ * is not: the non-positive entries that are not plainly negative. */
+long hodge_ops_noinv(const hodge_ops *op, int d, long *count);
 /* The value hodge_ops_nonpos looked at: S_d's i-th diagonal entry. */
 double hodge_star_entry(const hodge_ops *op, int d, long i);
 
@@ -337,6 +343,19 @@ hodge_factor *hodge_factor_chol(hodge_ctx *c, const hodge_csr *A,
 int hodge_factor_solve(hodge_ctx *c, hodge_factor *f, double *B, int ncol);
 void hodge_factor_free(hodge_factor *f);
 
+/*
+ * Sparse LU with pivoting (UMFPACK) of the symmetric matrix whose lower
+ * triangle is A: the backend of symmetric indefinite systems (solve/lu.c).
+ * Never prints.  A singular matrix, or one whose reciprocal condition
+ * estimate *rcond (Info[UMFPACK_RCOND]) is below about 2e-13, is
+ * HODGE_ENUM naming the estimate.
+ */
+typedef struct hodge_lu hodge_lu;
+hodge_lu *hodge_lu_factor(hodge_ctx *c, const hodge_csr *A, double *rcond);
+/* Solve A X = B in place; B is n x ncol, column-major. */
+int hodge_lu_solve(hodge_ctx *c, hodge_lu *f, double *B, int ncol);
+void hodge_lu_free(hodge_lu *f);
+
 /* ---- solvers (solve/solver.c, solve/amg.c) ------------------------- */
 
 /*
@@ -348,12 +367,17 @@ void hodge_factor_free(hodge_factor *f);
  * (sparse Cholesky) or AMG (hypre BoomerAMG-CG, built in unless make
  * HYPRE=0), auto = AMG from HODGE_AMG_FROM unknowns when built in and
  * ncols (the columns to be solved; 0 if not known) is at most
- * HODGE_AMG_MAXCOLS.  Refinement on the residual of
- * the singular system (long double) brings either to working precision.
+ * HODGE_AMG_MAXCOLS; UMFPACK (sparse LU with pivoting) for a symmetric
+ * indefinite L, which auto takes when c->indefinite is set (and only
+ * then: AMG-CG and Cholesky need a definite system, and refuse one when
+ * c->indefinite is set).  Refinement on the residual of the singular
+ * system (long double) brings any of them to working precision.  The
+ * weights w only choose the canonical solution: their magnitudes are
+ * used, so an indefinite star's diagonal may be passed as it is.
  */
 typedef enum {
 	HODGE_SOLVER_AUTO = 0, HODGE_SOLVER_CHOLMOD, HODGE_SOLVER_AMG,
-	HODGE_NSOLVERS
+	HODGE_SOLVER_UMFPACK, HODGE_NSOLVERS
 } hodge_solver_method;
 extern const char *const hodge_solver_name[HODGE_NSOLVERS];
 typedef struct hodge_solver hodge_solver;
@@ -367,6 +391,8 @@ typedef struct hodge_solver_info {
 	int steps;        /* refinement steps of the last solve */
 	double resid;     /* worst |B - L X| / |B| of the last solve */
 	int reused;       /* set up before, for the same system (cache) */
+	double rcond;     /* umfpack: reciprocal condition estimate of the
+	                   * pinned system (0: another backend) */
 } hodge_solver_info;
 
 int hodge_solver_available(hodge_solver_method m);

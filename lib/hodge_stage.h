@@ -322,6 +322,19 @@ int hodge_stage_field(hodge_ctx *c, const hodge_common *co,
     const char *needs, hodge_set *in, hodge_ops *op, int *k, double **V,
     int *m, char *tag, size_t taglen);
 
+/*
+ * The stars S_lo..S_hi of a stage that can work with an indefinite
+ * diagonal star (negative entries): an entry without a finite inverse
+ * is HODGE_ENUM ("needs" says what needs them); negative entries of a
+ * diagonal star set c->indefinite (the solves go to UMFPACK) with a
+ * note naming the star, the count and the first entry; of a sparse
+ * star they are HODGE_ENUM.  allow 0: negative entries are refused as
+ * well, with "needs" as the reason (the eigen route).  Returns 1 if negative
+ * entries were taken, 0 if none, -1 on refusal.
+ */
+int hodge_stage_stars(hodge_ctx *c, const hodge_ops *op, int lo, int hi,
+    const char *from, const char *needs, int allow);
+
 /* The Laplacians or spaces a command is asked for, in order, each once. */
 #define HODGE_MAXSPEC 16
 typedef struct hodge_specs {

@@ -48,6 +48,27 @@ hodge_ops_nonpos(const hodge_ops *op, int d, long *count)
 	return first;
 }
 
+/* The first entry of S_d that is 0, not finite, or of an inverse that
+ * is not finite (-1 if none): what no solver can divide by, whatever
+ * its sign; count if non-NULL. */
+long
+hodge_ops_noinv(const hodge_ops *op, int d, long *count)
+{
+	long i, first = -1, n = 0;
+
+	for (i = 0; i < op->n[d]; i++) {
+		double v = hodge_star_entry(op, d, i);
+		if (v == 0 || !isfinite(v) || !isfinite(1 / v)) {
+			if (first < 0)
+				first = i;
+			n++;
+		}
+	}
+	if (count)
+		*count = n;
+	return first;
+}
+
 /* The diagonal entry (i,i) of S_d. */
 double
 hodge_star_entry(const hodge_ops *op, int d, long i)

@@ -5,8 +5,10 @@
  *
  * The singular system is made definite by pinning q unknowns where the
  * kernel is largest (hodge_pick_pins); the pinned matrix goes to a
- * backend, sparse Cholesky (CHOLMOD, factor.c) or BoomerAMG-preconditioned
- * CG (hypre, amg.c, when built with HYPRE=1); iterative refinement on
+ * backend, sparse Cholesky (CHOLMOD, factor.c), BoomerAMG-preconditioned
+ * CG (hypre, amg.c, when built with HYPRE=1), or for a symmetric
+ * indefinite system sparse LU with pivoting (UMFPACK, lu.c); iterative
+ * refinement on
  * the residual of the singular system itself, accumulated in long
  * double, brings either to working precision: a backend only has to
  * reduce the residual by a fair factor at each step.
@@ -19,7 +21,7 @@
 #include "impl.h"
 
 const char *const hodge_solver_name[HODGE_NSOLVERS] = {
-	"auto", "cholmod", "amg"
+	"auto", "cholmod", "amg", "umfpack"
 };
 
 /* Unknowns from which the automatic choice takes AMG, when built in.
@@ -54,6 +56,7 @@ struct hodge_solver {
 	hodge_csr Lr;         /* the pinned system */
 	hodge_factor *F;
 	hodge_amg *A;
+	hodge_lu *U;
 	hodge_solver_info info;
 };
 
@@ -131,6 +134,7 @@ hodge_solver_free(hodge_solver *s)
 		return;
 	hodge_factor_free(s->F);
 	hodge_amg_free(s->A);
+	hodge_lu_free(s->U);
 	hodge_csr_free(&s->Lr);
 	hodge_csr_free(&s->own);
 	free(s->K0);
@@ -142,13 +146,17 @@ hodge_solver_free(hodge_solver *s)
 	free(s);
 }
 
-/* The backend: c->solver, or for auto AMG on large systems with few
- * columns (each column is a CG solve, a CHOLMOD solve is cheap). */
+/* The backend: c->solver, or for auto UMFPACK on an indefinite system
+ * (the only one of the three that pivots), else AMG on large systems
+ * with few columns (each column is a CG solve, a CHOLMOD solve is
+ * cheap). */
 static hodge_solver_method
 pick(const hodge_ctx *c, int n, int ncols)
 {
 	if (c->solver != HODGE_SOLVER_AUTO)
 		return (hodge_solver_method)c->solver;
+	if (c->indefinite)
+		return HODGE_SOLVER_UMFPACK;
 	return n >= HODGE_AMG_FROM && ncols <= HODGE_AMG_MAXCOLS &&
 	    hodge_amg_available() ? HODGE_SOLVER_AMG : HODGE_SOLVER_CHOLMOD;
 }
@@ -165,6 +173,16 @@ hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	if (m == HODGE_SOLVER_AMG && !hodge_amg_available()) {
 		hodge_fail(c, HODGE_EUSAGE, "the AMG solver is not built in "
 		    "(it needs libhypre-dev; make HYPRE=0 was used)");
+		return NULL;
+	}
+	if (c->indefinite && (m == HODGE_SOLVER_AMG ||
+	    m == HODGE_SOLVER_CHOLMOD)) {
+		/* CG on an indefinite matrix may break down or stall, and
+		 * Cholesky has no pivot for a negative one: say so now */
+		hodge_fail(c, HODGE_ENUM, "--solver %s needs a definite "
+		    "system, but the star has negative entries: the "
+		    "Laplacians are indefinite (use --solver umfpack or auto)",
+		    hodge_solver_name[m]);
 		return NULL;
 	}
 	m = pick(c, n, ncols);
@@ -186,7 +204,11 @@ hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	/* the basis as given may have lost some orthonormality */
 	if (q > 0) {
 		memcpy(s->K, K, (size_t)n * q * sizeof *s->K);
-		memcpy(s->w, w, (size_t)n * sizeof *s->w);
+		/* magnitudes: the weights only choose the canonical
+		 * solution, and an indefinite star's diagonal can make
+		 * <k, k>_w vanish */
+		for (i = 0; i < n; i++)
+			s->w[i] = fabs(w[i]);
 		if (hodge_orthonormalize(c, s->K, n, q, s->w) < 0 ||
 		    hodge_pick_pins(c, s->K, n, q, s->idx, &cond) < 0)
 			goto fail;
@@ -210,6 +232,12 @@ hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	if (s->nr > 0 && m == HODGE_SOLVER_AMG &&
 	    !(s->A = hodge_amg_setup(c, &s->Lr, HODGE_AMG_TOL)))
 		goto fail;
+	/* the pinned system is non-singular exactly when ker L has the q
+	 * dimensions of K: a singular LU is a kernel the Betti numbers do
+	 * not account for */
+	if (s->nr > 0 && m == HODGE_SOLVER_UMFPACK &&
+	    !(s->U = hodge_lu_factor(c, &s->Lr, &s->info.rcond)))
+		goto fail;
 	return s;
 fail:
 	hodge_solver_free(s);
@@ -232,6 +260,8 @@ inner(hodge_ctx *c, hodge_solver *s, double *B, int m)
 		return 0;
 	if (s->F)
 		return hodge_factor_solve(c, s->F, B, m);
+	if (s->U)
+		return hodge_lu_solve(c, s->U, B, m);
 	if (hodge_amg_solve(c, s->A, B, m, &it) < 0)
 		return -1;
 	s->info.iters += it;

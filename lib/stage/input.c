@@ -336,22 +336,57 @@ hodge_stage_simplices(hodge_ctx *c, hodge_set *set, const char *name, int nc,
 	return s;
 }
 
+static const char *const simplex[4] = {"vertex", "edge", "face", "tet"};
+
+int
+hodge_stage_stars(hodge_ctx *c, const hodge_ops *op, int lo, int hi,
+    const char *from, const char *needs, int allow)
+{
+	int d, any = 0;
+
+	for (d = lo < 0 ? 0 : lo; d <= hi && d < 4; d++) {
+		long n, first = hodge_ops_noinv(op, d, &n);
+		const char *kind = op->kind[d][0] ? op->kind[d] : "no kind";
+
+		if (first >= 0)
+			return hodge_fail(c, HODGE_ENUM, "S%d has non-positive "
+			    "entries: %s %ld is %g, with no finite inverse: %s "
+			    "stars of finite non-zero entries (make the stream "
+			    "with hodge-ops -s auto)", d, simplex[d], first + 1,
+			    hodge_star_entry(op, d, first), needs);
+		if ((first = hodge_ops_nonpos(op, d, &n)) < 0)
+			continue;
+		if (!allow || hodge_star_sparse(op, d))
+			return hodge_fail(c, HODGE_ENUM, "%s: S%d (%s) has %ld "
+			    "negative entries (first: %s %ld, %g): %s", from, d,
+			    kind, n, simplex[d], first + 1,
+			    hodge_star_entry(op, d, first), allow ? "a sparse "
+			    "star with negative entries is not supported" :
+			    needs);
+		hodge_warn(c, "%s: S%d (%s) has %ld negative entries of %d "
+		    "(first: %s %ld, %g): the Laplacians are indefinite, "
+		    "solved by LU (umfpack); inner products are in an "
+		    "indefinite form, not an energy", from, d, kind, n,
+		    op->n[d], simplex[d], first + 1,
+		    hodge_star_entry(op, d, first));
+		c->indefinite = any = 1;
+	}
+	return any;
+}
+
 int
 hodge_stage_field(hodge_ctx *c, const hodge_common *co, const char *needs,
     hodge_set *in, hodge_ops *op, int *k, double **V, int *m, char *tag,
     size_t taglen)
 {
-	int i;
 
 	if (hodge_stage_read(c, co->input, in) < 0 ||
 	    hodge_ops_load(c, in, co->input ? co->input : "<stdin>", op) < 0 ||
 	    hodge_field_get(c, in, op, co->field, co->file, k, V, m) < 0)
 		return -1;
-	for (i = *k - 1; i <= *k + 1; i++)
-		if (hodge_ops_nonpos(op, i, NULL) >= 0)
-			return hodge_fail(c, HODGE_ENUM, "S%d has non-positive "
-			    "entries: %s positive stars (make the stream with "
-			    "hodge-ops -s auto)", i, needs);
+	if (hodge_stage_stars(c, op, *k - 1, *k + 1, co->input ? co->input :
+	    "<stdin>", needs, 1) < 0)
+		return -1;
 	hodge_field_tag(co->file ? co->file : co->field, *V,
 	    (size_t)op->n[*k] * *m, tag, taglen);
 	return 0;

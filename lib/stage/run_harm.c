@@ -25,26 +25,27 @@ now(void)
 	return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
-/* The stars a Laplacian of degree k uses must be positive. */
+/*
+ * The stars a Laplacian of degree k uses: positive, or with negative
+ * entries for the eigen-free route (its scalar solves take LU); the
+ * eigen route's shift-invert needs a definite mass S_k (and L_k), and
+ * mixed conditions apply an eigensolve too (split/mixed.c).
+ */
 static int
-check_stars(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
-    const char *from)
+check_stars(hodge_ctx *c, const hodge_harm_args *o, const hodge_ops *op,
+    int k, hodge_bc bc, const char *from, int mixed)
 {
-	int d;
+	char why[256];
+	int free_ok = o->route == HODGE_HARM_FREE && !o->spectrum && !mixed;
 
-	for (d = k > 0 ? k - 1 : 0; d <= k + 1 && d < 4; d++) {
-		long n, first = hodge_ops_nonpos(op, d, &n);
-		if (first >= 0)
-			return hodge_fail(c, HODGE_ENUM, "%s: S%d (%s) has %ld "
-			    "non-positive entries (first: %s %ld, %g): L%d%c "
-			    "would be indefinite and its kernel meaningless; "
-			    "make the stream with hodge-ops -s auto", from, d,
-			    op->kind[d][0] ? op->kind[d] : "no kind", n,
-			    setname[d], first + 1,
-			    hodge_star_entry(op, d, first), k,
-			    bc == HODGE_BC_TANGENTIAL ? 't' : 'n');
-	}
-	return 0;
+	snprintf(why, sizeof why, "L%d%c would be indefinite, and %s needs a "
+	    "definite mass S%d (shift-invert): %s", k, bc ==
+	    HODGE_BC_TANGENTIAL ? 't' : 'n', mixed ? "a mixed basis" :
+	    o->spectrum ? "-S" : "the eigen route", k, mixed ? "make the "
+	    "stream with hodge-ops -s auto" : o->spectrum ? "no spectrum of "
+	    "an indefinite star" : "use -a free, the eigen-free route");
+	return hodge_stage_stars(c, op, k - 1, k + 1, from, why, free_ok) < 0 ?
+	    -1 : 0;
 }
 
 /* Write an n x m dense object and, for restricted rows, the row map. */
@@ -219,7 +220,8 @@ mixed(hodge_ctx *c, const hodge_harm_args *o, hodge_set *set,
 		char name[32];
 
 		snprintf(name, sizeof name, "H%d%c_mixed", k, nrm ? 'n' : 't');
-		if (check_stars(c, op, k, o->sp.bc[i], o->input ? o->input : "<stdin>") < 0 ||
+		if (check_stars(c, o, op, k, o->sp.bc[i], o->input ?
+		    o->input : "<stdin>", 1) < 0 ||
 		    hodge_harm_mixed(c, op, k, nrm ? nuf : nf, nrm ? "N+U" :
 		    "N", o->route, &H, &dim, betti) < 0)
 			goto out;
@@ -286,7 +288,8 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 		o.sp.n = 0;
 	}
 	for (i = 0; i < o.sp.n; i++)
-		if (check_stars(&c, &op, o.sp.k[i], o.sp.bc[i], from) < 0)
+		if (check_stars(&c, &o, &op, o.sp.k[i], o.sp.bc[i], from,
+		    0) < 0)
 			goto out;
 	for (i = 0; i < o.sp.n; i++) {
 		char bcl = o.sp.bc[i] == HODGE_BC_TANGENTIAL ? 't' : 'n';

@@ -191,6 +191,8 @@ hodge_phase(hodge_ctx *c, const char *name, const struct hodge_solver *what)
 			if (i->tol > 0)
 				fprintf(c->log, " tol %.0e iterations %ld",
 				    i->tol, i->iters);
+			if (i->method == HODGE_SOLVER_UMFPACK)
+				fprintf(c->log, " rcond %.3g", i->rcond);
 			fprintf(c->log, " refinement %d residual %.3g",
 			    i->steps, i->resid);
 		}
