@@ -344,10 +344,15 @@ measure_column(const hodge_ops *op, int k, const double *V, int j,
 	double *Sp[HODGE_NPARTS], *Sv = buf + (size_t)HODGE_NPARTS * n;
 	double *dv = Sv + n, *de = dv + nk1, *gv = de + nk1, *ge = gv + nkm;
 	long double e, G[HODGE_NPARTS][HODGE_NPARTS], nrm[HODGE_NPARTS];
+	long double nsq[HODGE_NPARTS];
+	int indef = !hodge_star_sparse(op, k) && hodge_ops_nonpos(op, k,
+	    NULL) >= 0;
 	long double a1, a2, b1, b2, vv = 0, svv = 0, fl;
 
 	/* S_k (diagonal or sparse) applied once to V and to each part;
-	 * then the Gram matrix of the parts, its upper triangle */
+	 * then the Gram matrix of the parts, its upper triangle.  A
+	 * diagonal S_k with negative entries: hodge-split.1, "INDEFINITE
+	 * STARS" */
 	hodge_star_apply(op, k, v, 1, Sv);
 	for (a = 0; a < HODGE_NPARTS; a++) {
 		p[a] = s->part[a] + (size_t)j * n;
@@ -358,10 +363,24 @@ measure_column(const hodge_ops *op, int k, const double *V, int j,
 	for (a = 0; a < HODGE_NPARTS; a++)
 		for (b = a; b < HODGE_NPARTS; b++)
 			G[a][b] = G[b][a] = ldot(p[a], Sp[b], n);
+	for (a = 0; a < HODGE_NPARTS; a++)
+		nsq[a] = G[a][a];
+	if (indef) {
+		/* an indefinite S_k is no norm: sizes in |S_k|, the
+		 * products (G) and energies (signed) stay in S_k */
+		const double *w = op->S[k];
+
+		for (e = 0, i = 0; i < n; i++)
+			e += fabsl((long double)w[i]) * v[i] * v[i];
+		for (a = 0; a < HODGE_NPARTS; a++)
+			for (nsq[a] = 0, i = 0; i < n; i++)
+				nsq[a] += fabsl((long double)w[i]) * p[a][i] *
+				    p[a][i];
+	}
 	for (a = 0; a < HODGE_NPARTS; a++) {
-		nrm[a] = sqrtl(G[a][a]);
+		nrm[a] = sqrtl(nsq[a]);
 		s->energy[j * HODGE_NPARTS + a] = e > 0 ?
-		    (double)(nrm[a] * nrm[a] / e) : 0;
+		    (double)(G[a][a] / e) : 0;
 		/* a part at round-off level has no direction */
 		if (nrm[a] * nrm[a] <= 1e-20 * e)
 			nrm[a] = 0;

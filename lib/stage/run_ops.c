@@ -1,12 +1,26 @@
 /*
  * run_ops.c - the work of hodge-ops, on its parsed arguments.
  */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "hodge_stage.h"
 
 static const char *prog;
+
+/* Entries of S_d that are 0 or not finite, or whose inverse is not. */
+static int
+noinv(const hodge_star *s, int d, int n)
+{
+	int i, z = 0;
+
+	for (i = 0; i < n; i++)
+		if (s->s[d][i] == 0 || !isfinite(s->s[d][i]) ||
+		    !isfinite(1 / s->s[d][i]))
+			z++;
+	return z;
+}
 
 static void
 summary(hodge_ctx *c, const hodge_ops_args *o, const hodge_mesh *m,
@@ -40,6 +54,10 @@ summary(hodge_ctx *c, const hodge_ops_args *o, const hodge_mesh *m,
 		hodge_warn(c, "star: %s%s (the signed circumcentric star is "
 		    "positive)", hodge_star_name(s->kind[0]),
 		    o->star == HODGE_STAR_AUTO ? ", chosen by auto" : "");
+	else if (s->kind[0] == HODGE_STAR_CIRCUM && !o->indefinite)
+		hodge_warn(c, "star: circumcentric, indefinite (asked for "
+		    "explicitly); negative entries:%s; the stages solve its "
+		    "Laplacians by LU and refuse the eigen route", why);
 	else if (s->kind[0] == HODGE_STAR_CIRCUM)
 		hodge_warn(c, "star: circumcentric, NOT positive (allowed by "
 		    "-I); non-positive entries:%s", why);
@@ -79,13 +97,29 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 	if (hodge_star_build(&c, &k, o.star, &s) < 0)
 		goto out;
 	hodge_phase(&c, "assemble", NULL);
+	/* an explicit -s circumcentric whose only fault is negative
+	 * entries is written: the stages solve its indefinite Laplacians
+	 * by LU (hodge-ops.1); entries of 0 (cospherical vertices) or not
+	 * finite have no inverse, and any other kind's non-positive
+	 * entries mean degenerate simplices: those still need -I */
 	for (d = 0; d < 4; d++)
-		if (s.nonpos[d] && !o.indefinite) {
-			hodge_fail(&c, HODGE_ENUM, "%s: the %s star S%d has %d "
-			    "of %d entries non-positive: the Laplacians would "
-			    "be indefinite (use -s auto, or -I to write it "
-			    "anyway)", m.name, hodge_star_name(s.kind[d]), d,
-			    s.nonpos[d], k.n[d]);
+		if (s.nonpos[d] && !o.indefinite && !(o.star ==
+		    HODGE_STAR_CIRCUM && noinv(&s, d, k.n[d]) == 0)) {
+			if (o.star == HODGE_STAR_CIRCUM)
+				hodge_fail(&c, HODGE_ENUM, "%s: the "
+				    "circumcentric star S%d has %d of %d "
+				    "entries 0 or not finite (cospherical or "
+				    "degenerate simplices), which no stage can "
+				    "invert (use -s auto, or -I to write it "
+				    "anyway)", m.name, d, noinv(&s, d, k.n[d]),
+				    k.n[d]);
+			else
+				hodge_fail(&c, HODGE_ENUM, "%s: the %s star S%d "
+				    "has %d of %d entries non-positive: the "
+				    "Laplacians would be indefinite (use -s "
+				    "auto, or -I to write it anyway)", m.name,
+				    hodge_star_name(s.kind[d]), d, s.nonpos[d],
+				    k.n[d]);
 			goto out;
 		}
 	summary(&c, &o, &m, &k, &s);

@@ -57,6 +57,29 @@ group(const hodge_split_args *o, int k, const char **names, unsigned *masks)
 	}
 }
 
+/* The report line of a star with negative entries (hodge_stage_stars
+ * let only a diagonal one through, and the solvers only UMFPACK): what
+ * its figures are. */
+static void
+indefinite(FILE *f, const char *pre, const hodge_ops *op, int k)
+{
+	int d, any = 0;
+	long n;
+
+	for (d = k - 1; d <= k + 1; d++) {
+		if (hodge_ops_nonpos(op, d, &n) < 0)
+			continue;
+		fprintf(f, "%s%s S%d %s %ld negative of %d", any ? "," : pre,
+		    any ? "" : "star indefinite:", d, op->kind[d], n,
+		    op->n[d]);
+		any = 1;
+	}
+	if (any)
+		fprintf(f, "; solves umfpack (LU with pivoting); energy and "
+		    "inner are in the indefinite S%d form, normalized by "
+		    "|S%d|: not an energy or a norm\n", k, k);
+}
+
 static void
 report(FILE *f, const char *pre, const hodge_split_args *o, const hodge_ops *op,
     const hodge_split *s, int qt, int qn, const char *hfrom,
@@ -100,6 +123,7 @@ report(FILE *f, const char *pre, const hodge_split_args *o, const hodge_ops *op,
 		    pot->steps[1]);
 	}
 	fputc('\n', f);
+	indefinite(f, pre, op, k);
 	for (j = 0; j < s->m; j++) {
 		double worst = 0;
 		fprintf(f, "%scolumn %d energy", pre, j + 1);
@@ -168,6 +192,19 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	    tag, sizeof tag) < 0)
 		goto out;
 	hodge_phase(&c, "read", NULL);
+	/* the Newtonian inputs and the mixed bases were not made for an
+	 * indefinite form (their kernels come from eigensolves or need S
+	 * positive): refused, not guessed */
+	if (c.indefinite && (o.mode == HODGE_MODE_TANGENTIAL || o.mode ==
+	    HODGE_MODE_NORMAL || hodge_regions_any(&o.reg))) {
+		hodge_fail(&c, HODGE_ENUM, "%s: %s with a star that has "
+		    "negative entries is not supported (make the stream with "
+		    "hodge-ops -s auto)", o.co.input ? o.co.input : "<stdin>",
+		    hodge_regions_any(&o.reg) ? "mixed conditions" :
+		    o.mode == HODGE_MODE_TANGENTIAL ? "-m tangential" :
+		    "-m normal");
+		goto out;
+	}
 	if (o.mode == HODGE_MODE_TANGENTIAL || o.mode == HODGE_MODE_NORMAL) {
 		/* form convention: a tangential k-form keeps all rows, a
 		 * normal one its interior rows */
