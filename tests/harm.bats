@@ -44,10 +44,10 @@ H2n_rows	4790x1"
 	[[ "$stderr" == *"expected 2"* ]] || fail "$stderr"
 }
 
-@test "hodge-harm: an indefinite star is refused, saying why" {
-	hodge-ops -q -I -s circumcentric "$MESHES/torus_tet.node" > "$T/ops"
+@test "hodge-harm: an indefinite star is refused by the eigen route, saying why" {
+	hodge-ops -q -s circumcentric "$MESHES/torus_tet.node" > "$T/ops"
 	fails_cleanly 3 hodge-harm -i "$T/ops" 1t
-	[[ "$stderr" == "hodge-harm: "*"S1 (circumcentric) has 24 non-positive entries"*"indefinite"* ]] ||
+	[[ "$stderr" == "hodge-harm: "*"S1 (circumcentric) has 24 negative entries (first: edge 1, "*"): L1t would be indefinite, and the eigen route needs a definite mass S1 (shift-invert): use -a free"* ]] ||
 		fail "$stderr"
 }
 

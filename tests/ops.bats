@@ -79,10 +79,15 @@ betti_of() { # stream -> "b0 b1 b2 b3" from the betti object
 	hodge-get -i <(echo "$output") S1 | grep -q '^%hodge .*kind=circumcentric-unsigned'
 }
 
-@test "hodge-ops: an explicit non-positive circumcentric star is refused" {
-	fails_cleanly 3 hodge-ops -s circumcentric "$MESHES/torus_tet.node"
-	[[ "$stderr" == "hodge-ops: "*"S1 has 24 of 986 entries non-positive"* ]] ||
+@test "hodge-ops: an explicit circumcentric star with negative entries is written, saying so" {
+	# asked for by name: written without -I (tests/indefinite.bats
+	# covers the stages, and the zero entries that still need -I)
+	run --separate-stderr hodge-ops -s circumcentric "$MESHES/torus_tet.node"
+	assert_success
+	[[ "$stderr" == *"star: circumcentric, indefinite (asked for explicitly); negative entries: S1: 24 of 986, S2: 20 of 1374;"* ]] ||
 		fail "$stderr"
+	# a non-positive entry of another kind still needs -I
+	hodge-ops -q -I -s barycentric "$MESHES/torus_tet.node" > /dev/null
 }
 
 @test "hodge-ops: non-positive counts on the finer cube mesh" {

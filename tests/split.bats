@@ -189,8 +189,10 @@ eta"
 	fails_cleanly 2 hodge-split -m nosuch -i "$T/ops"
 	fails_cleanly 2 hodge-split -k 3 -i "$T/ops"
 	fails_cleanly 2 hodge-solve -k 0 -i "$T/ops"
-	# an indefinite star
-	hodge-ops -q -I -s circumcentric "$MESHES/torus_tet.node" > "$T/bad"
+	# a star with an entry of 0 (an indefinite one is split:
+	# tests/indefinite.bats)
+	hodge-ops -q "$MESHES/torus_tet.node" | awk '/name=S1 /{s = 1}
+		s && /^[0-9]+ [0-9]+ / {if (++n == 2) {$3 = 0; s = 0}} 1' > "$T/bad"
 	field random "$T/bad" "$T/V.mtx" 1 1
 	fails_cleanly 3 hodge-split -F "$T/V.mtx" -i "$T/bad"
 	run hodge-split -h

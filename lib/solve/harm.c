@@ -39,6 +39,13 @@ hodge_orthonormalize_wt(hodge_ctx *c, double *H, int m, const hodge_wt *W)
 					x[i] -= d * y[i];
 			}
 			nrm = hodge_wt_dot(W, x, x);
+			/* an indefinite star can be negative on the harmonic
+			 * space: no S-orthonormal basis, said as such */
+			if (nrm < 0 && isfinite(nrm))
+				return hodge_fail(c, HODGE_ENUM, "harmonic basis: "
+				    "vector %d has <h, h>_S = %g < 0: the star "
+				    "is indefinite on the harmonic space, which "
+				    "has no S-orthonormal basis", a + 1, nrm);
 			if (!(nrm > 0) || !isfinite(nrm))
 				return hodge_fail(c, HODGE_ENUM, "harmonic basis: "
 				    "vector %d is linearly dependent on the "

@@ -23,8 +23,8 @@ static const hodge_opt common[] = {
 	{'v', "verbose", NULL, "a line per phase on stderr: wall time and "
 	    "peak memory, and what each solver did"},
 	{HODGE_OPT_SOLVER_KEY, "solver", "name", "the scalar solves: auto "
-	    "(default: amg from 100000 unknowns and up to 4 columns), cholmod, "
-	    "amg"},
+	    "(default: umfpack for an indefinite star, else amg from 100000 "
+	    "unknowns and up to 4 columns), cholmod, amg, umfpack"},
 	{'h', "help", NULL, "this help"},
 	{'V', "version", NULL, "the version of the suite"},
 	{0, NULL, NULL, NULL}
