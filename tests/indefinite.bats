@@ -75,9 +75,12 @@ ops() { hodge-ops -q -s circumcentric "$MESHES/$1" > "$T/ops"; }
 	run grep -c "; umfpack.* rcond " <<< "$stderr"
 	[ "$output" -ge 3 ] || fail "$stderr"
 	if grep -q "cholmod\|; amg" <<< "$stderr"; then fail "$stderr"; fi
-	# the report file carries the same line
-	hodge-split -q -r "$T/rep" -F "$T/V.mtx" -i "$T/ops" > /dev/null
+	# the report file carries the same line, and its energies are
+	# <p,p>_S / |V|^2_|S|
+	hodge-split -q -r "$T/rep" -F "$T/V.mtx" -i "$T/ops" > "$T/out"
 	grep -q "^star indefinite: S1 circumcentric 31 negative of 3997, " "$T/rep"
+	run indef energy "$T/out" "$T/V.mtx" "$T/rep"
+	assert_success
 	# a positive star has no such line
 	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/pos"
 	hodge-split -q -r "$T/rep2" -F "$T/V.mtx" -i "$T/pos" > /dev/null

@@ -9,6 +9,10 @@ of magnitudes), every inner product in S_k itself.
   check_indef.py inner STREAM FIELD.mtx TOL
       the five parts add up to the field (relative 1e-12), and every
       pairwise <a, b>_{S_k} is at most TOL |V|^2_{|S_k|}; prints the worst
+  check_indef.py energy STREAM FIELD.mtx REPORT
+      the report's "column j energy" figures are <p, p>_{S_k} /
+      |V|^2_{|S_k|} of the stream's parts (relative 1e-5, the report's
+      six digits); prints the largest relative difference
   check_indef.py scipy STREAM FIELD.mtx TOL
       an independent decomposition with scipy: the harmonic spaces as
       the null space of [D_k; D_{k-1}^T S_k] (shift-invert eigsh of the
@@ -71,6 +75,33 @@ def inner(path, field, tol):
                 if x > float(tol):
                     die("column %d: <%s, %s>_S%d is %.3g of |V|^2_|S|"
                         % (j + 1, PARTS[a], PARTS[b], k, x))
+    print("%.3g" % worst)
+
+
+def energy(path, field, report):
+    o, op, V, k = load(path, field)
+    w = op.S[k]
+    P = [np.asarray(o[n][1], float) for n in PARTS]
+    got = {}
+    with open(report) as f:
+        for line in f:
+            t = line.split()
+            if len(t) > 2 and t[0] == "column" and t[2] == "energy":
+                got[int(t[1]) - 1] = dict(zip(t[3::2], map(float, t[4::2])))
+    if len(got) != V.shape[1]:
+        die("%d energy lines for %d columns" % (len(got), V.shape[1]))
+    worst = 0
+    for j in range(V.shape[1]):
+        nv = V[:, j] @ (abs(w) * V[:, j])
+        for a, name in enumerate(PARTS):
+            want = P[a][:, j] @ (w * P[a][:, j]) / nv
+            d = abs(got[j][name] - want) / max(abs(want), 1e-300)
+            if want == 0:
+                d = abs(got[j][name])
+            worst = max(worst, d)
+            if d > 1e-5:
+                die("column %d: energy %s is %.6g, <p,p>_S / |V|^2_|S| "
+                    "is %.6g" % (j + 1, name, got[j][name], want))
     print("%.3g" % worst)
 
 
@@ -166,4 +197,5 @@ def scipy_split(path, field, tol):
 cmd = sys.argv[1]
 {"negative": lambda: negative(*sys.argv[2:]),
  "inner": lambda: inner(*sys.argv[2:]),
+ "energy": lambda: energy(*sys.argv[2:]),
  "scipy": lambda: scipy_split(*sys.argv[2:])}[cmd]()
