@@ -131,3 +131,18 @@ ops() { hodge-ops -q -s circumcentric "$MESHES/$1" > "$T/ops"; }
 			fail "$stderr"
 	done
 }
+
+@test "indefinite: a kernel the Betti numbers do not account for is a singular LU, refused naming the system" {
+	# one interior vertex (a tet split at a point inside): L0n is 1 x 1,
+	# the sum of S1 over its 4 edges, which +1 -1 +1 -1 makes 0
+	printf '5 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n5 0.25 0.25 0.25\n' > "$T/m.node"
+	printf '4 4 0\n1 5 2 3 4\n2 1 5 3 4\n3 1 2 5 4\n4 1 2 3 5\n' > "$T/m.ele"
+	hodge-ops -q "$T/m.node" > "$T/pos"
+	indef singular "$T/pos" "$T/ops"
+	hodge-field -q -i "$T/ops" 1 0 0 > "$T/f"
+	fails_cleanly 3 hodge-split -q -k 1 -i "$T/f"
+	[[ "$stderr" == "hodge-split: the 1 x 1 indefinite system of alpha is singular in LU (UMFPACK rcond 0, below 2e-13): its kernel is larger than the Betti numbers say" ]] ||
+		fail "$stderr"
+	# the same mesh with its positive star splits
+	hodge-field -q -i "$T/pos" 1 0 0 | hodge-split -q -k 1 > /dev/null
+}

@@ -130,10 +130,12 @@ hodge_lu_factor(hodge_ctx *c, const hodge_csr *A, double *rcond)
 	*rcond = f->info[UMFPACK_RCOND];
 	if (st == UMFPACK_WARNING_singular_matrix || (st == UMFPACK_OK &&
 	    !(*rcond >= HODGE_LU_RCOND))) {
-		hodge_fail(c, HODGE_ENUM, "the %ld x %ld indefinite system is "
-		    "singular in LU (UMFPACK rcond %.3g, below %.0e): its "
+		/* the step names the system: "alpha", "H1t", ... */
+		hodge_fail(c, HODGE_ENUM, "the %ld x %ld indefinite system%s%s "
+		    "is singular in LU (UMFPACK rcond %.3g, below %.0e): its "
 		    "kernel is larger than the Betti numbers say",
-		    (long)f->n, (long)f->n, *rcond, HODGE_LU_RCOND);
+		    (long)f->n, (long)f->n, c->pstep[0] ? " of " : "",
+		    c->pstep, *rcond, HODGE_LU_RCOND);
 		goto fail;
 	}
 	if (st != UMFPACK_OK) {

@@ -13,6 +13,10 @@ of magnitudes), every inner product in S_k itself.
       the report's "column j energy" figures are <p, p>_{S_k} /
       |V|^2_{|S_k|} of the stream's parts (relative 1e-5, the report's
       six digits); prints the largest relative difference
+  check_indef.py singular STREAM OUT
+      STREAM with S1 on the edges at its first interior vertex set to
+      +1, -1, +1, ... (an even number of them): L_{0,n} gets a kernel
+      vector at that vertex that no Betti number accounts for
   check_indef.py scipy STREAM FIELD.mtx TOL
       an independent decomposition with scipy: the harmonic spaces as
       the null space of [D_k; D_{k-1}^T S_k] (shift-invert eigsh of the
@@ -103,6 +107,37 @@ def energy(path, field, report):
                 die("column %d: energy %s is %.6g, <p,p>_S / |V|^2_|S| "
                     "is %.6g" % (j + 1, name, got[j][name], want))
     print("%.3g" % worst)
+
+
+def singular(path, out):
+    o = hodgeio.load(path)
+    op = dec.Ops(o)
+    inner_v = np.where(~op.bnd[0])[0]
+    if len(inner_v) == 0:
+        die("no interior vertex")
+    v = inner_v[0]
+    D0 = op.D[0].tocsc()
+    edges = sorted(D0.indices[D0.indptr[v]:D0.indptr[v + 1]])
+    # L_{0,n}[v, v] = sum of S1 over these edges: zero for +-1 pairs, and
+    # with a single interior vertex that is all of L_{0,n}
+    if len(edges) % 2 or len(inner_v) != 1:
+        die("need one interior vertex with an even number of edges")
+    sign = {e + 1: 1 - 2 * (i % 2) for i, e in enumerate(edges)}
+    lines, obj, size = open(path).read().splitlines(True), "", False
+    for i, line in enumerate(lines):
+        if line.startswith("%%MatrixMarket"):
+            obj, size = "", False
+        elif line.startswith("%hodge name="):
+            obj = line.split()[1][len("name="):]
+        elif obj == "S1" and not line.startswith("%"):
+            if not size:
+                size = True
+                continue
+            r, c, _ = line.split()
+            if int(r) in sign:
+                lines[i] = "%s %s %d\n" % (r, c, sign[int(r)])
+    with open(out, "w") as f:
+        f.writelines(lines)
 
 
 def nullspace(A, q):
@@ -198,4 +233,5 @@ cmd = sys.argv[1]
 {"negative": lambda: negative(*sys.argv[2:]),
  "inner": lambda: inner(*sys.argv[2:]),
  "energy": lambda: energy(*sys.argv[2:]),
+ "singular": lambda: singular(*sys.argv[2:]),
  "scipy": lambda: scipy_split(*sys.argv[2:])}[cmd]()
