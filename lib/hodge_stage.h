@@ -316,7 +316,8 @@ int hodge_cli_common(const hodge_cli *cl, int ch, const char *arg,
 
 /* What hodge-solve and hodge-split start with: the stream (co->input),
  * its operators, the field (co: -f, -F, -k; *k its degree, *m columns),
- * the stars it needs checked positive (the message says what "needs"
+ * the stars S0..S3 checked (hodge_stage_stars: negative entries of a
+ * diagonal star taken, c->indefinite; the message says what "needs"
  * them), and the field's tag for the kind= of its potentials. */
 int hodge_stage_field(hodge_ctx *c, const hodge_common *co,
     const char *needs, hodge_set *in, hodge_ops *op, int *k, double **V,

@@ -146,3 +146,19 @@ ops() { hodge-ops -q -s circumcentric "$MESHES/$1" > "$T/ops"; }
 	# the same mesh with its positive star splits
 	hodge-field -q -i "$T/pos" 1 0 0 | hodge-split -q -k 1 > /dev/null
 }
+
+@test "indefinite: a nearly singular indefinite Laplacian (cube-pi-2's tet graph) is refused, not passed on" {
+	# S2 entries near 0 make S3 D2 S2^-1 D2^T S3 nearly singular: LU's
+	# rcond estimate passes (1.7e-12), refinement stalls at 2.6e-6
+	ops cube-pi-2.msh
+	field random "$T/ops" "$T/V2.mtx" 1 2
+	fails_cleanly 3 hodge-split -q -F "$T/V2.mtx" -i "$T/ops"
+	[[ "$stderr" == "hodge-split: the 13167 x 13167 indefinite system of beta_n is ill-conditioned: refinement stopped at a relative residual of "*" (UMFPACK rcond "*"): it is nearly singular" ]] ||
+		fail "$stderr"
+	# the 1-form's scalar route needs only the vertex Laplacians, which
+	# are well conditioned there
+	field random "$T/ops" "$T/V1.mtx" 1 1
+	hodge-split -q -F "$T/V1.mtx" -i "$T/ops" > "$T/out"
+	run indef inner "$T/out" "$T/V1.mtx" 1e-12
+	assert_success
+}

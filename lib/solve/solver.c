@@ -41,6 +41,11 @@ const char *const hodge_solver_name[HODGE_NSOLVERS] = {
  * right-hand side. */
 #define HODGE_RESID_FLOOR 1e-14
 
+/* The worst relative residual an LU (UMFPACK) solve may end with:
+ * healthy indefinite Laplacians end below 1e-12 after two or three
+ * steps, and the parts' orthogonality target is 1e-12. */
+#define HODGE_LU_RESID 1e-10
+
 /* Relative residual asked of one AMG-CG solve; refinement does the rest. */
 #define HODGE_AMG_TOL 1e-10
 
@@ -419,6 +424,18 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 	}
 	if (steps)
 		*steps = s->info.steps;
+	/* LU of a nearly singular indefinite L: its rcond estimate (the
+	 * diagonal of U) can pass while refinement stalls far from
+	 * working precision (1e-6 on tests/meshes/cube-pi-2.msh's face
+	 * Laplacian); a result that bad is refused, not passed on */
+	if (s->U && s->info.resid > HODGE_LU_RESID) {
+		hodge_fail(c, HODGE_ENUM, "the %d x %d indefinite system%s%s "
+		    "is ill-conditioned: refinement stopped at a relative "
+		    "residual of %.3g (UMFPACK rcond %.3g): it is nearly "
+		    "singular", n, n, c->pstep[0] ? " of " : "", c->pstep,
+		    s->info.resid, s->info.rcond);
+		goto out;
+	}
 	rc = 0;
 out:
 	free(Br);

@@ -351,8 +351,8 @@ measure_column(const hodge_ops *op, int k, const double *V, int j,
 
 	/* S_k (diagonal or sparse) applied once to V and to each part;
 	 * then the Gram matrix of the parts, its upper triangle.  A
-	 * diagonal S_k with negative entries: hodge-split.1, "INDEFINITE
-	 * STARS" */
+	 * diagonal S_k with negative entries: hodge-split.1, "Indefinite
+	 * stars" */
 	hodge_star_apply(op, k, v, 1, Sv);
 	for (a = 0; a < HODGE_NPARTS; a++) {
 		p[a] = s->part[a] + (size_t)j * n;

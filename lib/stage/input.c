@@ -379,13 +379,13 @@ hodge_stage_field(hodge_ctx *c, const hodge_common *co, const char *needs,
     hodge_set *in, hodge_ops *op, int *k, double **V, int *m, char *tag,
     size_t taglen)
 {
-
 	if (hodge_stage_read(c, co->input, in) < 0 ||
 	    hodge_ops_load(c, in, co->input ? co->input : "<stdin>", op) < 0 ||
 	    hodge_field_get(c, in, op, co->field, co->file, k, V, m) < 0)
 		return -1;
-	if (hodge_stage_stars(c, op, *k - 1, *k + 1, co->input ? co->input :
-	    "<stdin>", needs, 1) < 0)
+	/* all four: a 2-form's L1n holds S0^-1, a 1-form's L2t S3 */
+	if (hodge_stage_stars(c, op, 0, 3, co->input ? co->input : "<stdin>",
+	    needs, 1) < 0)
 		return -1;
 	hodge_field_tag(co->file ? co->file : co->field, *V,
 	    (size_t)op->n[*k] * *m, tag, taglen);

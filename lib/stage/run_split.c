@@ -66,7 +66,7 @@ indefinite(FILE *f, const char *pre, const hodge_ops *op, int k)
 	int d, any = 0;
 	long n;
 
-	for (d = k - 1; d <= k + 1; d++) {
+	for (d = 0; d < 4; d++) {
 		if (hodge_ops_nonpos(op, d, &n) < 0)
 			continue;
 		fprintf(f, "%s%s S%d %s %ld negative of %d", any ? "," : pre,
