@@ -5,8 +5,10 @@
  *
  * The singular system is made definite by pinning q unknowns where the
  * kernel is largest (hodge_pick_pins); the pinned matrix goes to a
- * backend, sparse Cholesky (CHOLMOD, factor.c) or BoomerAMG-preconditioned
- * CG (hypre, amg.c, when built with HYPRE=1); iterative refinement on
+ * backend, sparse Cholesky (CHOLMOD, factor.c), BoomerAMG-preconditioned
+ * CG (hypre, amg.c, when built with HYPRE=1), or for a symmetric
+ * indefinite system sparse LU with pivoting (UMFPACK, lu.c); iterative
+ * refinement on
  * the residual of the singular system itself, accumulated in long
  * double, brings either to working precision: a backend only has to
  * reduce the residual by a fair factor at each step.
@@ -19,7 +21,7 @@
 #include "impl.h"
 
 const char *const hodge_solver_name[HODGE_NSOLVERS] = {
-	"auto", "cholmod", "amg"
+	"auto", "cholmod", "amg", "umfpack"
 };
 
 /* Unknowns from which the automatic choice takes AMG, when built in.
@@ -39,6 +41,11 @@ const char *const hodge_solver_name[HODGE_NSOLVERS] = {
  * right-hand side. */
 #define HODGE_RESID_FLOOR 1e-14
 
+/* The worst relative residual an LU (UMFPACK) solve may end with:
+ * healthy indefinite Laplacians end below 1e-12 after two or three
+ * steps, and the parts' orthogonality target is 1e-12. */
+#define HODGE_LU_RESID 1e-10
+
 /* Relative residual asked of one AMG-CG solve; refinement does the rest. */
 #define HODGE_AMG_TOL 1e-10
 
@@ -54,6 +61,7 @@ struct hodge_solver {
 	hodge_csr Lr;         /* the pinned system */
 	hodge_factor *F;
 	hodge_amg *A;
+	hodge_lu *U;
 	hodge_solver_info info;
 };
 
@@ -131,6 +139,7 @@ hodge_solver_free(hodge_solver *s)
 		return;
 	hodge_factor_free(s->F);
 	hodge_amg_free(s->A);
+	hodge_lu_free(s->U);
 	hodge_csr_free(&s->Lr);
 	hodge_csr_free(&s->own);
 	free(s->K0);
@@ -142,13 +151,17 @@ hodge_solver_free(hodge_solver *s)
 	free(s);
 }
 
-/* The backend: c->solver, or for auto AMG on large systems with few
- * columns (each column is a CG solve, a CHOLMOD solve is cheap). */
+/* The backend: c->solver, or for auto UMFPACK on an indefinite system
+ * (the only one of the three that pivots), else AMG on large systems
+ * with few columns (each column is a CG solve, a CHOLMOD solve is
+ * cheap). */
 static hodge_solver_method
 pick(const hodge_ctx *c, int n, int ncols)
 {
 	if (c->solver != HODGE_SOLVER_AUTO)
 		return (hodge_solver_method)c->solver;
+	if (c->indefinite)
+		return HODGE_SOLVER_UMFPACK;
 	return n >= HODGE_AMG_FROM && ncols <= HODGE_AMG_MAXCOLS &&
 	    hodge_amg_available() ? HODGE_SOLVER_AMG : HODGE_SOLVER_CHOLMOD;
 }
@@ -165,6 +178,16 @@ hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	if (m == HODGE_SOLVER_AMG && !hodge_amg_available()) {
 		hodge_fail(c, HODGE_EUSAGE, "the AMG solver is not built in "
 		    "(it needs libhypre-dev; make HYPRE=0 was used)");
+		return NULL;
+	}
+	if (c->indefinite && (m == HODGE_SOLVER_AMG ||
+	    m == HODGE_SOLVER_CHOLMOD)) {
+		/* CG on an indefinite matrix may break down or stall, and
+		 * Cholesky has no pivot for a negative one: say so now */
+		hodge_fail(c, HODGE_ENUM, "--solver %s needs a definite "
+		    "system, but the star has negative entries: the "
+		    "Laplacians are indefinite (use --solver umfpack or auto)",
+		    hodge_solver_name[m]);
 		return NULL;
 	}
 	m = pick(c, n, ncols);
@@ -186,7 +209,11 @@ hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	/* the basis as given may have lost some orthonormality */
 	if (q > 0) {
 		memcpy(s->K, K, (size_t)n * q * sizeof *s->K);
-		memcpy(s->w, w, (size_t)n * sizeof *s->w);
+		/* magnitudes: the weights only choose the canonical
+		 * solution, and an indefinite star's diagonal can make
+		 * <k, k>_w vanish */
+		for (i = 0; i < n; i++)
+			s->w[i] = fabs(w[i]);
 		if (hodge_orthonormalize(c, s->K, n, q, s->w) < 0 ||
 		    hodge_pick_pins(c, s->K, n, q, s->idx, &cond) < 0)
 			goto fail;
@@ -210,6 +237,12 @@ hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	if (s->nr > 0 && m == HODGE_SOLVER_AMG &&
 	    !(s->A = hodge_amg_setup(c, &s->Lr, HODGE_AMG_TOL)))
 		goto fail;
+	/* the pinned system is non-singular exactly when ker L has the q
+	 * dimensions of K: a singular LU is a kernel the Betti numbers do
+	 * not account for */
+	if (s->nr > 0 && m == HODGE_SOLVER_UMFPACK &&
+	    !(s->U = hodge_lu_factor(c, &s->Lr, &s->info.rcond)))
+		goto fail;
 	return s;
 fail:
 	hodge_solver_free(s);
@@ -232,6 +265,8 @@ inner(hodge_ctx *c, hodge_solver *s, double *B, int m)
 		return 0;
 	if (s->F)
 		return hodge_factor_solve(c, s->F, B, m);
+	if (s->U)
+		return hodge_lu_solve(c, s->U, B, m);
 	if (hodge_amg_solve(c, s->A, B, m, &it) < 0)
 		return -1;
 	s->info.iters += it;
@@ -389,6 +424,18 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 	}
 	if (steps)
 		*steps = s->info.steps;
+	/* LU of a nearly singular indefinite L: its rcond estimate (the
+	 * diagonal of U) can pass while refinement stalls far from
+	 * working precision (1e-6 on tests/meshes/cube-pi-2.msh's face
+	 * Laplacian); a result that bad is refused, not passed on */
+	if (s->U && s->info.resid > HODGE_LU_RESID) {
+		hodge_fail(c, HODGE_ENUM, "the %d x %d indefinite system%s%s "
+		    "is ill-conditioned: refinement stopped at a relative "
+		    "residual of %.3g (UMFPACK rcond %.3g): it is nearly "
+		    "singular", n, n, c->pstep[0] ? " of " : "", c->pstep,
+		    s->info.resid, s->info.rcond);
+		goto out;
+	}
 	rc = 0;
 out:
 	free(Br);
