@@ -101,6 +101,13 @@ long double hodge_wt_ldot(const hodge_wt *W, const double *a,
 int hodge_orthonormalize_wt(hodge_ctx *c, double *H, int m,
     const hodge_wt *W);
 
+/* The Newtonian system with sparse stars, step one (solve/extra.c):
+ * h, the S_{k,X}-harmonic part of x (H: q S_{k,X}-orthonormal columns),
+ * and w~ with L~_{k,X} w~ = S_{k,X} (x - h); all on the rows r keeps. */
+int hodge_newton_subst(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int k, const double *x, int m, const double *H,
+    int q, double *h, double *w);
+
 /* The mixed form of the tet-graph problems with a sparse S2
  * (solve/saddle.c): [S2_X D2_X^T; D2_X 0] [y; g] = [f; x] for m
  * columns, y (r->n[2] x m) on the faces r keeps, g (n3 x m); f or x

@@ -223,9 +223,6 @@ scipy.io.mmwrite(sys.argv[2], numpy.asarray(a['d_alpha'][1], float) +
 		[[ "$stderr" == "$c: S0 is not diagonal (kind galerkin): mixed boundary conditions"*": not supported with a non-diagonal star yet" ]] ||
 			fail "$stderr"
 	done
-	fails_cleanly 1 hodge-solve -w t -i "$T/s"
-	[[ "$stderr" == *"(kind galerkin): the Newtonian potential of Sec. 5.2: not supported"* ]] ||
-		fail "$stderr"
 }
 
 @test "galerkin: a sparse star that is not symmetric, or lacks a diagonal entry, is refused" {
@@ -269,4 +266,23 @@ for mode, groups in want.items():
         d = np.asarray(g[name][1], float) - sum(f[p] for p in parts)
         assert abs(d).max() <= 1e-15 * abs(f["eta"]).max(), (mode, name)
 EOF
+}
+
+@test "galerkin: hodge-solve -w t|n, the true Newtonian potential (true S_{k-1}^-1), 1- and 2-forms" {
+	# b = (1 1 1), (1 2 0), (1 0 1): harmonic parts to take off in both
+	for m in torus-cavity.msh two-tunnels.msh shell.mesh; do
+		hodge-ops -q -s galerkin "$MESHES/$m" |
+			hodge-field 'y + x*z' 'z*x - 1' 'sin(2*x) + y*y' x 'y*y' z |
+			hodge-field -k 2 -n W 'x*y' 'z' 'sin(z) + x' > "$T/s"
+		for k in 1 2; do
+			f=V; [ $k = 1 ] || f=W
+			for w in t n; do
+				mode=tangential; [ $w = t ] || mode=normal
+				hodge-solve -q -w $w -f $f -i "$T/s" > "$T/w"
+				run galcheck wpot "$T/w" $k $mode $f
+				echo "$m $f -w $w: $output" >&3
+				assert_success
+			done
+		done
+	done
 }

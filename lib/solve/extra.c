@@ -154,6 +154,190 @@ out:
 	return rc;
 }
 
+/*
+ * The Newtonian system with sparse stars, step one, on the rows r keeps
+ * (r->n[k] x m arrays): h = H H^T S_{k,X} x, the harmonic part of x (H:
+ * q columns, S_{k,X}-orthonormal), and w~ with
+ *   L~_{k,X} w~ = S_{k,X} (x - h),
+ * L~ = hodge_laplacian's, the substitute S~ in place of S_{k-1}^{-1}.
+ * Multiplied by S_{k,X}^{-1} this is the split of x - h into
+ * S^{-1} D_k^T S_{k+1} D_k w~ and D_{k-1} u~, u~ = S~ D_{k-1}^T S_k w~:
+ * whatever S~ is, the two are the unique parts of x - h, so D_k w~ and
+ * D_{k-1} u~ are the true potential's; w~ itself is not.
+ */
+int
+hodge_newton_subst(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int k, const double *x, int m, const double *H,
+    int q, double *h, double *w)
+{
+	hodge_csr L;
+	hodge_wt W;
+	double *t = NULL, *wk = NULL, resid;
+	int nx = r->n[k], i, j, a, rc = -1;
+
+	memset(&L, 0, sizeof L);
+	if (hodge_wt_make(c, op, r, k, &W) < 0)
+		return -1;
+	if (!(t = hodge_malloc(c, (size_t)nx * m + 1, sizeof *t)))
+		goto out;
+	hodge_wt_mul(&W, x, m, t);
+	memset(h, 0, (size_t)nx * m * sizeof *h);
+	for (j = 0; j < m; j++)
+		for (a = 0; a < q; a++) {
+			const double *ha = H + (size_t)a * nx;
+			double d = 0;
+			for (i = 0; i < nx; i++)
+				d += ha[i] * t[(size_t)j * nx + i];
+			for (i = 0; i < nx; i++)
+				h[(size_t)j * nx + i] += d * ha[i];
+		}
+	for (size_t z = 0; z < (size_t)nx * m; z++)
+		t[z] = x[z] - h[z];
+	hodge_wt_mul(&W, t, m, w);
+	if (!(wk = hodge_star_subst(c, op, r, k, 0)) ||
+	    hodge_laplacian(c, op, r, k, &L) < 0 ||
+	    hodge_solve_kernel(c, &L, H, q, wk, w, m, &resid) < 0)
+		goto out;
+	rc = 0;
+out:
+	hodge_csr_free(&L);
+	hodge_wt_free(&W);
+	free(t);
+	free(wk);
+	return rc;
+}
+
+/* X -= K K^T W X: off the span of the W-orthonormal K (q columns). */
+static void
+wt_project(const hodge_wt *W, const double *K, int q, double *X, int m,
+    double *t)
+{
+	int n = W->n, j, a, i;
+
+	hodge_wt_mul(W, X, m, t);
+	for (j = 0; j < m; j++)
+		for (a = 0; a < q; a++) {
+			const double *ka = K + (size_t)a * n;
+			double *xj = X + (size_t)j * n, d = 0;
+			for (i = 0; i < n; i++)
+				d += ka[i] * t[(size_t)j * n + i];
+			for (i = 0; i < n; i++)
+				xj[i] -= d * ka[i];
+		}
+}
+
+/* An S_{d,X}-orthonormal basis of the kernel of L_{d,X}, q columns. */
+static int
+kernel_wt(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int d,
+    const hodge_wt *W, double **K, int *q)
+{
+	hodge_harm_info info;
+
+	*K = NULL;
+	if (hodge_harm_basis(c, op, d, r->bc, HODGE_HARM_FREE, &info, K) < 0)
+		return -1;
+	*q = info.dim;
+	hodge_harm_info_free(&info);
+	return *q > 0 ? hodge_orthonormalize_wt(c, *K, *q, W) : 0;
+}
+
+/*
+ * The true Newtonian potential with sparse stars, L_{k,X} w = S_{k,X}
+ * (x - h) with the true S_{k-1}^{-1} in L, and no inverse formed.  w~ of
+ * hodge_newton_subst has the right D_k w~ and D_{k-1} u~ (u~ = S~ g, g =
+ * D_{k-1,X}^T S_{k,X} w~); w = w~ + D_{k-1,X} y with
+ *   L~_{k-1,X} y = S_{k-1,X} u - g,   u = u~ off its S_{k-1}-harmonic part
+ * (which makes the right side orthogonal to the kernel of L~_{k-1}).
+ * Then D_{k-1}^T S_k D_{k-1} y = S_{k-1} u' - g, u' = u - D_{k-2} S~'
+ * D_{k-2}^T S_{k-1} y: so D_{k-1}^T S_k w = S_{k-1} u', the true delta w
+ * is u', and D_{k-1} u' = D_{k-1} u~; L w = L~ w~ follows.  (The S~'
+ * term takes the gradient part of u~, so only its harmonic part is
+ * removed; without that removal D_{k-1} u' would lose the harmonic
+ * field the solver's own projection takes off in the wrong inner
+ * product.)  Finally w is made S_{k,X}-orthogonal to H, the kernel of
+ * L_{k,X}.  x, *out: on the kept rows.
+ */
+static int
+newton_sparse(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int k, const double *x, int m, const double *Kin, int qin, double **out)
+{
+	hodge_csr Dm, L;
+	hodge_wt Wk, Wm;
+	double *H = NULL, *Km = NULL, *h = NULL, *t = NULL, *g = NULL;
+	double *u = NULL, *ws = NULL, *wm = NULL, resid;
+	int nx = r->n[k], nm = r->n[k - 1], q = qin, qm, rc = -1;
+	size_t z, big;
+
+	memset(&Dm, 0, sizeof Dm);
+	memset(&L, 0, sizeof L);
+	memset(&Wk, 0, sizeof Wk);
+	memset(&Wm, 0, sizeof Wm);
+	big = (size_t)(nx > nm ? nx : nm) * m + 1;
+	*out = hodge_malloc(c, (size_t)nx * m + 1, sizeof **out);
+	h = hodge_malloc(c, big, sizeof *h);
+	t = hodge_malloc(c, big, sizeof *t);
+	g = hodge_malloc(c, (size_t)nm * m + 1, sizeof *g);
+	u = hodge_malloc(c, (size_t)nm * m + 1, sizeof *u);
+	if (!*out || !h || !t || !g || !u ||
+	    hodge_wt_make(c, op, r, k, &Wk) < 0 ||
+	    hodge_wt_make(c, op, r, k - 1, &Wm) < 0)
+		goto out;
+	/* H S_{k,X}-orthonormal again: a basis read from the stream is so
+	 * only to its printed digits */
+	if (Kin) {
+		if (!(H = hodge_malloc(c, (size_t)nx * q + 1, sizeof *H)))
+			goto out;
+		memcpy(H, Kin, (size_t)nx * q * sizeof *H);
+		if (q > 0 && hodge_orthonormalize_wt(c, H, q, &Wk) < 0)
+			goto out;
+	} else if (kernel_wt(c, op, r, k, &Wk, &H, &q) < 0)
+		goto out;
+	if (hodge_newton_subst(c, op, r, k, x, m, H, q, h, *out) < 0)
+		goto out;
+	/* g = D_{k-1,X}^T S_{k,X} w~; u~ = S~ g */
+	if (hodge_csr_select(c, &op->D[k - 1], r->map[k], nx, r->map[k - 1],
+	    nm, &Dm) < 0 || !(ws = hodge_star_subst(c, op, r, k - 1, 1)))
+		goto out;
+	hodge_wt_mul(&Wk, *out, m, t);
+	hodge_csr_tmul(&Dm, t, m, g);
+	for (z = 0; z < (size_t)nm * m; z++)
+		u[z] = g[z] * ws[z % nm];
+	if (kernel_wt(c, op, r, k - 1, &Wm, &Km, &qm) < 0)
+		goto out;
+	wt_project(&Wm, Km, qm, u, m, t);
+	/* the correction y, in u: L~_{k-1,X} y = S_{k-1,X} u - g */
+	hodge_wt_mul(&Wm, u, m, t);
+	for (z = 0; z < (size_t)nm * m; z++)
+		u[z] = t[z] - g[z];
+	if (!(wm = hodge_star_subst(c, op, r, k - 1, 0)) ||
+	    hodge_laplacian(c, op, r, k - 1, &L) < 0 ||
+	    hodge_solve_kernel(c, &L, Km, qm, wm, u, m, &resid) < 0)
+		goto out;
+	hodge_csr_mul(&Dm, u, m, t);
+	for (z = 0; z < (size_t)nx * m; z++)
+		(*out)[z] += t[z];
+	wt_project(&Wk, H, q, *out, m, t);
+	rc = 0;
+out:
+	if (rc < 0) {
+		free(*out);
+		*out = NULL;
+	}
+	hodge_csr_free(&Dm);
+	hodge_csr_free(&L);
+	hodge_wt_free(&Wk);
+	hodge_wt_free(&Wm);
+	free(H);
+	free(Km);
+	free(h);
+	free(t);
+	free(g);
+	free(u);
+	free(ws);
+	free(wm);
+	return rc;
+}
+
 int
 hodge_potential_extra(hodge_ctx *c, const hodge_ops *op, int k,
     hodge_extra which, const double *x, int m, const double *Kin, int qin,
@@ -171,14 +355,27 @@ hodge_potential_extra(hodge_ctx *c, const hodge_ops *op, int k,
 	hodge_extra_system(k, which, &dd, &b);
 	*d = dd;
 	*bc = b;
-	/* the Newtonian potential's parts divide by S_k and S_{k-1}: no
-	 * sparse star there yet */
-	for (i = 0; dd == k && i < 4; i++)
-		if (hodge_star_diagonal(c, op, i, "the Newtonian potential of "
-		    "Sec. 5.2") < 0)
-			return -1;
 	if (hodge_restrict_make(c, op, b, NULL, &r) < 0)
 		return -1;
+	if (dd == k && (hodge_star_sparse(op, k - 1) ||
+	    hodge_star_sparse(op, k) || hodge_star_sparse(op, k + 1))) {
+		/* x on the kept rows (a normal input's boundary values are
+		 * not its own, as with the diagonal stars) */
+		double *xk = hodge_malloc(c, (size_t)r.n[k] * m + 1,
+		    sizeof *xk);
+
+		rc = -1;
+		if (xk) {
+			for (j = 0; j < m; j++)
+				for (i = 0; i < r.n[k]; i++)
+					xk[(size_t)j * r.n[k] + i] =
+					    x[(size_t)j * nk + r.idx[k][i]];
+			rc = newton_sparse(c, op, &r, k, xk, m, Kin, qin, out);
+		}
+		free(xk);
+		hodge_restrict_free(&r);
+		return rc;
+	}
 	if (dd != k && (hodge_star_sparse(op, 0) || hodge_star_sparse(op, 1) ||
 	    hodge_star_sparse(op, 2))) {
 		rc = sparse_extra(c, op, &r, k, dd, x, m, Kin, qin, out);

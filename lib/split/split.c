@@ -457,20 +457,19 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
  *   part[0] = D_{k-1,X} S~ D_{k-1,X}^T S_{k,X} w   (d delta w)
  *   part[1] = x - h - part[0]                      (delta d w)
  * with no inverse of a star; w itself is the substitute's (its D_k w
- * is the true one), which is why hodge-solve -w refuses a sparse star.
+ * is the true one; solve/extra.c makes the true w for hodge-solve -w).
  */
 static int
 newton_sparse(hodge_ctx *c, const hodge_ops *op, int k, int normal,
     const double *V, int m, const double *H, int q, hodge_split *s)
 {
 	hodge_restrict r;
-	hodge_csr L, Dm;
+	hodge_csr Dm;
 	hodge_wt W;
 	double *own = NULL, *x = NULL, *h = NULL, *b = NULL, *sw = NULL;
-	double *g = NULL, *ws = NULL, *wk = NULL, resid;
-	int n = op->n[k], nx, nm, i, j, a, rc = -1;
+	double *g = NULL, *ws = NULL;
+	int n = op->n[k], nx, nm, i, j, rc = -1;
 
-	memset(&L, 0, sizeof L);
 	memset(&Dm, 0, sizeof Dm);
 	memset(&W, 0, sizeof W);
 	s->k = k;
@@ -505,24 +504,8 @@ newton_sparse(hodge_ctx *c, const hodge_ops *op, int k, int normal,
 	for (j = 0; j < m; j++)
 		for (i = 0; i < nx; i++)
 			x[(size_t)j * nx + i] = V[(size_t)j * n + r.idx[k][i]];
-	/* h = H H^T S_X x; b = S_X (x - h) */
-	hodge_wt_mul(&W, x, m, b);
-	for (j = 0; j < m; j++)
-		for (a = 0; a < q; a++) {
-			const double *ha = H + (size_t)a * nx;
-			double d = 0;
-			for (i = 0; i < nx; i++)
-				d += ha[i] * b[(size_t)j * nx + i];
-			for (i = 0; i < nx; i++)
-				h[(size_t)j * nx + i] += d * ha[i];
-		}
-	for (size_t z = 0; z < (size_t)nx * m; z++)
-		sw[z] = x[z] - h[z];
-	hodge_wt_mul(&W, sw, m, b);
-	/* L_{k,X} w = b (in b), its kernel H */
-	if (!(wk = hodge_star_subst(c, op, &r, k, 0)) ||
-	    hodge_laplacian(c, op, &r, k, &L) < 0 ||
-	    hodge_solve_kernel(c, &L, H, q, wk, b, m, &resid) < 0)
+	/* h, and w (in b): L~_{k,X} w = S_X (x - h) */
+	if (hodge_newton_subst(c, op, &r, k, x, m, H, q, h, b) < 0)
 		goto out;
 	/* d delta w = D_{k-1,X} S~ D_{k-1,X}^T S_{k,X} w */
 	if (hodge_csr_select(c, &op->D[k - 1], r.map[k], nx, r.map[k - 1], nm,
@@ -548,7 +531,6 @@ newton_sparse(hodge_ctx *c, const hodge_ops *op, int k, int normal,
 	rc = hodge_split_measure(c, op, k, V, m, s);
 out:
 	hodge_restrict_free(&r);
-	hodge_csr_free(&L);
 	hodge_csr_free(&Dm);
 	hodge_wt_free(&W);
 	free(own);
@@ -558,7 +540,6 @@ out:
 	free(sw);
 	free(g);
 	free(ws);
-	free(wk);
 	if (rc < 0)
 		hodge_split_free(s);
 	return rc;

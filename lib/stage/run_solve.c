@@ -222,12 +222,6 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 			goto out;
 		goto write;
 	}
-	/* -w with a sparse star: refused before any solve (solve/extra.c
-	 * says why), not after the potentials */
-	for (i = 0; o.newton && i < 4; i++)
-		if (hodge_star_diagonal(&c, &op, i, "the Newtonian potential "
-		    "of Sec. 5.2") < 0)
-			goto out;
 	/* -e and -p compute the bases the stream lacks from the scalar
 	 * Laplacians the potentials solve: each is factored once */
 	hodge_cache_begin(&c);

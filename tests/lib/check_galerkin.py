@@ -47,6 +47,19 @@ independently with scipy.
                   (the field is all of FIVE's); normal (the field was
                   d_alpha + h_n of FIVE): the first = d_alpha, the second
                   = 0, h_n = h_n.
+  wpot POT K MODE FIELD
+                  the Newtonian potential w of hodge-solve -w t|n in POT
+                  (which also holds the stream and the field FIELD, a
+                  k-form) solves the true system L_{k,X} w = S_{k,X} (x -
+                  h) with the sparse stars and the true S_{k-1}^-1: u =
+                  S_{k-1,Y}^-1 D_{k-1}^T S_{k,X} w by sparse LU, the rest
+                  r = D_k^T S_{k+1} D_k w + S_{k,X} D_{k-1} u - S_{k,X} x,
+                  h = -S_{k,X}^-1 r must be harmonic (D_k h = 0 and
+                  D_{k-1}^T S_k h = 0 to 1e-9 of x, in the stars' norms;
+                  then x - h is S_k-orthogonal to the harmonic space, as
+                  L's range is), and w S_k-orthogonal to h (1e-9).  X, Y:
+                  the interior simplices for MODE normal, all for
+                  tangential.  Prints the three figures.
   routes STREAM1 STREAM2 [TOL]
                   the parts of both agree in S_k (S1 or S2, by their
                   rows) to TOL (1e-10) of |V|.
@@ -352,6 +365,47 @@ def newton(five, spec, k, mode):
     return bad
 
 
+def wpot(path, k, mode, field):
+    o = hodgeio.load(path)
+    S, D, b = ops(o)
+    k = int(k)
+    n = [S[d].shape[0] for d in range(4)]
+    keep = [np.ones(n[d], bool) if mode == "tangential" else
+            (~b[d] if d < 3 else np.ones(n[d], bool)) for d in range(4)]
+    ix = [np.where(keep[d])[0] for d in range(4)]
+    X, Y, Z = ix[k], ix[k - 1], ix[k + 1]
+    Dk = D[k][Z][:, X]
+    Dm = D[k - 1][X][:, Y]
+    Sk, Sm, Sp = (S[d][ix[d]][:, ix[d]].tocsc() for d in (k, k - 1, k + 1))
+    w = np.asarray(o["w"][1], float).reshape(len(X), -1)
+    x = np.asarray(o[field][1], float).reshape(n[k], -1)[X]
+    bad, worst = [], [0, 0, 0]
+    for j in range(w.shape[1]):
+        u = sl.spsolve(Sm, Dm.T @ (Sk @ w[:, j]))
+        r = Dk.T @ (Sp @ (Dk @ w[:, j])) + Sk @ (Dm @ u) - Sk @ x[:, j]
+        h = -sl.spsolve(Sk, r)
+        nx = np.sqrt(x[:, j] @ (Sk @ x[:, j]))
+        dh = Dk @ h
+        e1 = np.sqrt(dh @ (Sp @ dh)) / nx
+        # D_{k-1}^T S_k h in the dual norm of S_{k-1}
+        g = Dm.T @ (Sk @ h)
+        e2 = np.sqrt(g @ sl.spsolve(Sm, g)) / nx
+        nw = np.sqrt(w[:, j] @ (Sk @ w[:, j]))
+        nh = np.sqrt(h @ (Sk @ h))
+        e3 = abs(w[:, j] @ (Sk @ h)) / max(nw * nh, 1e-300)
+        if nh < 1e-12 * nx:
+            e3 = 0
+        for i, (e, what) in enumerate(((e1, "D_k h"),
+                                       (e2, "D_{k-1}^T S_k h"),
+                                       (e3, "w^T S_k h"))):
+            worst[i] = max(worst[i], e)
+            if not e <= 1e-9:
+                bad.append("column %d: %s = %.3g: w does not solve the "
+                           "true system" % (j + 1, what, e))
+    print("%.3g %.3g %.3g" % tuple(worst))
+    return bad
+
+
 def routes(p1, p2, tol=1e-10):
     a, b = hodgeio.load(p1), hodgeio.load(p2)
     names = ["d_alpha", "delta_beta", "h_t", "h_n", "eta"]
@@ -484,6 +538,8 @@ def main():
         bad = extra(path, sys.argv[3])
     elif what == "newton":
         bad = newton(path, sys.argv[3], sys.argv[4], sys.argv[5])
+    elif what == "wpot":
+        bad = wpot(path, sys.argv[3], sys.argv[4], sys.argv[5])
     elif what == "routes":
         bad = routes(path, sys.argv[3], *[float(x) for x in sys.argv[4:5]])
     elif what == "harm":
