@@ -101,6 +101,17 @@ long double hodge_wt_ldot(const hodge_wt *W, const double *a,
 int hodge_orthonormalize_wt(hodge_ctx *c, double *H, int m,
     const hodge_wt *W);
 
+/* S^{-1} of a sparse star (solve/masscg.c): Jacobi-PCG on M (both
+ * triangles, SPD; kept by the caller), a factorization for a column
+ * where CG stalls.  Solves in place, m columns. */
+typedef struct hodge_mass hodge_mass;
+hodge_mass *hodge_mass_setup(hodge_ctx *c, const hodge_csr *M);
+int hodge_mass_solve(hodge_ctx *c, hodge_mass *s, double *B, int m);
+void hodge_mass_report(const hodge_mass *s, long *iters, int *fallbacks);
+void hodge_mass_free(hodge_mass *s);
+int hodge_mass_solve_once(hodge_ctx *c, const hodge_csr *M, double *B,
+    int m);
+
 /* The Newtonian system with sparse stars, step one (solve/extra.c):
  * h, the S_{k,X}-harmonic part of x (H: q S_{k,X}-orthonormal columns),
  * and w~ with L~_{k,X} w~ = S_{k,X} (x - h); all on the rows r keeps. */

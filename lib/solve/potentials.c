@@ -325,12 +325,11 @@ galerkin_tet_resid(hodge_ctx *c, const hodge_ops *op, int which,
     const double *V, int m, const double *b, double *resid)
 {
 	hodge_restrict r;
-	hodge_csr Mx, Ml, Dx;
+	hodge_csr Mx, Dx;
 	double *t = NULL, *u = NULL, *sv = NULL, *x = NULL, *dc = NULL;
 	int nt = op->n[3], nf = op->n[2], n, j, i, rc = -1, w = which ? 1 : 2;
 
 	memset(&Mx, 0, sizeof Mx);
-	memset(&Ml, 0, sizeof Ml);
 	memset(&Dx, 0, sizeof Dx);
 	if (hodge_restrict_make(c, op, which ? HODGE_BC_TANGENTIAL :
 	    HODGE_BC_NORMAL, NULL, &r) < 0)
@@ -343,7 +342,6 @@ galerkin_tet_resid(hodge_ctx *c, const hodge_ops *op, int which,
 	dc = hodge_malloc(c, (size_t)nt * m * w + 1, sizeof *dc);
 	if (!t || !sv || !u || !x || !dc ||
 	    hodge_csr_select(c, &op->M[2], r.map[2], n, r.map[2], n, &Mx) < 0 ||
-	    hodge_csr_lower(c, &Mx, 1, &Ml) < 0 ||
 	    hodge_csr_select(c, &op->D[2], NULL, 0, r.map[2], n, &Dx) < 0)
 		goto out;
 	/* u = D2_X^T S3 b (beta), f - D2_X^T S3 b and f alone (beta_n) */
@@ -363,8 +361,7 @@ galerkin_tet_resid(hodge_ctx *c, const hodge_ops *op, int which,
 				u[(size_t)(m + j) * n + i] = fi;
 			}
 	}
-	if (hodge_solve_refined(c, &Ml, NULL, 0, NULL, u, m * w, NULL,
-	    NULL) < 0)
+	if (hodge_mass_solve_once(c, &Mx, u, m * w) < 0)
 		goto out;
 	hodge_csr_mul(&Dx, u, m * w, dc);
 	for (j = 0; j < m; j++) {
@@ -380,7 +377,6 @@ galerkin_tet_resid(hodge_ctx *c, const hodge_ops *op, int which,
 out:
 	hodge_restrict_free(&r);
 	hodge_csr_free(&Mx);
-	hodge_csr_free(&Ml);
 	hodge_csr_free(&Dx);
 	free(t);
 	free(u);

@@ -12,7 +12,9 @@
  * diagonal stars build as S3^{-1} L3 S3^{-1}: so every S2^{-1} of the
  * 2-form routes (H2t, H2n, beta, beta_n) is one such solve.
  *
- * K is dense, but applying it is sparse: a Cholesky solve with S2_X.
+ * K is dense, but applying it is sparse: a solve with S2_X, by Jacobi-
+ * preconditioned CG (solve/masscg.c: S2 is spectrally close to its
+ * diagonal).
  * K g = b is solved by preconditioned conjugate gradients, the
  * preconditioner the same K with the diagonal substitute S~ for S2
  * (Sec. 5.5), K~ = D2_X S~^{-1} D2_X^T = S3^{-1} L3~ S3^{-1}, factored
@@ -47,7 +49,7 @@ tet_comp(const hodge_ops *op, int t)
 typedef struct {
 	const hodge_ops *op;
 	hodge_csr Dx;          /* D2_X: tets x kept faces */
-	hodge_solver *M;       /* S2_X, definite */
+	hodge_mass *M;         /* S2_X^{-1} (solve/masscg.c) */
 	hodge_solver *P;       /* L3~ with its kernel */
 	int nf, nt, normal;
 	double *u;             /* nf scratch */
@@ -58,7 +60,7 @@ static int
 kmul(hodge_ctx *c, saddle *S, const double *g, double *y)
 {
 	hodge_csr_tmul(&S->Dx, g, 1, S->u);
-	if (hodge_solver_solve(c, S->M, S->u, 1, NULL, NULL) < 0)
+	if (hodge_mass_solve(c, S->M, S->u, 1) < 0)
 		return -1;
 	hodge_csr_mul(&S->Dx, S->u, 1, y);
 	return 0;
@@ -189,14 +191,13 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
     double *resid)
 {
 	saddle S;
-	hodge_csr Mx, Ml, L3;
+	hodge_csr Mx, L3;
 	hodge_harm_info info;
 	double *K = NULL, *w = NULL, *b = NULL, *gg = NULL, worst = 0, rel;
 	int j, i, t, rc = -1, it, total = 0;
 
 	memset(&S, 0, sizeof S);
 	memset(&Mx, 0, sizeof Mx);
-	memset(&Ml, 0, sizeof Ml);
 	memset(&L3, 0, sizeof L3);
 	memset(&info, 0, sizeof info);
 	if (!hodge_star_sparse(op, 2))
@@ -218,8 +219,7 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	    hodge_csr_select(c, &op->D[2], NULL, 0, r->map[2], S.nf,
 	    &S.Dx) < 0 ||
 	    hodge_csr_select(c, &op->M[2], r->map[2], S.nf, r->map[2], S.nf,
-	    &Mx) < 0 || hodge_csr_lower(c, &Mx, 1, &Ml) < 0 ||
-	    !(S.M = hodge_solver_setup(c, &Ml, NULL, 0, NULL, m + 1)))
+	    &Mx) < 0 || !(S.M = hodge_mass_setup(c, &Mx)))
 		goto out;
 	/* the preconditioner: L3~ (the substitute for S2^{-1}) with the
 	 * kernel of L3 under r */
@@ -240,7 +240,7 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		memset(b, 0, S.nt * sizeof *b);
 		if (f) {
 			memcpy(S.u, f + (size_t)j * S.nf, S.nf * sizeof *S.u);
-			if (hodge_solver_solve(c, S.M, S.u, 1, NULL, NULL) < 0)
+			if (hodge_mass_solve(c, S.M, S.u, 1) < 0)
 				goto out;
 			hodge_csr_mul(&S.Dx, S.u, 1, b);
 		}
@@ -260,24 +260,29 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 			hodge_csr_tmul(&S.Dx, gg, 1, yj);
 			for (i = 0; i < S.nf; i++)
 				yj[i] = (f ? f[(size_t)j * S.nf + i] : 0) - yj[i];
-			if (hodge_solver_solve(c, S.M, yj, 1, NULL, NULL) < 0)
+			if (hodge_mass_solve(c, S.M, yj, 1) < 0)
 				goto out;
 		}
 	}
 	if (resid)
 		*resid = worst;
-	if (c->verbose)
+	if (c->verbose) {
+		long mit;
+		int nfall;
+
+		hodge_mass_report(S.M, &mit, &nfall);
 		hodge_warn(c, "mixed tet-graph solve: %d faces, %d tets, %d "
-		    "columns, %d PCG iterations, residual %.3g", S.nf, S.nt, m,
-		    total, worst);
+		    "columns, %d PCG iterations, residual %.3g; S2 solves by "
+		    "Jacobi-CG, %ld steps, %d by Cholesky", S.nf, S.nt, m,
+		    total, worst, mit, nfall);
+	}
 	hodge_phase(c, "solve", NULL);
 	rc = 0;
 out:
-	hodge_solver_free(S.M);
+	hodge_mass_free(S.M);
 	hodge_solver_free(S.P);
 	hodge_csr_free(&S.Dx);
 	hodge_csr_free(&Mx);
-	hodge_csr_free(&Ml);
 	hodge_csr_free(&L3);
 	hodge_harm_info_free(&info);
 	free(S.u);

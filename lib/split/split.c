@@ -96,19 +96,18 @@ sparse_dalpha(hodge_ctx *c, const hodge_ops *op, const double *V, int m,
     const double *g, hodge_split *s)
 {
 	hodge_restrict rn;
-	hodge_csr Mi, Ml;
+	hodge_csr Mi;
 	double *sv = NULL, *u = NULL;
 	int nf = op->n[2], ni, j, i, rc = -1;
 
 	memset(&Mi, 0, sizeof Mi);
-	memset(&Ml, 0, sizeof Ml);
 	if (hodge_restrict_make(c, op, HODGE_BC_NORMAL, NULL, &rn) < 0)
 		return -1;
 	ni = rn.n[2];
 	sv = hodge_malloc(c, (size_t)nf * m + 1, sizeof *sv);
 	u = hodge_malloc(c, (size_t)ni * m + 1, sizeof *u);
 	if (!sv || !u || hodge_csr_select(c, &op->M[2], rn.map[2], ni,
-	    rn.map[2], ni, &Mi) < 0 || hodge_csr_lower(c, &Mi, 1, &Ml) < 0)
+	    rn.map[2], ni, &Mi) < 0)
 		goto out;
 	hodge_star_apply(op, 2, V, m, sv);
 	for (j = 0; j < m; j++)
@@ -117,7 +116,7 @@ sparse_dalpha(hodge_ctx *c, const hodge_ops *op, const double *V, int m,
 			u[(size_t)j * ni + i] = sv[x] - g[x];
 		}
 	hodge_progress_step(c, "d_alpha");
-	if (hodge_solve_refined(c, &Ml, NULL, 0, NULL, u, m, NULL, NULL) < 0)
+	if (hodge_mass_solve_once(c, &Mi, u, m) < 0)
 		goto out;
 	hodge_progress_step(c, NULL);
 	for (j = 0; j < m; j++)
@@ -129,7 +128,6 @@ sparse_dalpha(hodge_ctx *c, const hodge_ops *op, const double *V, int m,
 out:
 	hodge_restrict_free(&rn);
 	hodge_csr_free(&Mi);
-	hodge_csr_free(&Ml);
 	free(sv);
 	free(u);
 	return rc;
@@ -237,17 +235,12 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		hodge_csr_tmul(&op->D[k], full, m, s->part[1]);
 	}
 	if (p->beta && hodge_star_sparse(op, k)) {
-		/* S_k^{-1} of a sparse star: a sparse solve, refined */
-		hodge_csr Ml;
+		/* S_k^{-1} of a sparse star: Jacobi-CG (solve/masscg.c) */
 		int r;
 
-		if (hodge_csr_lower(c, &op->M[k], 1, &Ml) < 0)
-			goto out;
 		hodge_progress_step(c, "delta_beta");
-		r = hodge_solve_refined(c, &Ml, NULL, 0, NULL, s->part[1], m,
-		    NULL, NULL);
+		r = hodge_mass_solve_once(c, &op->M[k], s->part[1], m);
 		hodge_progress_step(c, NULL);
-		hodge_csr_free(&Ml);
 		if (r < 0)
 			goto out;
 	} else

@@ -1,0 +1,219 @@
+/*
+ * masscg.c - S^{-1} of a sparse (Galerkin) star: Jacobi-preconditioned
+ * conjugate gradients on the mass matrix, with no factorization.
+ *
+ * A Whitney mass matrix is spectrally equivalent to its diagonal with
+ * bounds that depend on the shape of the tets, not on their number: the
+ * Jacobi-scaled S2 of a 100K-tet genmesh box has condition 6.9, and CG
+ * reaches a relative residual of 1e-15 in 43 steps, each one product
+ * with a matrix of 7 entries a row.  Its sparse Cholesky factor costs a
+ * factorization (2.4 s at 100K tets) and solves of 0.35 s each, and
+ * the fill grows faster than the mesh.  On a mesh whose shapes make CG
+ * stall, a column falls back to that factorization (made once), so the
+ * answer never depends on the mesh being kind.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "impl.h"
+
+/* CG stops at this relative residual, or when it no longer decreases
+ * over MASS_STALL steps; a column above MASS_ACCEPT then, or after
+ * MASS_MAXIT steps, goes to the factorization. */
+#define MASS_TOL 1e-15
+#define MASS_ACCEPT 1e-13
+#define MASS_MAXIT 500
+#define MASS_STALL 20
+
+struct hodge_mass {
+	const hodge_csr *M;  /* both triangles, not owned */
+	double *dinv;        /* 1 / diagonal */
+	double *r, *z, *p, *q, *x, *b0;
+	hodge_csr Ml;        /* the fallback's lower triangle */
+	hodge_solver *F;     /* the fallback, made on first need */
+	long iters;          /* CG steps over all solves */
+	int nfall;           /* columns that fell back */
+	int n;
+};
+
+hodge_mass *
+hodge_mass_setup(hodge_ctx *c, const hodge_csr *M)
+{
+	hodge_mass *s;
+	int i, n = M->nrows;
+	long t;
+
+	if (!(s = hodge_calloc(c, 1, sizeof *s)))
+		return NULL;
+	s->M = M;
+	s->n = n;
+	s->dinv = hodge_malloc(c, (size_t)n + 1, sizeof *s->dinv);
+	s->r = hodge_malloc(c, (size_t)n + 1, sizeof *s->r);
+	s->z = hodge_malloc(c, (size_t)n + 1, sizeof *s->z);
+	s->p = hodge_malloc(c, (size_t)n + 1, sizeof *s->p);
+	s->q = hodge_malloc(c, (size_t)n + 1, sizeof *s->q);
+	s->x = hodge_malloc(c, (size_t)n + 1, sizeof *s->x);
+	s->b0 = hodge_malloc(c, (size_t)n + 1, sizeof *s->b0);
+	if (!s->dinv || !s->r || !s->z || !s->p || !s->q || !s->x || !s->b0)
+		goto fail;
+	for (i = 0; i < n; i++) {
+		double d = 0;
+		for (t = M->p[i]; t < M->p[i + 1]; t++)
+			if (M->j[t] == i)
+				d = M->x[t];
+		/* hodge_ops_load checked the diagonal of every sparse star */
+		if (!(d > 0)) {
+			hodge_fail(c, HODGE_ENUM, "the mass matrix has a "
+			    "non-positive diagonal entry at row %d (%g)", i + 1,
+			    d);
+			goto fail;
+		}
+		s->dinv[i] = 1 / d;
+	}
+	return s;
+fail:
+	hodge_mass_free(s);
+	return NULL;
+}
+
+void
+hodge_mass_free(hodge_mass *s)
+{
+	if (!s)
+		return;
+	hodge_solver_free(s->F);
+	hodge_csr_free(&s->Ml);
+	free(s->dinv);
+	free(s->r);
+	free(s->z);
+	free(s->p);
+	free(s->q);
+	free(s->x);
+	free(s->b0);
+	free(s);
+}
+
+static double
+dot(const double *a, const double *b, int n)
+{
+	double s = 0;
+	int i;
+
+	for (i = 0; i < n; i++)
+		s += a[i] * b[i];
+	return s;
+}
+
+/* y = M x, one column, in one thread: a product is a few milliseconds,
+ * and a parallel region a step (45 a solve) paid on a busy machine
+ * with threads that wait for each other: 6x the CPU time at 25K tets
+ * with 2 threads on a loaded machine. */
+static void
+mv(const hodge_csr *M, const double *x, double *y)
+{
+	int r;
+	long t;
+
+	for (r = 0; r < M->nrows; r++) {
+		double a = 0;
+		for (t = M->p[r]; t < M->p[r + 1]; t++)
+			a += M->x[t] * x[M->j[t]];
+		y[r] = a;
+	}
+}
+
+/* One column in place by PCG; returns the true relative residual, not
+ * the recurrence's. */
+static double
+cg1(hodge_mass *s, double *b)
+{
+	int n = s->n, i, it, since = 0;
+	double *r = s->r, *z = s->z, *p = s->p, *q = s->q, *x = s->x;
+	double nb = hodge_norm2(b, n), rz, best, nr;
+
+	if (nb == 0)
+		return 0;
+	memcpy(r, b, n * sizeof *r);
+	for (i = 0; i < n; i++) {
+		z[i] = r[i] * s->dinv[i];
+		p[i] = z[i];
+		x[i] = 0;
+	}
+	rz = dot(r, z, n);
+	best = nb;
+	for (it = 0; it < MASS_MAXIT; it++) {
+		double a, rz1;
+
+		mv(s->M, p, q);
+		a = rz / dot(p, q, n);
+		for (i = 0; i < n; i++) {
+			x[i] += a * p[i];
+			r[i] -= a * q[i];
+		}
+		s->iters++;
+		nr = sqrt(dot(r, r, n));
+		if (nr <= MASS_TOL * nb)
+			break;
+		if (nr < best) {
+			best = nr;
+			since = 0;
+		} else if (++since >= MASS_STALL)
+			break;
+		for (i = 0; i < n; i++)
+			z[i] = r[i] * s->dinv[i];
+		rz1 = dot(r, z, n);
+		for (i = 0; i < n; i++)
+			p[i] = z[i] + rz1 / rz * p[i];
+		rz = rz1;
+	}
+	mv(s->M, x, q);
+	for (i = 0; i < n; i++) {
+		r[i] = b[i] - q[i];
+		b[i] = x[i];
+	}
+	return hodge_norm2(r, n) / nb;
+}
+
+int
+hodge_mass_solve(hodge_ctx *c, hodge_mass *s, double *B, int m)
+{
+	int n = s->n, j;
+
+	for (j = 0; j < m; j++) {
+		double *bj = B + (size_t)j * n;
+
+		memcpy(s->b0, bj, n * sizeof *s->b0);
+		if (cg1(s, bj) <= MASS_ACCEPT)
+			continue;
+		/* CG stalled (tets of poor shape): the factorization */
+		if (!s->F && (hodge_csr_lower(c, s->M, 1, &s->Ml) < 0 ||
+		    !(s->F = hodge_solver_setup(c, &s->Ml, NULL, 0, NULL, 1))))
+			return -1;
+		memcpy(bj, s->b0, n * sizeof *bj);
+		if (hodge_solver_solve(c, s->F, bj, 1, NULL, NULL) < 0)
+			return -1;
+		s->nfall++;
+	}
+	return 0;
+}
+
+void
+hodge_mass_report(const hodge_mass *s, long *iters, int *fallbacks)
+{
+	*iters = s->iters;
+	*fallbacks = s->nfall;
+}
+
+int
+hodge_mass_solve_once(hodge_ctx *c, const hodge_csr *M, double *B, int m)
+{
+	hodge_mass *s = hodge_mass_setup(c, M);
+	int rc;
+
+	if (!s)
+		return -1;
+	rc = hodge_mass_solve(c, s, B, m);
+	hodge_mass_free(s);
+	return rc;
+}
