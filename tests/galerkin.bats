@@ -286,3 +286,16 @@ EOF
 		done
 	done
 }
+
+@test "galerkin: a sliver (volume ratio 6e-8): the S2 solves Jacobi-CG cannot finish are factored, the split keeps its targets" {
+	"$PYTHON" "$TESTS/lib/grid_mesh.py" ring "$T/ring"
+	"$PYTHON" "$TESTS/lib/sliver.py" "$T/ring" "$T/sl"
+	hodge-ops -q -s galerkin "$T/sl.node" |
+		hodge-field -k 2 x 'y*z' 'z+x' > "$T/s"
+	hodge-split -v -i "$T/s" -r "$T/rep" 2> "$T/err" > /dev/null
+	# at least one S2 solve went to the factorization
+	awk '/S2 solves by Jacobi-CG/ { n += $(NF - 2) } END { exit !(n > 0) }' \
+	    "$T/err" || fail "$(cat "$T/err")"
+	awk '/max_inner/ { if (!($4 <= 1e-12 && $6 <= 1e-11)) exit 1 }' \
+	    "$T/rep" || fail "$(cat "$T/rep")"
+}

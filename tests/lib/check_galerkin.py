@@ -80,6 +80,7 @@ independently with scipy.
 import sys
 
 import numpy as np
+import scipy.linalg
 import scipy.sparse as sp
 import scipy.sparse.linalg as sl
 
@@ -145,8 +146,12 @@ def kernel(A, M, want, name, bad):
     first nonzero ones."""
     k = min(want + 3, A.shape[0] - 1)
     scale = A.diagonal().sum() / M.diagonal().sum()
-    lam, X = sl.eigsh(A.tocsc(), k=k, M=M.tocsc(), sigma=-1e-3 * scale,
-                      which="LM", tol=0)
+    if A.shape[0] <= 50:
+        # a tiny mesh: all of the spectrum (eigsh needs k < n)
+        lam, X = scipy.linalg.eigh(A.toarray(), M.toarray())
+    else:
+        lam, X = sl.eigsh(A.tocsc(), k=k, M=M.tocsc(), sigma=-1e-3 * scale,
+                          which="LM", tol=0)
     order = np.argsort(lam)
     lam, X = lam[order], X[:, order]
     nz = int(np.sum(abs(lam) < 1e-8 * scale))
