@@ -70,6 +70,9 @@ scalar_kernel(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 
 	*K = NULL;
 	*q = 0;
+	/* the constants of ker L_{3,A} are eps_T / S3 */
+	if (d == 3 && hodge_star_diagonal(c, op, 3, "the constant 3-forms") < 0)
+		return -1;
 	touch = hodge_calloc(c, nc + 1, 1);
 	col = hodge_malloc(c, nc + 1, sizeof *col);
 	if (!touch || !col)
@@ -99,7 +102,9 @@ scalar_kernel(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 			(*K)[(size_t)col[comp] * n + i] = d == 0 ? 1 :
 			    op->orient[s] / op->S[3][s];
 	}
-	if ((w = hodge_star_kept(c, op, r, d, 0)))
+	/* the solver's kernel weight: any positive diagonal (the
+	 * substitute for a sparse star) */
+	if ((w = hodge_star_subst(c, op, r, d, 0)))
 		rc = hodge_orthonormalize(c, *K, n, *q, w);
 out:
 	if (rc < 0) {
@@ -123,7 +128,7 @@ scalar_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 
 	memset(&L, 0, sizeof L);
 	if (scalar_kernel(c, op, r, d, &K, &q) < 0 ||
-	    !(w = hodge_star_kept(c, op, r, d, 0)) ||
+	    !(w = hodge_star_subst(c, op, r, d, 0)) ||
 	    hodge_laplacian(c, op, r, d, &L) < 0 ||
 	    hodge_solve_refined(c, &L, K, q, w, B, m, NULL, NULL) < 0)
 		goto out;
@@ -143,14 +148,15 @@ free1(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int q,
 	int ne = op->n[1], nv = op->n[0], n = r->n[1], e, j, i, rc = -1;
 	int *ends = NULL;
 	unsigned char *tree = NULL, *fixed = NULL;
-	double *Z = NULL, *b = NULL;
+	double *Z = NULL, *b = NULL, *sz = NULL;
 
 	ends = hodge_malloc(c, 2 * (size_t)ne + 1, sizeof *ends);
 	tree = hodge_malloc(c, ne + 1, 1);
 	fixed = hodge_malloc(c, ne + 1, 1);
 	Z = hodge_malloc(c, (size_t)ne * q + 1, sizeof *Z);
+	sz = hodge_malloc(c, (size_t)ne * q + 1, sizeof *sz);
 	b = hodge_calloc(c, (size_t)r->n[0] * q + 1, sizeof *b);
-	if (!ends || !tree || !fixed || !Z || !b)
+	if (!ends || !tree || !fixed || !Z || !sz || !b)
 		goto out;
 	for (e = 0; e < ne; e++) {
 		long p = op->D[0].p[e];
@@ -169,10 +175,13 @@ free1(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int q,
 		fixed[e] = r->map[1][e] < 0 || tree[e];
 	if (hodge_null_basis(c, &op->D[1], fixed, q, Z) < 0)
 		goto out;
-	/* b = D_{0,A}^T S_1 z on the kept vertices */
+	/* b = D_{0,A}^T S_{1,A} z on the kept vertices: z vanishes on
+	 * the dropped edges, so S_{1,A} z is S_1 z on the kept ones, and
+	 * a kept vertex has only kept edges */
+	hodge_star_apply(op, 1, Z, q, sz);
 	for (j = 0; j < q; j++)
 		for (e = 0; e < ne; e++) {
-			double x = op->S[1][e] * Z[(size_t)j * ne + e];
+			double x = sz[(size_t)j * ne + e];
 			long p;
 
 			if (r->map[1][e] < 0 || x == 0)
@@ -209,6 +218,7 @@ out:
 	free(tree);
 	free(fixed);
 	free(Z);
+	free(sz);
 	free(b);
 	return rc;
 }
@@ -264,6 +274,22 @@ free2(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int q,
 	}
 	if (hodge_null_basis(c, &A, fixed, q, Y) < 0)
 		goto out;
+	if (hodge_star_sparse(op, 2)) {
+		/* h = S2_A^{-1} (y - D2_A^T g), g = K^{-1} D2_A S2_A^{-1} y
+		 * (K = D2_A S2_A^{-1} D2_A^T): the mixed form of saddle.c
+		 * with f = y (kept rows), x = 0 has y_out = h */
+		double *yk = hodge_malloc(c, (size_t)n * q + 1, sizeof *yk);
+
+		if (!yk)
+			goto out;
+		for (j = 0; j < q; j++)
+			for (i = 0; i < n; i++)
+				yk[(size_t)j * n + i] =
+				    Y[(size_t)j * nf + r->idx[2][i]];
+		rc = hodge_saddle_solve(c, op, r, yk, NULL, q, H, NULL, NULL);
+		free(yk);
+		goto out;
+	}
 	/* b = S_3 D_{2,A} S_2^{-1} y (every tet is kept) */
 	for (j = 0; j < q; j++)
 		for (t = 0; t < nt; t++) {
@@ -311,10 +337,11 @@ hodge_harm_mixed(hodge_ctx *c, const hodge_ops *op, int k,
     double **H, int *dim, int betti[4])
 {
 	hodge_restrict r;
-	double *w = NULL;
+	hodge_wt W;
 	int q, rc = -1;
 
 	*H = NULL;
+	memset(&W, 0, sizeof W);
 	*dim = 0;
 	if (k != 1 && k != 2)
 		return hodge_fail(c, HODGE_EDATA, "mixed harmonic bases are "
@@ -329,8 +356,8 @@ hodge_harm_mixed(hodge_ctx *c, const hodge_ops *op, int k,
 	    sizeof **H))) {
 		if ((k == 1 ? free1(c, op, &r, q, *H) :
 		    free2(c, op, &r, q, *H)) == 0 &&
-		    (w = hodge_star_kept(c, op, &r, k, 0)))
-			rc = hodge_orthonormalize(c, *H, r.n[k], q, w);
+		    hodge_wt_make(c, op, &r, k, &W) == 0)
+			rc = hodge_orthonormalize_wt(c, *H, q, &W);
 	}
 	if (rc == 0)
 		*dim = q;
@@ -338,7 +365,7 @@ hodge_harm_mixed(hodge_ctx *c, const hodge_ops *op, int k,
 		free(*H);
 		*H = NULL;
 	}
-	free(w);
+	hodge_wt_free(&W);
 	hodge_restrict_free(&r);
 	return rc;
 }

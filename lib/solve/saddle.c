@@ -21,9 +21,12 @@
  * with the mesh: about 20 for 1e-14 on the fixtures and at 100K tets.
  * (A sparse LU of the whole saddle matrix, tried first, took 5 minutes
  * and 7 GB at 100K tets: its fill is that of an unsymmetric ordering.)
- * Under the normal restriction ker K holds the oriented constants of
- * each component: b is projected off them (g is then defined up to
- * them, as K's solutions are).
+ * ker K holds the oriented constants of each component none of whose
+ * kept faces is a boundary face (every component under the normal
+ * restriction, none under the tangential one, those whose boundary
+ * lies in the region's closure under a region restriction of mixed
+ * conditions, Sec. 5.3): b is projected off them (g is then defined up
+ * to them, as K's solutions are).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -49,7 +52,9 @@ typedef struct {
 	hodge_csr Dx;          /* D2_X: tets x kept faces */
 	hodge_solver *M;       /* S2_X, definite */
 	hodge_solver *P;       /* L3~ with its kernel */
-	int nf, nt, normal;
+	int nf, nt, nker;      /* faces kept, tets, dim ker K */
+	int *comp;             /* component of each tet */
+	unsigned char *kern;   /* components where K has a kernel */
 	double *u;             /* nf scratch */
 } saddle;
 
@@ -79,27 +84,71 @@ precond(hodge_ctx *c, saddle *S, const double *r, double *z)
 	return 0;
 }
 
-/* Off the oriented constants of each component (normal only). */
+/* Off the oriented constants of the components with a kernel. */
 static void
 deflate(const saddle *S, double *b)
 {
 	const hodge_ops *op = S->op;
 	int cc, t;
 
-	if (!S->normal)
+	if (!S->nker)
 		return;
 	for (cc = 0; cc < op->ncomp; cc++) {
 		long double s = 0;
 		long cnt = 0;
+		if (!S->kern[cc])
+			continue;
 		for (t = 0; t < S->nt; t++)
-			if (tet_comp(op, t) == cc) {
+			if (S->comp[t] == cc) {
 				s += (long double)op->orient[t] * b[t];
 				cnt++;
 			}
 		for (t = 0; cnt && t < S->nt; t++)
-			if (tet_comp(op, t) == cc)
+			if (S->comp[t] == cc)
 				b[t] -= (double)(s / cnt) * op->orient[t];
 	}
+}
+
+/* The components where K has a kernel, and its S3-orthonormal basis
+ * for L3~ = S3 K~ S3 (the oriented 1/S3 of each, as hodge_harm_basis
+ * makes for L3n): *K (nt x S->nker). */
+static int
+kernel_of(hodge_ctx *c, saddle *S, const hodge_restrict *r, double **K)
+{
+	const hodge_ops *op = S->op;
+	int t, f, cc, *col = NULL, rc = -1;
+	double *w = NULL;
+
+	*K = NULL;
+	S->comp = hodge_malloc(c, (size_t)S->nt + 1, sizeof *S->comp);
+	S->kern = hodge_malloc(c, (size_t)op->ncomp + 1, 1);
+	col = hodge_malloc(c, (size_t)op->ncomp + 1, sizeof *col);
+	if (!S->comp || !S->kern || !col)
+		goto out;
+	memset(S->kern, 1, op->ncomp);
+	for (t = 0; t < S->nt; t++) {
+		long q;
+		S->comp[t] = tet_comp(op, t);
+		for (q = op->D[2].p[t]; q < op->D[2].p[t + 1]; q++) {
+			f = op->D[2].j[q];
+			if (op->bnd[2][f] && r->map[2][f] >= 0)
+				S->kern[S->comp[t]] = 0;
+		}
+	}
+	for (cc = 0, S->nker = 0; cc < op->ncomp; cc++)
+		col[cc] = S->kern[cc] ? S->nker++ : -1;
+	if (!(*K = hodge_calloc(c, (size_t)S->nt * S->nker + 1, sizeof **K)))
+		goto out;
+	for (t = 0; t < S->nt; t++)
+		if (col[S->comp[t]] >= 0)
+			(*K)[(size_t)col[S->comp[t]] * S->nt + t] =
+			    op->orient[t] / op->S[3][t];
+	if ((w = hodge_star_kept(c, op, r, 3, 0)))
+		rc = hodge_orthonormalize(c, *K, S->nt, S->nker, w);
+out:
+	free(col);
+	free(w);
+	return rc;
 }
 
 /* PCG for K g = b (g starts at 0); *rel the final |b - K g| / |b|. */
@@ -190,7 +239,6 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 {
 	saddle S;
 	hodge_csr Mx, Ml, L3;
-	hodge_harm_info info;
 	double *K = NULL, *w = NULL, *b = NULL, *gg = NULL, worst = 0, rel;
 	int j, i, t, rc = -1, it, total = 0;
 
@@ -198,19 +246,14 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	memset(&Mx, 0, sizeof Mx);
 	memset(&Ml, 0, sizeof Ml);
 	memset(&L3, 0, sizeof L3);
-	memset(&info, 0, sizeof info);
 	if (!hodge_star_sparse(op, 2))
 		return hodge_fail(c, HODGE_EDATA, "the mixed tet-graph solve "
 		    "is for a sparse S2");
-	if (r->bc == HODGE_BC_REGION)
-		return hodge_star_diagonal(c, op, 2, "mixed boundary "
-		    "conditions");
 	if (hodge_star_diagonal(c, op, 3, "the mixed tet-graph solve") < 0)
 		return -1;
 	S.op = op;
 	S.nf = r->n[2];
 	S.nt = op->n[3];
-	S.normal = r->bc != HODGE_BC_TANGENTIAL;
 	S.u = hodge_malloc(c, (size_t)S.nf + 1, sizeof *S.u);
 	b = hodge_malloc(c, (size_t)S.nt + 1, sizeof *b);
 	gg = hodge_malloc(c, (size_t)S.nt + 1, sizeof *gg);
@@ -223,16 +266,11 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		goto out;
 	/* the preconditioner: L3~ (the substitute for S2^{-1}) with the
 	 * kernel of L3 under r */
-	if (hodge_laplacian(c, op, r, 3, &L3) < 0)
+	if (hodge_laplacian(c, op, r, 3, &L3) < 0 ||
+	    kernel_of(c, &S, r, &K) < 0 ||
+	    !(w = hodge_star_kept(c, op, r, 3, 0)))
 		goto out;
-	if (S.normal) {
-		if (hodge_harm_basis(c, op, 3, HODGE_BC_NORMAL,
-		    HODGE_HARM_FREE, &info, &K) < 0 ||
-		    !(w = hodge_star_kept(c, op, r, 3, 0)))
-			goto out;
-	}
-	if (!(S.P = hodge_solver_setup(c, &L3, K, S.normal ? info.dim : 0, w,
-	    1)))
+	if (!(S.P = hodge_solver_setup(c, &L3, K, S.nker, w, 1)))
 		goto out;
 	hodge_phase(c, "factor", NULL);
 	for (j = 0; j < m; j++) {
@@ -279,8 +317,9 @@ out:
 	hodge_csr_free(&Mx);
 	hodge_csr_free(&Ml);
 	hodge_csr_free(&L3);
-	hodge_harm_info_free(&info);
 	free(S.u);
+	free(S.comp);
+	free(S.kern);
 	free(K);
 	free(w);
 	free(b);

@@ -34,12 +34,14 @@ hodge_kernel_basis_exact(hodge_ctx *c, const hodge_ops *op,
     double **K)
 {
 	hodge_csr L;
-	double *w = NULL, *vals = NULL, *vecs = NULL, trl = 0, trs = 0;
+	hodge_wt W;
+	double *vals = NULL, *vecs = NULL, trl = 0, trs = 0;
 	int n = r->n[k], nev = expect + HODGE_HARM_EXTRA, i, nz, rc = -1;
 	long q;
 
 	*K = NULL;
 	memset(&L, 0, sizeof L);
+	memset(&W, 0, sizeof W);
 	if (expect < 0 || expect > n)
 		return hodge_fail(c, HODGE_ENUM, "ker L_{%d,%s}: relative "
 		    "Betti number %d for %d unknowns", k, what, expect, n);
@@ -49,18 +51,26 @@ hodge_kernel_basis_exact(hodge_ctx *c, const hodge_ops *op,
 	}
 	if (nev > n)
 		nev = n;
-	if (!(w = hodge_star_kept(c, op, r, k, 0)) ||
+	/* the mass S_{k,r}, diagonal or sparse (L h = lambda S h); with a
+	 * sparse star L holds the substitute of Sec. 5.5, which keeps the
+	 * kernel (hodge_laplacian) */
+	if (hodge_wt_make(c, op, r, k, &W) < 0 ||
 	    hodge_laplacian(c, op, r, k, &L) < 0)
 		goto out;
 	for (i = 0; i < n; i++) {
-		trs += w[i];
+		if (W.w)
+			trs += W.w[i];
+		else
+			for (q = W.M.p[i]; q < W.M.p[i + 1]; q++)
+				if (W.M.j[q] == i)
+					trs += W.M.x[q];
 		for (q = L.p[i]; q < L.p[i + 1]; q++)
 			if (L.j[q] == i)
 				trl += L.x[q];
 	}
 	vals = hodge_malloc(c, nev, sizeof *vals);
 	vecs = hodge_malloc(c, (size_t)n * nev, sizeof *vecs);
-	if (!vals || !vecs || hodge_eig_near(c, &L, w, nev,
+	if (!vals || !vecs || hodge_eig_near_wt(c, &L, &W, nev,
 	    -1e-6 * (trs > 0 ? trl / trs : 1), vals, vecs) < 0)
 		goto out;
 	for (nz = 0; nz < nev; nz++)
@@ -76,14 +86,14 @@ hodge_kernel_basis_exact(hodge_ctx *c, const hodge_ops *op,
 	if (!(*K = hodge_malloc(c, (size_t)n * expect + 1, sizeof **K)))
 		goto out;
 	memcpy(*K, vecs, (size_t)n * expect * sizeof **K);
-	rc = hodge_orthonormalize(c, *K, n, expect, w);
+	rc = hodge_orthonormalize_wt(c, *K, expect, &W);
 out:
 	if (rc < 0) {
 		free(*K);
 		*K = NULL;
 	}
 	hodge_csr_free(&L);
-	free(w);
+	hodge_wt_free(&W);
 	free(vals);
 	free(vecs);
 	return rc;
@@ -148,8 +158,13 @@ solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int d,
 	if (r->n[d] == 0)
 		return 0;
 	q = expect;
+	/* the solver wants K orthonormal in a diagonal: S_d itself, or
+	 * its substitute (the weight only picks which kernel component
+	 * the solution carries, and the parts do not see it) */
 	if (hodge_kernel_basis_exact(c, op, r, d, expect, what, &K) < 0 ||
-	    !(w = hodge_star_kept(c, op, r, d, 0)) ||
+	    !(w = hodge_star_subst(c, op, r, d, 0)) ||
+	    (hodge_star_sparse(op, d) &&
+	    hodge_orthonormalize(c, K, r->n[d], q, w) < 0) ||
 	    hodge_laplacian(c, op, r, d, &L) < 0 ||
 	    hodge_solve_refined(c, &L, K, q, w, b, m, resid, steps) < 0)
 		goto out;
@@ -227,29 +242,175 @@ basis(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k,
 	return 0;
 }
 
+/* W x = B in place (m columns): S_{d,r} diagonal or sparse (a sparse
+ * Cholesky solve, refined), never an inverse formed. */
+static int
+wt_solve(hodge_ctx *c, const hodge_wt *W, double *B, int m)
+{
+	hodge_csr Ml;
+	int j, i, rc;
+
+	if (W->n == 0)
+		return 0;
+	if (!W->M.p) {
+		for (j = 0; j < m; j++)
+			for (i = 0; i < W->n; i++)
+				B[(size_t)j * W->n + i] /= W->w[i];
+		return 0;
+	}
+	if (hodge_csr_lower(c, &W->M, 1, &Ml) < 0)
+		return -1;
+	rc = hodge_solve_refined(c, &Ml, NULL, 0, NULL, B, m, NULL, NULL);
+	hodge_csr_free(&Ml);
+	return rc;
+}
+
+/*
+ * beta and delta beta for region N (restriction rb), from sv = S_k V
+ * (all k-simplices) and the basis Kt of ker L_{k,N} (kept rows, qt):
+ *   L_{k+1,N} beta = S_{k+1,N} D_{k,N} u,
+ *   delta beta = P_N^T S_{k,N}^{-1} D_{k,N}^T S_{k+1,N} beta,
+ * u = S_{k,N}^{-1} P_N S_k V the S_k-projection of V on the k-forms
+ * that vanish on the closure of N (P_N V for a diagonal S_k; with a
+ * sparse one interior and region rows are coupled, so dropping the
+ * rows would not be a projection).  With a sparse S_k, L_{k+1,N}
+ * holds the substitute S~ for S_{k,N}^{-1} (hodge_laplacian), and the
+ * right-hand side is the modified one of Sec. 5.5,
+ *   S_{k+1,N} D_{k,N} S~ S_{k,N} gamma,
+ * gamma = u - D_{k-1,N} a - h_t the coexact part from the projections
+ * on the closed forms off N (L_{k-1,N} a = D_{k-1,N}^T P_N S_k V, and
+ * H_t): gamma is S_{k,N}^{-1} D_{k,N}^T S_{k+1,N} beta' for some beta',
+ * so the solution has D_{k,N}^T S_{k+1,N} beta = S_{k,N} gamma for any
+ * SPD S~ (the difference z = D^T S (beta - beta') has z^T S~ z = 0)
+ * and delta beta is gamma, the true one.  beta in x (rb->n[k+1] x m),
+ * delta beta in db (all k-simplices).
+ */
+static int
+beta_part(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *rb,
+    int k, const double *V, const double *sv, int m, const double *Kt,
+    int qt, hodge_mixed_info *info, const hodge_mixed_given *given,
+    double *x, double *db, double *res)
+{
+	hodge_csr Dk, Dm;
+	hodge_wt Wn, W1;
+	int n = op->n[k], nk = rb->n[k], nk1 = rb->n[k + 1];
+	int nkm = rb->n[k - 1], sparse = hodge_star_sparse(op, k);
+	int j, i, a, q, st, rc = -1;
+	double *f = NULL, *u = NULL, *y = NULL, *al = NULL, *ws = NULL;
+	double *ra = NULL;
+
+	memset(&Dk, 0, sizeof Dk);
+	memset(&Dm, 0, sizeof Dm);
+	memset(&Wn, 0, sizeof Wn);
+	memset(&W1, 0, sizeof W1);
+	f = hodge_malloc(c, (size_t)nk * m + 1, sizeof *f);
+	u = hodge_malloc(c, (size_t)nk * m + 1, sizeof *u);
+	y = hodge_malloc(c, (size_t)(nk1 > nk ? nk1 : nk) * m + 1,
+	    sizeof *y);
+	if (!f || !u || !y ||
+	    hodge_csr_select(c, &op->D[k], rb->map[k + 1], nk1, rb->map[k],
+	    nk, &Dk) < 0 || hodge_wt_make(c, op, rb, k, &Wn) < 0 ||
+	    hodge_wt_make(c, op, rb, k + 1, &W1) < 0)
+		goto out;
+	gather(rb, k, n, sv, m, f);
+	if (!sparse)
+		gather(rb, k, n, V, m, u);
+	else {
+		/* u = S_{k,N}^{-1} P_N S_k V */
+		memcpy(u, f, (size_t)nk * m * sizeof *u);
+		if (wt_solve(c, &Wn, u, m) < 0)
+			goto out;
+		/* minus D_{k-1,N} a, the projection on the exact forms */
+		al = hodge_malloc(c, (size_t)nkm * m + 1, sizeof *al);
+		ra = hodge_malloc(c, (size_t)m + 1, sizeof *ra);
+		if (!al || !ra || hodge_csr_select(c, &op->D[k - 1],
+		    rb->map[k], nk, rb->map[k - 1], nkm, &Dm) < 0)
+			goto out;
+		hodge_csr_tmul(&Dm, f, m, al);
+		if (solve(c, op, rb, k - 1, info->betti_n[k - 1], "N", al, m,
+		    &q, ra, &st) < 0)
+			goto out;
+		hodge_csr_mul(&Dm, al, m, y);
+		for (size_t z = 0; z < (size_t)nk * m; z++)
+			u[z] -= y[z];
+		/* minus h_t (Kt is S_{k,N}-orthonormal: <h, V> = h^T f) */
+		for (j = 0; j < m; j++)
+			for (a = 0; a < qt; a++) {
+				const double *h = Kt + (size_t)a * nk;
+				double d = 0;
+				for (i = 0; i < nk; i++)
+					d += h[i] * f[(size_t)j * nk + i];
+				for (i = 0; i < nk; i++)
+					u[(size_t)j * nk + i] -= d * h[i];
+			}
+		/* u := S~ S_{k,N} gamma */
+		if (!(ws = hodge_star_subst(c, op, rb, k, 1)))
+			goto out;
+		hodge_wt_mul(&Wn, u, m, y);
+		for (j = 0; j < m; j++)
+			for (i = 0; i < nk; i++)
+				u[(size_t)j * nk + i] = ws[i] *
+				    y[(size_t)j * nk + i];
+	}
+	/* x = S_{k+1,N} D_{k,N} u */
+	hodge_csr_mul(&Dk, u, m, y);
+	hodge_wt_mul(&W1, y, m, x);
+	if (solve_or_take(c, op, rb, k + 1, info->betti_n[k + 1], "N",
+	    given ? given->beta : NULL, x, m, &info->qbeta, res,
+	    &info->steps[1]) < 0)
+		goto out;
+	/* delta beta = P_N^T S_{k,N}^{-1} D_{k,N}^T S_{k+1,N} beta */
+	hodge_wt_mul(&W1, x, m, y);
+	hodge_csr_tmul(&Dk, y, m, u);
+	if (wt_solve(c, &Wn, u, m) < 0)
+		goto out;
+	scatter(rb, k, n, u, m, db);
+	rc = 0;
+out:
+	hodge_csr_free(&Dk);
+	hodge_csr_free(&Dm);
+	hodge_wt_free(&Wn);
+	hodge_wt_free(&W1);
+	free(f);
+	free(u);
+	free(y);
+	free(al);
+	free(ws);
+	free(ra);
+	return rc;
+}
+
+/*
+ * The split.  Every product with a star is S_k applied (diagonal or
+ * sparse) or an inner product in the whole S_k: a part that vanishes
+ * on a region is still measured against V on all k-simplices.  alpha's
+ * system L_{k-1,N+U} alpha = D_{k-1,N+U}^T P S_k V is unchanged by a
+ * sparse star except for the substitute S~ for S_{k-2}^{-1} in its
+ * second term (k = 2): the right-hand side is in the range of
+ * D_{k-1,X}^T and that term's range meets it only in 0 (D_{k-1} D_{k-2}
+ * = 0), so the solution has D_{k-2,X}^T S_{k-1,X} alpha = 0 and the
+ * same D alpha for any SPD S~.
+ */
 int
 hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
     int m, const unsigned char *nfaces, const unsigned char *ufaces,
     const hodge_mixed_given *given, hodge_split *s, hodge_mixed_info *info)
 {
 	hodge_restrict ra, rb;
+	hodge_wt W;
 	unsigned char *nu = NULL;
 	double *full = NULL, *t1 = NULL, *x = NULL, *Ht = NULL, *Hn = NULL;
-	double *res = NULL;
-	const double *w;
+	double *res = NULL, *sv = NULL, *Kt = NULL, *Kn = NULL;
 	int n = op->n[k], nbig, j, i, a, b, qt = 0, qn = 0, rc = -1;
 
 	memset(s, 0, sizeof *s);
 	memset(info, 0, sizeof *info);
 	memset(&ra, 0, sizeof ra);
 	memset(&rb, 0, sizeof rb);
+	memset(&W, 0, sizeof W);
 	s->k = k;
 	s->n = n;
 	s->m = m;
-	for (i = k - 1; i <= k + 1; i++)
-		if (hodge_star_diagonal(c, op, i, "mixed boundary "
-		    "conditions") < 0)
-			return -1;
 	if (!(nu = hodge_malloc(c, op->n[2], 1)))
 		return -1;
 	for (i = 0; i < op->n[2]; i++)
@@ -257,7 +418,8 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	/* ra: normal on N+U (alpha, h_n); rb: normal on N (beta, h_t) */
 	if (region(c, op, nu, &ra) < 0 || region(c, op, nfaces, &rb) < 0 ||
 	    hodge_betti_relative(c, op, nfaces, info->betti_n) < 0 ||
-	    hodge_betti_relative(c, op, nu, info->betti_nu) < 0)
+	    hodge_betti_relative(c, op, nu, info->betti_nu) < 0 ||
+	    hodge_wt_make(c, op, NULL, k, &W) < 0)
 		goto out;
 	for (i = 0; i < HODGE_NPARTS; i++)
 		if (!(s->part[i] = hodge_calloc(c, (size_t)n * m + 1,
@@ -270,15 +432,19 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	full = hodge_malloc(c, (size_t)nbig * m + 1, sizeof *full);
 	t1 = hodge_malloc(c, (size_t)nbig * m + 1, sizeof *t1);
 	x = hodge_malloc(c, (size_t)nbig * m + 1, sizeof *x);
+	sv = hodge_malloc(c, (size_t)n * m + 1, sizeof *sv);
 	res = hodge_malloc(c, 2 * (size_t)m + 1, sizeof *res);
-	if (!full || !t1 || !x || !res)
+	if (!full || !t1 || !x || !sv || !res)
 		goto out;
+	hodge_wt_mul(&W, V, m, sv);
 
-	/* alpha: L_{k-1,N+U} alpha = D^T P_{k,N+U} S_k V, gathered */
+	/* alpha: L_{k-1,N+U} alpha = D^T P_{k,N+U} S_k V, gathered (the
+	 * (k-1)-simplices off N+U touch no k-simplex of its closure, so
+	 * the rows dropped here are not seen) */
 	for (j = 0; j < m; j++)
 		for (i = 0; i < n; i++)
 			t1[(size_t)j * n + i] = ra.map[k][i] >= 0 ?
-			    op->S[k][i] * V[(size_t)j * n + i] : 0;
+			    sv[(size_t)j * n + i] : 0;
 	hodge_csr_tmul(&op->D[k - 1], t1, m, full);
 	gather(&ra, k - 1, op->n[k - 1], full, m, x);
 	if (solve_or_take(c, op, &ra, k - 1, info->betti_nu[k - 1], "N+U",
@@ -289,78 +455,44 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	scatter(&ra, k - 1, op->n[k - 1], x, m, full);
 	hodge_csr_mul(&op->D[k - 1], full, m, s->part[0]);
 
-	/* beta: L_{k+1,N} beta = S_{k+1,N} D_{k,N} P_{k,N} V */
-	for (j = 0; j < m; j++)
-		for (i = 0; i < n; i++)
-			t1[(size_t)j * n + i] = rb.map[k][i] >= 0 ?
-			    V[(size_t)j * n + i] : 0;
-	hodge_csr_mul(&op->D[k], t1, m, full);
-	gather(&rb, k + 1, op->n[k + 1], full, m, x);
-	for (j = 0; j < m; j++)
-		for (i = 0; i < rb.n[k + 1]; i++)
-			x[(size_t)j * rb.n[k + 1] + i] *=
-			    op->S[k + 1][rb.idx[k + 1][i]];
-	if (solve_or_take(c, op, &rb, k + 1, info->betti_n[k + 1], "N",
-	    given ? given->beta : NULL, x, m, &info->qbeta, res + m,
-	    &info->steps[1]) < 0 || keep_copy(c, given && given->keep, x,
+	/* the harmonic bases (before beta: a sparse S_k's needs H_t) */
+	qt = info->betti_n[k];
+	qn = info->betti_nu[k];
+	if (basis(c, op, &rb, k, qt, "N", given ? given->Ht : NULL,
+	    &Kt) < 0 || basis(c, op, &ra, k, qn, "N+U", given ? given->Hn :
+	    NULL, &Kn) < 0)
+		goto out;
+
+	/* beta and delta beta */
+	if (beta_part(c, op, &rb, k, V, sv, m, Kt, qt, info, given, x,
+	    s->part[1], res + m) < 0 || keep_copy(c, given && given->keep, x,
 	    rb.n[k + 1], m, &info->beta, &info->nb) < 0)
 		goto out;
-	/* delta beta = S_k^{-1} P_{k,N}^T D_{k,N}^T S_{k+1,N} beta */
-	for (j = 0; j < m; j++)
-		for (i = 0; i < rb.n[k + 1]; i++)
-			x[(size_t)j * rb.n[k + 1] + i] *=
-			    op->S[k + 1][rb.idx[k + 1][i]];
-	scatter(&rb, k + 1, op->n[k + 1], x, m, full);
-	hodge_csr_tmul(&op->D[k], full, m, t1);
-	for (j = 0; j < m; j++)
-		for (i = 0; i < n; i++)
-			s->part[1][(size_t)j * n + i] = rb.map[k][i] >= 0 ?
-			    t1[(size_t)j * n + i] / op->S[k][i] : 0;
 
-	/* harmonic parts: bases scattered to all k-simplices */
-	{
-		double *Kt, *Kn;
-		qt = info->betti_n[k];
-		qn = info->betti_nu[k];
-		if (basis(c, op, &rb, k, qt, "N", given ? given->Ht : NULL,
-		    &Kt) < 0)
-			goto out;
-		if (basis(c, op, &ra, k, qn, "N+U", given ? given->Hn : NULL,
-		    &Kn) < 0) {
-			free(Kt);
-			goto out;
-		}
-		Ht = hodge_calloc(c, (size_t)n * qt + 1, sizeof *Ht);
-		Hn = hodge_calloc(c, (size_t)n * qn + 1, sizeof *Hn);
-		if (Ht && Hn) {
-			scatter(&rb, k, n, Kt, qt, Ht);
-			scatter(&ra, k, n, Kn, qn, Hn);
-		}
-		free(Kt);
-		free(Kn);
-		if (!Ht || !Hn)
-			goto out;
-	}
+	/* harmonic parts: bases scattered to all k-simplices, where the
+	 * S_k-inner products are taken (the whole S_k: with a sparse one
+	 * a basis vector off a region still meets V there) */
+	Ht = hodge_calloc(c, (size_t)n * qt + 1, sizeof *Ht);
+	Hn = hodge_calloc(c, (size_t)n * qn + 1, sizeof *Hn);
+	if (!Ht || !Hn)
+		goto out;
+	scatter(&rb, k, n, Kt, qt, Ht);
+	scatter(&ra, k, n, Kn, qn, Hn);
 	info->qt = qt;
 	info->qn = qn;
-	w = op->S[k];
 	/* the largest |<h_t, h_n>| of the bases, before orthogonalizing */
 	for (a = 0; a < qt; a++)
 		for (b = 0; b < qn; b++) {
-			double d = 0;
-			for (i = 0; i < n; i++)
-				d += Ht[(size_t)a * n + i] * w[i] *
-				    Hn[(size_t)b * n + i];
+			double d = hodge_wt_dot(&W, Ht + (size_t)a * n,
+			    Hn + (size_t)b * n);
 			if (fabs(d) > info->tn_inner)
 				info->tn_inner = fabs(d);
 		}
 	/* h_n in the complement of span(H_t): Gram-Schmidt against H_t */
 	for (b = 0; b < qn; b++)
 		for (a = 0; a < qt; a++) {
-			double d = 0;
-			for (i = 0; i < n; i++)
-				d += Ht[(size_t)a * n + i] * w[i] *
-				    Hn[(size_t)b * n + i];
+			double d = hodge_wt_dot(&W, Ht + (size_t)a * n,
+			    Hn + (size_t)b * n);
 			for (i = 0; i < n; i++)
 				Hn[(size_t)b * n + i] -= d * Ht[(size_t)a * n + i];
 		}
@@ -368,16 +500,14 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	{
 		int keep = 0;
 		for (b = 0; b < qn; b++) {
-			double *h = Hn + (size_t)b * n, nn = 0;
+			double *h = Hn + (size_t)b * n, nn;
 			for (a = 0; a < keep; a++) {
-				double d = 0, *g = Hn + (size_t)a * n;
-				for (i = 0; i < n; i++)
-					d += g[i] * w[i] * h[i];
+				double *g = Hn + (size_t)a * n;
+				double d = hodge_wt_dot(&W, g, h);
 				for (i = 0; i < n; i++)
 					h[i] -= d * g[i];
 			}
-			for (i = 0; i < n; i++)
-				nn += h[i] * w[i] * h[i];
+			nn = hodge_wt_dot(&W, h, h);
 			if (nn < 1e-16)
 				continue;
 			nn = sqrt(nn);
@@ -389,13 +519,13 @@ hodge_split_mixed(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		qn = keep;
 	}
 	for (j = 0; j < m; j++) {
-		const double *v = V + (size_t)j * n;
+		const double *v = sv + (size_t)j * n;
 		for (a = 0; a < qt + qn; a++) {
 			const double *h = a < qt ? Ht + (size_t)a * n :
 			    Hn + (size_t)(a - qt) * n;
 			double d = 0;
 			for (i = 0; i < n; i++)
-				d += h[i] * w[i] * v[i];
+				d += h[i] * v[i];
 			for (i = 0; i < n; i++)
 				s->part[a < qt ? 2 : 3][(size_t)j * n + i] +=
 				    d * h[i];
@@ -417,10 +547,14 @@ out:
 	free(res);
 	hodge_restrict_free(&ra);
 	hodge_restrict_free(&rb);
+	hodge_wt_free(&W);
 	free(nu);
 	free(full);
 	free(t1);
 	free(x);
+	free(sv);
+	free(Kt);
+	free(Kn);
 	free(Ht);
 	free(Hn);
 	if (rc < 0) {

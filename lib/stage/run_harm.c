@@ -274,13 +274,6 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 		goto out;
 	hodge_phase(&c, "read", NULL);
 	if (hodge_regions_any(&o.reg)) {
-		int d;
-
-		/* mixed bases apply S_k as a diagonal (solve/mixharm.c) */
-		for (d = 0; d < 4; d++)
-			if (hodge_star_diagonal(&c, &op, d, "mixed boundary "
-			    "conditions (-b, -B)") < 0)
-				goto out;
 		if (mixed(&c, &o, &set, &op) < 0)
 			goto out;
 		o.sp.n = 0;

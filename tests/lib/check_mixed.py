@@ -15,10 +15,13 @@ C code.  A is given by face tags as in relbetti.py ('-' none, 'all').
       closure of N+U, delta_beta and h_t on those of N (1e-12 of the
       part's largest value); h_n only when h_t is 0, since it is taken
       in the complement of h_t within their span otherwise
+The stars may be diagonal or sparse (the Galerkin ones): S_k is applied
+as the matrix it is, restricted to the kept rows and columns.
 """
 import sys
 
 import numpy as np
+import scipy.sparse as sp
 
 import hodgeio
 
@@ -62,8 +65,8 @@ def basis(ops, stream, name, tags, dim):
         die("%s: rows are not the %d-simplices off A" % (name, k))
     if H.shape[1] != int(dim):
         die("%s: %d columns, expected %s" % (name, H.shape[1], dim))
-    S = o["S%d" % k][1].diagonal()[rows]
-    G = H.T @ (S[:, None] * H)
+    Sk = sp.csr_matrix(o["S%d" % k][1])
+    G = H.T @ (Sk[rows][:, rows] @ H)
     if H.shape[1] and abs(G - np.eye(H.shape[1])).max() > 1e-10:
         die("%s: not S%d-orthonormal (%g)" % (name, k, abs(G - np.eye(H.shape[1])).max()))
     full = np.zeros((len(keep[k]), H.shape[1]))
@@ -76,9 +79,9 @@ def basis(ops, stream, name, tags, dim):
             dh = D[k][keep[k + 1]] @ h  # rows off A only
             worst = max(worst, abs(dh).max() / scale)
         if k > 0:
-            Sk = o["S%d" % k][1].diagonal()
-            ch = (D[k - 1][keep[k]][:, keep[k - 1]]).T @ (Sk * h)[keep[k]]
-            worst = max(worst, abs(ch).max() / (abs(Sk * h).max()))
+            sh = Sk @ h
+            ch = (D[k - 1][keep[k]][:, keep[k - 1]]).T @ sh[keep[k]]
+            worst = max(worst, abs(ch).max() / abs(sh).max())
     if worst > 1e-9:
         die("%s: not closed and coclosed relative to A (%g)" % (name, worst))
     print("%s: %d columns, closed and coclosed to %.3g" % (name, H.shape[1], worst))
@@ -94,11 +97,12 @@ def angles(ops, s1, s2, name, tol="1e-8"):
     if A.shape[1] == 0:
         print("0")
         return
-    w = np.sqrt(o["S%d" % k][1].diagonal()[ra])
-    Qa, _ = np.linalg.qr(w[:, None] * A)
-    Qb, _ = np.linalg.qr(w[:, None] * B)
-    # sines of the principal angles: singular values of (I - Qa Qa^T) Qb
-    sines = np.linalg.svd(Qb - Qa @ (Qa.T @ Qb), compute_uv=False)
+    S = sp.csr_matrix(o["S%d" % k][1])[ra][:, ra]
+    # both S-orthonormal (basis checks that): the S-orthogonal rest R of
+    # B off span(A) has R^T S R with eigenvalues the sines squared, and
+    # R small keeps the small sines exact (1 - cos^2 would not)
+    R = B - A @ (A.T @ (S @ B))
+    sines = np.sqrt(abs(np.linalg.eigvalsh(R.T @ (S @ R))))
     print("%.3g" % sines.max())
     if not sines.max() <= float(tol):
         die("%s: principal angle with sine %g" % (name, sines.max()))
