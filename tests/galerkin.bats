@@ -214,15 +214,8 @@ scipy.io.mmwrite(sys.argv[2], numpy.asarray(a['d_alpha'][1], float) +
 }
 
 @test "galerkin: what the stages cannot do with a sparse star yet fails cleanly, naming the star" {
+	# mixed conditions (-b) take a sparse star: tests/galerkin-mixed.bats
 	galstream torus-cavity.msh "$T/s"
-	fails_cleanly 1 hodge-split -b n=1 -i "$T/s"
-	[[ "$stderr" == *"is not diagonal (kind galerkin): mixed boundary conditions"* ]] ||
-		fail "$stderr"
-	for c in hodge-harm hodge-solve; do
-		fails_cleanly 1 $c -b n=1 -i "$T/s"
-		[[ "$stderr" == "$c: S0 is not diagonal (kind galerkin): mixed boundary conditions"*": not supported with a non-diagonal star yet" ]] ||
-			fail "$stderr"
-	done
 	fails_cleanly 1 hodge-solve -w t -i "$T/s"
 	[[ "$stderr" == *"(kind galerkin): the Newtonian potential of Sec. 5.2: not supported"* ]] ||
 		fail "$stderr"

@@ -222,7 +222,7 @@ orthogonal() {
 			hodge-split -N -F "$T/V.mtx" "${args[@]}" -r "$T/rep" -i "$T/pot" > "$T/b"
 			grep -q "potentials stream; residual alpha" "$T/rep" || fail "$(cat "$T/rep")"
 			awk '$1 == "bases" { for (i = 1; i < NF; i++) if ($i == "residual") {
-				if (!($(i + 2) <= 1e-12 && $(i + 4) <= 1e-12)) bad = 1 } }
+				if (!($(i + 2) + 0 <= 1e-12 && $(i + 4) + 0 <= 1e-12)) bad = 1 } }
 				END { exit bad }' "$T/rep" || fail "$(cat "$T/rep")"
 			orthogonal
 			splitcheck same "$T/a" "$T/b"

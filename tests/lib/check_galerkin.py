@@ -58,6 +58,31 @@ independently with scipy.
   lap STREAM      L0t, L1t, L1n, L2t of hodge-lap: D_k^T S_{k+1} D_k +
                   S_k D_{k-1} S~^-1 D_{k-1}^T S_k with the true sparse
                   stars and S~ the row sums of |S_{k-1}| (relative 1e-13).
+  mixed STREAM FIELD NTAGS NUTAGS [TOL]
+                  the mixed split (Sec. 5.3) of hodge-split -b/-B in
+                  STREAM (the operators and the parts, FIELD the k-form
+                  given with -F), regions N and N+U by face tags as
+                  check_mixed.py takes them: each part against scipy with
+                  the sparse stars restricted to the simplices off each
+                  region's closure, all projections in the whole S_k.
+                  d alpha from L_{k-1,N+U} (the identity for S_{k-2}^-1),
+                  bordered by its kernel; h_t and h_n from the kernels of
+                  L_{k,N} and L_{k,N+U} (identity for S_{k-1}^-1), their
+                  counts equal to betti_mixed, h_n the part of the
+                  projection on span(h_t, h_n) outside h_t; delta beta:
+                  1-forms u - D0 a - h_t, u = S1_N^-1 P_N S1 V by spsolve,
+                  a by bordered LU of L_{0,N}; 2-forms the saddle-point
+                  system [S2_N D2_N^T; D2_N 0] on the faces off N,
+                  bordered by ker D2_N^T.  Every part within TOL (1e-10)
+                  of |V| in S_k, the stream's parts summing to V and
+                  pairwise S_k-orthogonal (1e-12).
+  mixpot STREAM NTAGS NUTAGS
+                  the potentials alpha_mixed, beta_mixed of hodge-solve
+                  -b/-B with the parts in STREAM reproduce them: d alpha
+                  = D_{k-1} alpha (alpha 0 on N+U), and S_{k,N} delta
+                  beta = D_{k,N}^T S_{k+1,N} beta on the k-simplices off
+                  N (the codifferential without S^-1), delta beta 0 on N;
+                  relative 1e-9.
   corrupt STREAM asym|nodiag
                   the stream on stdout with S1 broken: written as a general
                   object with its first off-diagonal entry (i,j), i > j,
@@ -67,6 +92,7 @@ independently with scipy.
 import sys
 
 import numpy as np
+import scipy.io
 import scipy.sparse as sp
 import scipy.sparse.linalg as sl
 
@@ -472,6 +498,167 @@ def corrupt(path, how):
     return []
 
 
+
+def bsolve(L, K):
+    """A solver of L x = b, L symmetric with kernel span(K) (b off it):
+    sparse LU of [L K; K^T 0], one refinement step."""
+    q = K.shape[1]
+    A = L if q == 0 else sp.bmat([[L, sp.csr_matrix(K)],
+                                 [sp.csr_matrix(K.T), None]])
+    A = sp.csc_matrix(A)
+    lu = sl.splu(A)
+
+    def solve(b):
+        r = np.concatenate([b, np.zeros(q)])
+        x = lu.solve(r)
+        x = x + lu.solve(r - A @ x)
+        return x[:L.shape[0]]
+    return solve
+
+
+def keeps(o, tags):
+    from check_mixed import keep_sets
+    return [np.flatnonzero(x) for x in keep_sets(o, tags)[1]]
+
+
+def sub(A, r, c):
+    return sp.csr_matrix(A)[r][:, c]
+
+
+def mixed(path, field, ntags, nutags, tol=1e-10):
+    o = hodgeio.load(path)
+    S, D, _ = ops(o)
+    bm = np.asarray(o["betti_mixed"][1], int).reshape(4, 2)
+    V = np.asarray(scipy.io.mmread(field), float)
+    V = V.reshape(V.shape[0], -1)
+    n = [S[d].shape[0] for d in range(4)]
+    k = 1 if V.shape[0] == n[1] else 2
+    kn, knu = keeps(o, ntags), keeps(o, nutags)
+    M = S[k]
+    bad = []
+    I = [sp.identity(n[d], format="csr") for d in range(4)]
+
+    def lap(kk, keep):
+        """L_{kk,X} with the identity for S_{kk-1}^-1 (kept rows)."""
+        r = keep[kk]
+        A = sp.csr_matrix((len(r), len(r)))
+        if kk < 3:
+            Dk = sub(D[kk], keep[kk + 1], r)
+            A = A + Dk.T @ sub(S[kk + 1], keep[kk + 1], keep[kk + 1]) @ Dk
+        if kk > 0:
+            Dm = sub(D[kk - 1], r, keep[kk - 1])
+            Mk = sub(S[kk], r, r)
+            A = A + Mk @ Dm @ Dm.T @ Mk
+        return sp.csr_matrix(A)
+
+    def scat(x, rows, nn):
+        y = np.zeros((nn,) + x.shape[1:])
+        y[rows] = x
+        return y
+
+    # harmonic bases: kernels of L_{k,N}, L_{k,N+U} against S_k there
+    Ht = scat(kernel(lap(k, kn), sub(M, kn[k], kn[k]), bm[k, 0],
+                     "ker L%dN" % k, bad), kn[k], n[k])
+    Hn = scat(kernel(lap(k, knu), sub(M, knu[k], knu[k]), bm[k, 1],
+                     "ker L%dNU" % k, bad), knu[k], n[k])
+    # span(h_t, h_n), S_k-orthonormal (they may overlap)
+    B = np.hstack([Ht, Hn])
+    if B.shape[1]:
+        ev, U = np.linalg.eigh(B.T @ (M @ B))
+        keepv = ev > 1e-10 * ev.max()
+        Q = B @ (U[:, keepv] / np.sqrt(ev[keepv]))
+    else:
+        Q = B
+    # d alpha: L_{k-1,N+U} bordered by its kernel (M-orthonormal basis
+    # of S_{k-1} there: any basis of the kernel borders it)
+    ra = knu[k - 1]
+    La = lap(k - 1, knu)
+    Ka = kernel(La, sub(S[k - 1], ra, ra) if k > 1 else sub(S[0], ra, ra),
+                bm[k - 1, 1], "ker L%dNU" % (k - 1), bad)
+    fa = bsolve(La, Ka)
+    Da = sub(D[k - 1], np.arange(n[k]), ra)
+    rb = kn[k]
+    MN = sp.csc_matrix(sub(M, rb, rb))
+    if k == 1:
+        vb = kn[0]
+        L0 = lap(0, kn)
+        K0 = kernel(L0, sub(S[0], vb, vb), bm[0, 0], "ker L0N", bad)
+        f0 = bsolve(L0, K0)
+        D0N = sub(D[0], rb, vb)
+    else:
+        # [S2_N D2_N^T; D2_N 0], bordered by ker D2_N^T (tets)
+        D2N = sub(D[2], np.arange(n[3]), rb)
+        G = sp.csr_matrix(D2N @ D2N.T)
+        C = kernel(G, I[3], bm[3, 0], "ker D2N^T", bad)
+        q = C.shape[1]
+        blocks = [[MN, D2N.T, None], [D2N, None, sp.csr_matrix(C)],
+                  [None, sp.csr_matrix(C.T), None]]
+        if q == 0:
+            blocks = [row[:2] for row in blocks[:2]]
+        Asad = sp.csc_matrix(sp.bmat(blocks))
+        fs = sl.splu(Asad)
+    acc = [0, 0]
+    names = ["d_alpha", "delta_beta", "h_t", "h_n", "eta"]
+    for j in range(V.shape[1]):
+        v = V[:, j]
+        sv = M @ v
+        da = Da @ fa(Da.T @ sv)
+        ht = Ht @ (Ht.T @ sv)
+        hn = Q @ (Q.T @ sv) - ht
+        # u: the S_k-projection of V on the k-forms off N
+        u = sl.spsolve(MN, sv[rb])
+        if k == 1:
+            a = f0(D0N.T @ sv[rb])
+            db = scat(u - D0N @ a, rb, n[1]) - ht
+        else:
+            r = np.concatenate([np.zeros(len(rb)), D2N @ u,
+                                np.zeros(C.shape[1])])
+            x = fs.solve(r)
+            x = x + fs.solve(r - Asad @ x)
+            db = scat(x[:len(rb)], rb, n[2])
+        P = {"d_alpha": da, "delta_beta": db, "h_t": ht, "h_n": hn,
+             "eta": v - da - db - ht - hn}
+        compare(o, names, P, M, V, j, tol, bad, acc)
+    print("max difference %.3g max inner %.3g dims %d %d" %
+          (acc[0], acc[1], Ht.shape[1], Hn.shape[1]))
+    return bad
+
+
+def mixpot(path, ntags, nutags):
+    o = hodgeio.load(path)
+    S, D, _ = ops(o)
+    n = [S[d].shape[0] for d in range(4)]
+    da = np.asarray(o["d_alpha"][1], float)
+    da = da.reshape(da.shape[0], -1)
+    k = 1 if da.shape[0] == n[1] else 2
+    db = np.asarray(o["delta_beta"][1], float).reshape(da.shape)
+    kn, knu = keeps(o, ntags), keeps(o, nutags)
+    bad = []
+
+    def pot(name, want):
+        x = np.asarray(o[name][1], float)
+        rows = np.asarray(o[name + "_rows"][1]).ravel().astype(int) - 1
+        if not np.array_equal(rows, want):
+            bad.append("%s: rows are not the simplices off the region" % name)
+        return x.reshape(len(rows), -1), rows
+    al, ra = pot("alpha_mixed", knu[k - 1])
+    be, rb = pot("beta_mixed", kn[k + 1])
+    e = abs(D[k - 1][:, ra] @ al - da).max() / abs(da).max()
+    if not e <= 1e-9:
+        bad.append("D alpha differs from d_alpha by %.3g" % e)
+    # S_{k,N} db = D_{k,N}^T S_{k+1,N} beta on the k-simplices off N
+    r = kn[k]
+    lhs = (S[k] @ db)[r]
+    rhs = sub(D[k], rb, r).T @ (sub(S[k + 1], rb, rb) @ be)
+    d = abs(lhs - rhs).max() / abs(rhs).max()
+    if not d <= 1e-9:
+        bad.append("S_k delta beta differs from D^T S beta by %.3g" % d)
+    off = np.setdiff1d(np.arange(n[k]), r)
+    if len(off) and abs(db[off]).max() > 0:
+        bad.append("delta beta is not 0 on the closure of N")
+    print("d alpha %.3g delta beta %.3g" % (e, d))
+    return bad
+
 def main():
     what, path = sys.argv[1], sys.argv[2]
     if what == "energy":
@@ -490,6 +677,11 @@ def main():
         bad = harm(path)
     elif what == "lap":
         bad = lap(path)
+    elif what == "mixed":
+        bad = mixed(path, sys.argv[3], sys.argv[4], sys.argv[5],
+                    *[float(x) for x in sys.argv[6:7]])
+    elif what == "mixpot":
+        bad = mixpot(path, sys.argv[3], sys.argv[4])
     elif what == "corrupt":
         bad = corrupt(path, sys.argv[3])
     else:
