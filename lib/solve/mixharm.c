@@ -24,6 +24,13 @@
  *         so that D_{1,A}^T S_2 h = 0 (D_{2,A} D_{1,A} = 0) and
  *         D_{2,A} h = 0 (the solve).
  * Then S_k-orthonormalized.  Both routes span the same space.
+ *
+ * With a sparse (Galerkin) star nothing is inverted: the eigen route's
+ * mass is the sparse S_{k,A} and L_{k,A} holds the substitute of Sec.
+ * 5.5 for S_{k-1}^{-1} (same kernel); k = 1 needs only S1 z, z zero on
+ * the dropped edges; k = 2's S_2^{-1} pair is the mixed tet-graph solve
+ * of saddle.c under the region (f = y, x = 0 gives h).  The scalar
+ * kernels' weight is the substitute (it only picks the constant).
  */
 #include <math.h>
 #include <stdlib.h>

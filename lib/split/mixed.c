@@ -12,6 +12,8 @@
  * numbers beta_k(M, N) and beta_k(M, N+U), known exactly from the
  * complex (relbetti.c); the eigen route must find as many near-zero
  * eigenvalues, and a disagreement is an error naming both numbers.
+ * The stars may be diagonal or sparse (Sec. 5.5; see hodge_split_mixed
+ * and beta_part for what changes).
  */
 #include <math.h>
 #include <stdlib.h>
