@@ -37,6 +37,8 @@ CASES=("torus-cut:t=1 u=2:-:2" "torus-cut:n=2 t=1:2:2" "tube:t=1 u=2,3:-:2,3"
 		IFS=: read -r m regs an anu <<< "$c"
 		gops "$m"
 		regions "$regs"
+		# numpy's ranks: beta_k(M, N), then beta_k(M, N+U)
+		want="$(relbetti "$T/$m.g" "$an") $(relbetti "$T/$m.g" "$anu")"
 		for k in 1 2; do
 			field random "$T/$m.g" "$T/V.mtx" 2 "$k"
 			hodge-split -N -F "$T/V.mtx" "${args[@]}" -r "$T/rep" -i "$T/$m.g" > "$T/out"
@@ -45,10 +47,9 @@ CASES=("torus-cut:t=1 u=2:-:2" "torus-cut:n=2 t=1:2:2" "tube:t=1 u=2,3:-:2,3"
 			run galcheck mixed "$T/all" "$T/V.mtx" "$an" "$anu"
 			assert_success
 			echo "$m $regs, $k-form: $output" >&3
-			# betti_mixed (N, then N+U), whose counts scipy's kernels
-			# matched, is numpy's rank computation
+			# betti_mixed, whose counts scipy's kernels matched, is
+			# numpy's rank computation
 			got=$(hodge-get -i "$T/out" betti_mixed | grep -v '^%' | tail -n +2 | paste -sd ' ')
-			want="$(relbetti "$T/$m.g" "$an") $(relbetti "$T/$m.g" "$anu")"
 			[ "$got" = "$want" ] || fail "$m: betti_mixed $got, numpy $want"
 		done
 	done
