@@ -173,3 +173,24 @@ CASES=("torus-cut:t=1 u=2:-:2" "torus-cut:n=2 t=1:2:2" "tube:t=1 u=2,3:-:2,3"
 	run galcheck mixpot "$T/all" "$an" "$anu"
 	assert_failure
 }
+
+@test "galerkin hodge-harm, hodge-solve, hodge-split -B: regions from an object, the same split as by tags" {
+	gops tube
+	field random "$T/tube.g" "$T/V.mtx" 1 1
+	# wall (tag 1) T, both ends U, as an object bc
+	{
+		cat "$T/tube.g"
+		id=$(grep -o 'mesh=[0-9a-f]*' "$T/tube.g" | head -n 1)
+		echo '%%MatrixMarket matrix array integer general'
+		echo "%hodge name=bc $id rows=faces cols=region"
+		hodge-get -i "$T/tube.g" face_tag | grep -v '^%' |
+			awk 'NR == 1 { print; next } { print ($1 == 0 ? 0 : $1 == 1 ? 1 : 3) }'
+		echo '%hodge end 1'
+	} > "$T/lab"
+	hodge-harm -q -B bc -i "$T/lab" | hodge-solve -q -F "$T/V.mtx" -B bc > "$T/st"
+	hodge-split -N -F "$T/V.mtx" -B bc -r "$T/rep" -i "$T/st" > "$T/a"
+	grep -q "(mixed, stream:.*potentials stream;" "$T/rep" || fail "$(cat "$T/rep")"
+	orthogonal
+	hodge-split -q -N -F "$T/V.mtx" -b t=1 -b u=2,3 -i "$T/tube.g" > "$T/b"
+	"$PYTHON" "$TESTS/lib/check_split.py" same "$T/a" "$T/b"
+}
