@@ -96,19 +96,18 @@ sparse_dalpha(hodge_ctx *c, const hodge_ops *op, const double *V, int m,
     const double *g, hodge_split *s)
 {
 	hodge_restrict rn;
-	hodge_csr Mi, Ml;
+	hodge_csr Mi;
 	double *sv = NULL, *u = NULL;
 	int nf = op->n[2], ni, j, i, rc = -1;
 
 	memset(&Mi, 0, sizeof Mi);
-	memset(&Ml, 0, sizeof Ml);
 	if (hodge_restrict_make(c, op, HODGE_BC_NORMAL, NULL, &rn) < 0)
 		return -1;
 	ni = rn.n[2];
 	sv = hodge_malloc(c, (size_t)nf * m + 1, sizeof *sv);
 	u = hodge_malloc(c, (size_t)ni * m + 1, sizeof *u);
 	if (!sv || !u || hodge_csr_select(c, &op->M[2], rn.map[2], ni,
-	    rn.map[2], ni, &Mi) < 0 || hodge_csr_lower(c, &Mi, 1, &Ml) < 0)
+	    rn.map[2], ni, &Mi) < 0)
 		goto out;
 	hodge_star_apply(op, 2, V, m, sv);
 	for (j = 0; j < m; j++)
@@ -117,7 +116,7 @@ sparse_dalpha(hodge_ctx *c, const hodge_ops *op, const double *V, int m,
 			u[(size_t)j * ni + i] = sv[x] - g[x];
 		}
 	hodge_progress_step(c, "d_alpha");
-	if (hodge_solve_refined(c, &Ml, NULL, 0, NULL, u, m, NULL, NULL) < 0)
+	if (hodge_mass_solve_once(c, &Mi, u, m) < 0)
 		goto out;
 	hodge_progress_step(c, NULL);
 	for (j = 0; j < m; j++)
@@ -129,7 +128,6 @@ sparse_dalpha(hodge_ctx *c, const hodge_ops *op, const double *V, int m,
 out:
 	hodge_restrict_free(&rn);
 	hodge_csr_free(&Mi);
-	hodge_csr_free(&Ml);
 	free(sv);
 	free(u);
 	return rc;
@@ -237,17 +235,12 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		hodge_csr_tmul(&op->D[k], full, m, s->part[1]);
 	}
 	if (p->beta && hodge_star_sparse(op, k)) {
-		/* S_k^{-1} of a sparse star: a sparse solve, refined */
-		hodge_csr Ml;
+		/* S_k^{-1} of a sparse star: Jacobi-CG (solve/masscg.c) */
 		int r;
 
-		if (hodge_csr_lower(c, &op->M[k], 1, &Ml) < 0)
-			goto out;
 		hodge_progress_step(c, "delta_beta");
-		r = hodge_solve_refined(c, &Ml, NULL, 0, NULL, s->part[1], m,
-		    NULL, NULL);
+		r = hodge_mass_solve_once(c, &op->M[k], s->part[1], m);
 		hodge_progress_step(c, NULL);
-		hodge_csr_free(&Ml);
 		if (r < 0)
 			goto out;
 	} else
@@ -344,10 +337,15 @@ measure_column(const hodge_ops *op, int k, const double *V, int j,
 	double *Sp[HODGE_NPARTS], *Sv = buf + (size_t)HODGE_NPARTS * n;
 	double *dv = Sv + n, *de = dv + nk1, *gv = de + nk1, *ge = gv + nkm;
 	long double e, G[HODGE_NPARTS][HODGE_NPARTS], nrm[HODGE_NPARTS];
+	long double nsq[HODGE_NPARTS];
+	int indef = !hodge_star_sparse(op, k) && hodge_ops_nonpos(op, k,
+	    NULL) >= 0;
 	long double a1, a2, b1, b2, vv = 0, svv = 0, fl;
 
 	/* S_k (diagonal or sparse) applied once to V and to each part;
-	 * then the Gram matrix of the parts, its upper triangle */
+	 * then the Gram matrix of the parts, its upper triangle.  A
+	 * diagonal S_k with negative entries: hodge-split.1, "Indefinite
+	 * stars" */
 	hodge_star_apply(op, k, v, 1, Sv);
 	for (a = 0; a < HODGE_NPARTS; a++) {
 		p[a] = s->part[a] + (size_t)j * n;
@@ -358,10 +356,24 @@ measure_column(const hodge_ops *op, int k, const double *V, int j,
 	for (a = 0; a < HODGE_NPARTS; a++)
 		for (b = a; b < HODGE_NPARTS; b++)
 			G[a][b] = G[b][a] = ldot(p[a], Sp[b], n);
+	for (a = 0; a < HODGE_NPARTS; a++)
+		nsq[a] = G[a][a];
+	if (indef) {
+		/* an indefinite S_k is no norm: sizes in |S_k|, the
+		 * products (G) and energies (signed) stay in S_k */
+		const double *w = op->S[k];
+
+		for (e = 0, i = 0; i < n; i++)
+			e += fabsl((long double)w[i]) * v[i] * v[i];
+		for (a = 0; a < HODGE_NPARTS; a++)
+			for (nsq[a] = 0, i = 0; i < n; i++)
+				nsq[a] += fabsl((long double)w[i]) * p[a][i] *
+				    p[a][i];
+	}
 	for (a = 0; a < HODGE_NPARTS; a++) {
-		nrm[a] = sqrtl(G[a][a]);
+		nrm[a] = sqrtl(nsq[a]);
 		s->energy[j * HODGE_NPARTS + a] = e > 0 ?
-		    (double)(nrm[a] * nrm[a] / e) : 0;
+		    (double)(G[a][a] / e) : 0;
 		/* a part at round-off level has no direction */
 		if (nrm[a] * nrm[a] <= 1e-20 * e)
 			nrm[a] = 0;
@@ -457,20 +469,19 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
  *   part[0] = D_{k-1,X} S~ D_{k-1,X}^T S_{k,X} w   (d delta w)
  *   part[1] = x - h - part[0]                      (delta d w)
  * with no inverse of a star; w itself is the substitute's (its D_k w
- * is the true one), which is why hodge-solve -w refuses a sparse star.
+ * is the true one; solve/extra.c makes the true w for hodge-solve -w).
  */
 static int
 newton_sparse(hodge_ctx *c, const hodge_ops *op, int k, int normal,
     const double *V, int m, const double *H, int q, hodge_split *s)
 {
 	hodge_restrict r;
-	hodge_csr L, Dm;
+	hodge_csr Dm;
 	hodge_wt W;
 	double *own = NULL, *x = NULL, *h = NULL, *b = NULL, *sw = NULL;
-	double *g = NULL, *ws = NULL, *wk = NULL, resid;
-	int n = op->n[k], nx, nm, i, j, a, rc = -1;
+	double *g = NULL, *ws = NULL;
+	int n = op->n[k], nx, nm, i, j, rc = -1;
 
-	memset(&L, 0, sizeof L);
 	memset(&Dm, 0, sizeof Dm);
 	memset(&W, 0, sizeof W);
 	s->k = k;
@@ -505,24 +516,8 @@ newton_sparse(hodge_ctx *c, const hodge_ops *op, int k, int normal,
 	for (j = 0; j < m; j++)
 		for (i = 0; i < nx; i++)
 			x[(size_t)j * nx + i] = V[(size_t)j * n + r.idx[k][i]];
-	/* h = H H^T S_X x; b = S_X (x - h) */
-	hodge_wt_mul(&W, x, m, b);
-	for (j = 0; j < m; j++)
-		for (a = 0; a < q; a++) {
-			const double *ha = H + (size_t)a * nx;
-			double d = 0;
-			for (i = 0; i < nx; i++)
-				d += ha[i] * b[(size_t)j * nx + i];
-			for (i = 0; i < nx; i++)
-				h[(size_t)j * nx + i] += d * ha[i];
-		}
-	for (size_t z = 0; z < (size_t)nx * m; z++)
-		sw[z] = x[z] - h[z];
-	hodge_wt_mul(&W, sw, m, b);
-	/* L_{k,X} w = b (in b), its kernel H */
-	if (!(wk = hodge_star_subst(c, op, &r, k, 0)) ||
-	    hodge_laplacian(c, op, &r, k, &L) < 0 ||
-	    hodge_solve_kernel(c, &L, H, q, wk, b, m, &resid) < 0)
+	/* h, and w (in b): L~_{k,X} w = S_X (x - h) */
+	if (hodge_newton_subst(c, op, &r, k, x, m, H, q, h, b) < 0)
 		goto out;
 	/* d delta w = D_{k-1,X} S~ D_{k-1,X}^T S_{k,X} w */
 	if (hodge_csr_select(c, &op->D[k - 1], r.map[k], nx, r.map[k - 1], nm,
@@ -548,7 +543,6 @@ newton_sparse(hodge_ctx *c, const hodge_ops *op, int k, int normal,
 	rc = hodge_split_measure(c, op, k, V, m, s);
 out:
 	hodge_restrict_free(&r);
-	hodge_csr_free(&L);
 	hodge_csr_free(&Dm);
 	hodge_wt_free(&W);
 	free(own);
@@ -558,7 +552,6 @@ out:
 	free(sw);
 	free(g);
 	free(ws);
-	free(wk);
 	if (rc < 0)
 		hodge_split_free(s);
 	return rc;
