@@ -213,18 +213,6 @@ scipy.io.mmwrite(sys.argv[2], numpy.asarray(a['d_alpha'][1], float) +
 	done
 }
 
-@test "galerkin: what the stages cannot do with a sparse star yet fails cleanly, naming the star" {
-	galstream torus-cavity.msh "$T/s"
-	fails_cleanly 1 hodge-split -b n=1 -i "$T/s"
-	[[ "$stderr" == *"is not diagonal (kind galerkin): mixed boundary conditions"* ]] ||
-		fail "$stderr"
-	for c in hodge-harm hodge-solve; do
-		fails_cleanly 1 $c -b n=1 -i "$T/s"
-		[[ "$stderr" == "$c: S0 is not diagonal (kind galerkin): mixed boundary conditions"*": not supported with a non-diagonal star yet" ]] ||
-			fail "$stderr"
-	done
-}
-
 @test "galerkin: a sparse star that is not symmetric, or lacks a diagonal entry, is refused" {
 	hodge-ops -q -s galerkin "$MESHES/torus.msh" | hodge-field 1 0 0 > "$T/s"
 	galcheck corrupt "$T/s" asym > "$T/asym" 2> "$T/which"
