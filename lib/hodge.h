@@ -402,6 +402,11 @@ hodge_solver *hodge_solver_setup(hodge_ctx *c, const hodge_csr *L,
  * resid (m, or NULL) |B - L X| / |B|; *steps (or NULL) refinements. */
 int hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
     double *resid, int *steps);
+/* A solver for a preconditioner: AMG (when picked) to a loose
+ * tolerance; and one pass of its backend, no refinement (for any). */
+hodge_solver *hodge_solver_setup_precond(hodge_ctx *c, const hodge_csr *L,
+    const double *K, int q, const double *w);
+int hodge_solver_apply(hodge_ctx *c, hodge_solver *s, double *B, int m);
 const hodge_solver_info *hodge_solver_report(const hodge_solver *s);
 void hodge_solver_free(hodge_solver *s);
 

@@ -287,3 +287,20 @@ EOF
 	awk '/max_inner/ { if (!($4 <= 1e-12 && $6 <= 1e-11)) exit 1 }' \
 	    "$T/rep" || fail "$(cat "$T/rep")"
 }
+
+@test "galerkin: the 2-form tet-graph CG with an AMG preconditioner (--solver amg, a loose tolerance, flexible CG) gives scipy's parts" {
+	# Open MPI's own leaks are suppressed by name (tests/lsan.supp),
+	# which needs whole stacks
+	[ "${HODGE_SANITIZE-}" != 1 ] ||
+		export ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0"
+	galstream torus-cavity.msh "$T/s"
+	if ! hodge-split -v --solver amg -f W -i "$T/s" 2> "$T/err" > "$T/p" &&
+	    grep -q 'not built in' "$T/err"; then
+		skip "built without hypre (make HYPRE=0)"
+	fi
+	grep -q "preconditioner amg to 0.001, [1-9][0-9]* iterations" "$T/err" ||
+		fail "$(cat "$T/err")"
+	run galcheck split2 "$T/p"
+	echo "$output" >&3
+	assert_success
+}

@@ -79,7 +79,7 @@ precond(hodge_ctx *c, saddle *S, const double *r, double *z)
 
 	for (t = 0; t < S->nt; t++)
 		z[t] = S->op->S[3][t] * r[t];
-	if (hodge_solver_solve(c, S->P, z, 1, NULL, NULL) < 0)
+	if (hodge_solver_apply(c, S->P, z, 1) < 0)
 		return -1;
 	for (t = 0; t < S->nt; t++)
 		z[t] *= S->op->S[3][t];
@@ -163,10 +163,11 @@ pcg(hodge_ctx *c, saddle *S, const double *b, double *g, double *rel,
 	double *z = hodge_malloc(c, nt + 1, sizeof *z);
 	double *p = hodge_malloc(c, nt + 1, sizeof *p);
 	double *q = hodge_malloc(c, nt + 1, sizeof *q);
+	double *r0 = hodge_malloc(c, nt + 1, sizeof *r0);
 	double nb, rz, nr = 0;
 
 	*iters = 0;
-	if (!r || !z || !p || !q)
+	if (!r || !z || !p || !q || !r0)
 		goto out;
 	memcpy(r, b, nt * sizeof *r);
 	memset(g, 0, nt * sizeof *g);
@@ -183,7 +184,7 @@ pcg(hodge_ctx *c, saddle *S, const double *b, double *g, double *rel,
 	for (t = 0; t < nt; t++)
 		rz += r[t] * z[t];
 	for (it = 1; it <= SADDLE_MAXIT; it++) {
-		double pq = 0, a, rz1 = 0;
+		double pq = 0, a, rz1 = 0, rz0 = 0;
 		if (kmul(c, S, p, q) < 0)
 			goto out;
 		for (t = 0; t < nt; t++)
@@ -191,6 +192,7 @@ pcg(hodge_ctx *c, saddle *S, const double *b, double *g, double *rel,
 		if (!(pq > 0))
 			break;
 		a = rz / pq;
+		memcpy(r0, r, nt * sizeof *r0);
 		for (t = 0; t < nt; t++) {
 			g[t] += a * p[t];
 			r[t] -= a * q[t];
@@ -204,10 +206,15 @@ pcg(hodge_ctx *c, saddle *S, const double *b, double *g, double *rel,
 			break;
 		if (precond(c, S, r, z) < 0)
 			goto out;
-		for (t = 0; t < nt; t++)
+		/* flexible (Polak-Ribiere) beta: the preconditioner, an AMG
+		 * solve to a loose tolerance on large meshes, varies a little
+		 * from step to step */
+		for (t = 0; t < nt; t++) {
 			rz1 += r[t] * z[t];
+			rz0 += r0[t] * z[t];
+		}
 		for (t = 0; t < nt; t++)
-			p[t] = z[t] + rz1 / rz * p[t];
+			p[t] = z[t] + (rz1 - rz0) / rz * p[t];
 		rz = rz1;
 	}
 	/* the true residual, not the recurrence's */
@@ -231,6 +238,7 @@ out:
 	free(z);
 	free(p);
 	free(q);
+	free(r0);
 	return rc;
 }
 
@@ -270,7 +278,7 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	    kernel_of(c, &S, r, &K) < 0 ||
 	    !(w = hodge_star_kept(c, op, r, 3, 0)))
 		goto out;
-	if (!(S.P = hodge_solver_setup(c, &L3, K, S.nker, w, 1)))
+	if (!(S.P = hodge_solver_setup_precond(c, &L3, K, S.nker, w)))
 		goto out;
 	hodge_phase(c, "factor", NULL);
 	for (j = 0; j < m; j++) {
@@ -308,11 +316,18 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		long mit;
 		int nfall;
 
+		const hodge_solver_info *pi = hodge_solver_report(S.P);
+		char amg[64] = "";
+
 		hodge_mass_report(S.M, &mit, &nfall);
+		if (pi->method == HODGE_SOLVER_AMG)
+			snprintf(amg, sizeof amg, " to %g, %ld iterations",
+			    pi->tol, pi->iters);
 		hodge_warn(c, "mixed tet-graph solve: %d faces, %d tets, %d "
 		    "columns, %d PCG iterations, residual %.3g; S2 solves by "
-		    "Jacobi-CG, %ld steps, %d by Cholesky", S.nf, S.nt, m,
-		    total, worst, mit, nfall);
+		    "Jacobi-CG, %ld steps, %d by Cholesky; preconditioner "
+		    "%s%s", S.nf, S.nt, m, total, worst, mit, nfall,
+		    hodge_solver_name[pi->method], amg);
 	}
 	hodge_phase(c, "solve", NULL);
 	rc = 0;

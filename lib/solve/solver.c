@@ -48,6 +48,14 @@ const char *const hodge_solver_name[HODGE_NSOLVERS] = {
 
 /* Relative residual asked of one AMG-CG solve; refinement does the rest. */
 #define HODGE_AMG_TOL 1e-10
+/* ... and of one applied as a preconditioner (hodge_solver_apply in the
+ * flexible CG of solve/saddle.c).  At 290K tets (Galerkin 2-form split)
+ * its 30 CG steps were the same for 1e-3 as for 1e-6 and for the
+ * refined solve to 1e-14, 31 for 1e-2, 38 for 1e-1; wall time 31 s,
+ * 41 s and 92 s for the first three. */
+#ifndef HODGE_AMG_PRECOND_TOL
+#define HODGE_AMG_PRECOND_TOL 1e-3
+#endif
 
 struct hodge_solver {
 	const hodge_csr *L;   /* the singular system (not owned, unless
@@ -166,9 +174,26 @@ pick(const hodge_ctx *c, int n, int ncols)
 	    hodge_amg_available() ? HODGE_SOLVER_AMG : HODGE_SOLVER_CHOLMOD;
 }
 
+static hodge_solver *setup(hodge_ctx *c, const hodge_csr *L,
+    const double *K, int q, const double *w, int ncols, double amgtol);
+
 hodge_solver *
 hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
     const double *w, int ncols)
+{
+	return setup(c, L, K, q, w, ncols, HODGE_AMG_TOL);
+}
+
+hodge_solver *
+hodge_solver_setup_precond(hodge_ctx *c, const hodge_csr *L, const double *K,
+    int q, const double *w)
+{
+	return setup(c, L, K, q, w, 1, HODGE_AMG_PRECOND_TOL);
+}
+
+static hodge_solver *
+setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
+    const double *w, int ncols, double amgtol)
 {
 	hodge_solver *s;
 	hodge_solver_method m = (hodge_solver_method)c->solver;
@@ -199,7 +224,7 @@ hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	s->info.method = m;
 	s->info.n = n;
 	s->info.q = q;
-	s->info.tol = m == HODGE_SOLVER_AMG ? HODGE_AMG_TOL : 0;
+	s->info.tol = m == HODGE_SOLVER_AMG ? amgtol : 0;
 	s->idx = hodge_malloc(c, q + 1, sizeof *s->idx);
 	s->map = hodge_malloc(c, n + 1, sizeof *s->map);
 	s->K = hodge_malloc(c, (size_t)n * q + 1, sizeof *s->K);
@@ -235,7 +260,7 @@ hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	    !(s->F = hodge_factor_chol(c, &s->Lr, 0, NULL)))
 		goto fail;
 	if (s->nr > 0 && m == HODGE_SOLVER_AMG &&
-	    !(s->A = hodge_amg_setup(c, &s->Lr, HODGE_AMG_TOL)))
+	    !(s->A = hodge_amg_setup(c, &s->Lr, amgtol)))
 		goto fail;
 	/* the pinned system is non-singular exactly when ker L has the q
 	 * dimensions of K: a singular LU is a kernel the Betti numbers do
@@ -447,6 +472,39 @@ out:
 	free(last);
 	free(done);
 	free(ex);
+	return rc;
+}
+
+/*
+ * One pass of the backend and no refinement: B made compatible, the
+ * pinned solve, X w-orthogonal to K.  Exact to round-off with CHOLMOD or
+ * UMFPACK; with AMG an approximation to the solver's tolerance (looser
+ * for hodge_solver_setup_precond), for a flexible Krylov method.
+ */
+int
+hodge_solver_apply(hodge_ctx *c, hodge_solver *s, double *B, int m)
+{
+	int n = s->n, nr = s->nr, i, j, rc;
+	double *Br;
+
+	if (n == 0 || m == 0)
+		return 0;
+	if (!(Br = hodge_malloc(c, (size_t)nr * m + 1, sizeof *Br)))
+		return -1;
+	kproject(s->K, n, s->q, s->w, B, m, 1);
+	for (j = 0; j < m; j++)
+		for (i = 0; i < n; i++)
+			if (s->map[i] >= 0)
+				Br[(size_t)j * nr + s->map[i]] =
+				    B[(size_t)j * n + i];
+	rc = inner(c, s, Br, m);
+	for (j = 0; rc == 0 && j < m; j++)
+		for (i = 0; i < n; i++)
+			B[(size_t)j * n + i] = s->map[i] >= 0 ?
+			    Br[(size_t)j * nr + s->map[i]] : 0;
+	if (rc == 0)
+		kproject(s->K, n, s->q, s->w, B, m, 0);
+	free(Br);
 	return rc;
 }
 
