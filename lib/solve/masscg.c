@@ -105,10 +105,10 @@ dot(const double *a, const double *b, int n)
 	return s;
 }
 
-/* y = M x, one column, in one thread: a product is a few milliseconds,
- * and a parallel region a step (45 a solve) paid on a busy machine
- * with threads that wait for each other: 6x the CPU time at 25K tets
- * with 2 threads on a loaded machine. */
+/* y = M x, one column, in one thread: the product is bound by memory.
+ * Split among 2 threads it took 6x the CPU time at 25K tets on a loaded
+ * machine, and at 290K tets on a quiet one (a 2-form split) 24.4 s wall
+ * and 35.7 s CPU against 27.2 s and 27.0 s in one thread. */
 static void
 mv(const hodge_csr *M, const double *x, double *y)
 {

@@ -245,12 +245,11 @@ basis(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k,
 }
 
 /* W x = B in place (m columns): S_{d,r} diagonal or sparse (a sparse
- * Cholesky solve, refined), never an inverse formed. */
+ * solve by Jacobi-CG, solve/masscg.c), never an inverse formed. */
 static int
 wt_solve(hodge_ctx *c, const hodge_wt *W, double *B, int m)
 {
-	hodge_csr Ml;
-	int j, i, rc;
+	int j, i;
 
 	if (W->n == 0)
 		return 0;
@@ -260,11 +259,7 @@ wt_solve(hodge_ctx *c, const hodge_wt *W, double *B, int m)
 				B[(size_t)j * W->n + i] /= W->w[i];
 		return 0;
 	}
-	if (hodge_csr_lower(c, &W->M, 1, &Ml) < 0)
-		return -1;
-	rc = hodge_solve_refined(c, &Ml, NULL, 0, NULL, B, m, NULL, NULL);
-	hodge_csr_free(&Ml);
-	return rc;
+	return hodge_mass_solve_once(c, &W->M, B, m);
 }
 
 /*
