@@ -273,6 +273,20 @@ EOF
 			done
 		done
 	done
+	# the kernel from the stream's bases (hodge-harm) instead
+	hodge-ops -q -s galerkin "$MESHES/two-tunnels.msh" | hodge-harm -q -a free |
+		hodge-field 'y + x*z' 'z*x - 1' 'sin(2*x) + y*y' |
+		hodge-field -k 2 -n W 'x*y' 'z' 'sin(z) + x' > "$T/s"
+	for k in 1 2; do
+		f=V; [ $k = 1 ] || f=W
+		for w in t n; do
+			mode=tangential; [ $w = t ] || mode=normal
+			hodge-solve -q -w $w -f $f -i "$T/s" > "$T/w"
+			run galcheck wpot "$T/w" $k $mode $f
+			echo "two-tunnels, bases read, $f -w $w: $output" >&3
+			assert_success
+		done
+	done
 }
 
 @test "galerkin: a sliver (volume ratio 6e-8): the S2 solves Jacobi-CG cannot finish are factored, the split keeps its targets" {
