@@ -296,8 +296,8 @@ EOF
 		hodge-field -k 2 x 'y*z' 'z+x' > "$T/s"
 	hodge-split -v -i "$T/s" -r "$T/rep" 2> "$T/err" > /dev/null
 	# at least one S2 solve went to the factorization
-	awk '/S2 solves by Jacobi-CG/ { n += $(NF - 2) } END { exit !(n > 0) }' \
-	    "$T/err" || fail "$(cat "$T/err")"
+	awk 'match($0, /[0-9]+ by Cholesky/) { n += substr($0, RSTART) + 0 }
+	    END { exit !(n > 0) }' "$T/err" || fail "$(cat "$T/err")"
 	awk '/max_inner/ { if (!($4 <= 1e-12 && $6 <= 1e-11)) exit 1 }' \
 	    "$T/rep" || fail "$(cat "$T/rep")"
 }
