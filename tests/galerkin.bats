@@ -256,37 +256,35 @@ for mode, groups in want.items():
 EOF
 }
 
-@test "galerkin: hodge-solve -w t|n, the true Newtonian potential (true S_{k-1}^-1), 1- and 2-forms" {
-	# b = (1 1 1), (1 2 0), (1 0 1): harmonic parts to take off in both
-	for m in torus-cavity.msh two-tunnels.msh shell.mesh; do
-		hodge-ops -q -s galerkin "$MESHES/$m" |
-			hodge-field 'y + x*z' 'z*x - 1' 'sin(2*x) + y*y' x 'y*y' z |
-			hodge-field -k 2 -n W 'x*y' 'z' 'sin(z) + x' > "$T/s"
-		for k in 1 2; do
-			f=V; [ $k = 1 ] || f=W
-			for w in t n; do
-				mode=tangential; [ $w = t ] || mode=normal
-				hodge-solve -q -w $w -f $f -i "$T/s" > "$T/w"
-				run galcheck wpot "$T/w" $k $mode $f
-				echo "$m $f -w $w: $output" >&3
-				assert_success
-			done
-		done
-	done
-	# the kernel from the stream's bases (hodge-harm) instead
-	hodge-ops -q -s galerkin "$MESHES/two-tunnels.msh" | hodge-harm -q -a free |
-		hodge-field 'y + x*z' 'z*x - 1' 'sin(2*x) + y*y' |
-		hodge-field -k 2 -n W 'x*y' 'z' 'sin(z) + x' > "$T/s"
+# hodge-solve -w t and n of V (a 1-form) and W (a 2-form) in $T/s,
+# each checked against the true system; $1 names the case.
+wpot_all() {
+	local k f w mode
 	for k in 1 2; do
 		f=V; [ $k = 1 ] || f=W
 		for w in t n; do
 			mode=tangential; [ $w = t ] || mode=normal
 			hodge-solve -q -w $w -f $f -i "$T/s" > "$T/w"
 			run galcheck wpot "$T/w" $k $mode $f
-			echo "two-tunnels, bases read, $f -w $w: $output" >&3
+			echo "$1 $f -w $w: $output" >&3
 			assert_success
 		done
 	done
+}
+
+@test "galerkin: hodge-solve -w t|n, the true Newtonian potential (true S_{k-1}^-1), 1- and 2-forms" {
+	# b = (1 1 1), (1 2 0), (1 0 1): harmonic parts to take off in both
+	for m in torus-cavity.msh two-tunnels.msh shell.mesh; do
+		hodge-ops -q -s galerkin "$MESHES/$m" |
+			hodge-field 'y + x*z' 'z*x - 1' 'sin(2*x) + y*y' x 'y*y' z |
+			hodge-field -k 2 -n W 'x*y' 'z' 'sin(z) + x' > "$T/s"
+		wpot_all "$m"
+	done
+	# the kernel from the stream's bases (hodge-harm) instead
+	hodge-ops -q -s galerkin "$MESHES/two-tunnels.msh" | hodge-harm -q -a free |
+		hodge-field 'y + x*z' 'z*x - 1' 'sin(2*x) + y*y' |
+		hodge-field -k 2 -n W 'x*y' 'z' 'sin(z) + x' > "$T/s"
+	wpot_all "two-tunnels, bases read,"
 }
 
 @test "galerkin: a sliver (volume ratio 6e-8): the S2 solves Jacobi-CG cannot finish are factored, the split keeps its targets" {
