@@ -247,6 +247,8 @@ int hodge_whitney_mass(hodge_ctx *c, const hodge_complex *k, int d,
 /* y = A x and y = A^T x, m columns, column-major. */
 void hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y);
 void hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y);
+/* d[i] = A(i, i) (0 where row i has none). */
+void hodge_csr_diag(const hodge_csr *A, double *d);
 
 /* ---- the operators of a mesh (dec/ops.c) ----------------------------- */
 
@@ -402,11 +404,14 @@ hodge_solver *hodge_solver_setup(hodge_ctx *c, const hodge_csr *L,
  * resid (m, or NULL) |B - L X| / |B|; *steps (or NULL) refinements. */
 int hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
     double *resid, int *steps);
-/* A solver for a preconditioner: AMG (when picked) to a loose
- * tolerance; and one pass of its backend, no refinement (for any). */
+/* A solver used as a preconditioner, from the stage's cache if it
+ * caches (give it back with hodge_solver_release); hodge_solver_apply:
+ * a fixed symmetric approximation of L^+ (exact for the direct
+ * backends, one V-cycle for AMG), no refinement. */
 hodge_solver *hodge_solver_setup_precond(hodge_ctx *c, const hodge_csr *L,
     const double *K, int q, const double *w);
 int hodge_solver_apply(hodge_ctx *c, hodge_solver *s, double *B, int m);
+void hodge_solver_release(hodge_ctx *c, hodge_solver *s);
 const hodge_solver_info *hodge_solver_report(const hodge_solver *s);
 void hodge_solver_free(hodge_solver *s);
 

@@ -178,12 +178,14 @@ int hodge_symv(hodge_ctx *c, const hodge_csr *L, const double *x,
 
 /* BoomerAMG-preconditioned CG on a definite lower-CSR matrix (solve/amg.c,
  * hypre; stubs unless built with HYPRE=1).  B (n x m) in place; *iters:
- * CG iterations of all columns. */
+ * CG iterations of all columns.  hodge_amg_vcycle: one V-cycle from 0
+ * instead, a fixed symmetric positive map (a preconditioner for MINRES). */
 typedef struct hodge_amg hodge_amg;
 int hodge_amg_available(void);
 hodge_amg *hodge_amg_setup(hodge_ctx *c, const hodge_csr *A, double tol);
 int hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m,
     long *iters);
+int hodge_amg_vcycle(hodge_ctx *c, hodge_amg *a, double *B, int m);
 void hodge_amg_free(hodge_amg *a);
 
 /* Fill the report fields of s from its parts. */

@@ -149,7 +149,12 @@ galstream() {
 @test "galerkin: hodge-split of a 2-form (mixed tet-graph solves) agrees with an independent scipy decomposition" {
 	for m in torus-cavity.msh two-tunnels.msh two-balls.msh shell.mesh; do
 		galstream $m "$T/s"
-		hodge-split -f W -i "$T/s" -r "$T/rep" > "$T/p"
+		hodge-split -v -f W -i "$T/s" -r "$T/rep" > "$T/p" 2> "$T/err"
+		# torus-cavity has both bases: the potentials' solves reuse the
+		# preconditioner factored for them
+		[ $m != torus-cavity.msh ] ||
+			[ "$(grep -c 'MINRES steps in [1-9] rounds.*preconditioner cholmod (reused)' "$T/err")" = 2 ] ||
+			fail "$(cat "$T/err")"
 		run galcheck split2 "$T/p"
 		echo "$m: $output" >&3
 		assert_success
@@ -300,7 +305,7 @@ wpot_all() {
 	    "$T/rep" || fail "$(cat "$T/rep")"
 }
 
-@test "galerkin: the 2-form tet-graph CG with an AMG preconditioner (--solver amg, a loose tolerance, flexible CG) gives scipy's parts" {
+@test "galerkin: the 2-form tet-graph MINRES with one AMG V-cycle as preconditioner (--solver amg), refined, gives scipy's parts" {
 	# Open MPI's own leaks are suppressed by name (tests/lsan.supp),
 	# which needs whole stacks
 	[ "${HODGE_SANITIZE-}" != 1 ] ||
@@ -310,8 +315,8 @@ wpot_all() {
 	    grep -q 'not built in' "$T/err"; then
 		skip "built without hypre (make HYPRE=0)"
 	fi
-	grep -q "preconditioner amg to 0.001, [1-9][0-9]* iterations" "$T/err" ||
-		fail "$(cat "$T/err")"
+	grep -q "MINRES steps in [2-9] rounds.*preconditioner amg, [1-9][0-9]* V-cycles" \
+	    "$T/err" || fail "$(cat "$T/err")"
 	run galcheck split2 "$T/p"
 	echo "$output" >&3
 	assert_success

@@ -288,6 +288,21 @@ hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y)
 		}
 }
 
+/* d[i] = A(i, i), 0 where row i has no diagonal entry. */
+void
+hodge_csr_diag(const hodge_csr *A, double *d)
+{
+	int r;
+	long q;
+
+	for (r = 0; r < A->nrows; r++) {
+		d[r] = 0;
+		for (q = A->p[r]; q < A->p[r + 1]; q++)
+			if (A->j[q] == r)
+				d[r] = A->x[q];
+	}
+}
+
 /* y = A^T x for m columns. */
 void
 hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y)

@@ -32,6 +32,12 @@ hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
 	return hodge_fail(c, HODGE_EUSAGE, "the AMG solver is not built in");
 }
 
+int
+hodge_amg_vcycle(hodge_ctx *c, hodge_amg *a, double *B, int m)
+{
+	return hodge_fail(c, HODGE_EUSAGE, "the AMG solver is not built in");
+}
+
 void
 hodge_amg_free(hodge_amg *a)
 {
@@ -280,13 +286,17 @@ fail:
 	return NULL;
 }
 
-int
-hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
+/* The m columns of B in place: PCG to the setup's tolerance (*iters
+ * its steps), or (iters NULL) one V-cycle from 0, a fixed symmetric
+ * linear map (relaxation type 8 is symmetric) for MINRES. */
+static int
+run(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
 {
 	int j, i, n = a->n, *idx, it;
 	double zero = 0;
 
-	*iters = 0;
+	if (iters)
+		*iters = 0;
 	if (!(idx = hodge_malloc(c, n + 1, sizeof *idx)))
 		return -1;
 	for (i = 0; i < n; i++)
@@ -301,9 +311,12 @@ hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
 		HYPRE_IJVectorAssemble(a->bij);
 		HYPRE_IJVectorGetObject(a->bij, (void **)&a->b);
 		HYPRE_ParVectorSetConstantValues(a->x, zero);
-		HYPRE_ParCSRPCGSolve(a->pcg, a->A, a->b, a->x);
-		HYPRE_PCGGetNumIterations(a->pcg, &it);
-		*iters += it;
+		if (iters) {
+			HYPRE_ParCSRPCGSolve(a->pcg, a->A, a->b, a->x);
+			HYPRE_PCGGetNumIterations(a->pcg, &it);
+			*iters += it;
+		} else
+			HYPRE_BoomerAMGSolve(a->amg, a->A, a->b, a->x);
 		HYPRE_ClearAllErrors();	/* not converged: refinement decides */
 		HYPRE_IJVectorGetValues(a->xij, n, idx, bj);
 		if (a->sign)
@@ -312,6 +325,18 @@ hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
 	}
 	free(idx);
 	return 0;
+}
+
+int
+hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
+{
+	return run(c, a, B, m, iters);
+}
+
+int
+hodge_amg_vcycle(hodge_ctx *c, hodge_amg *a, double *B, int m)
+{
+	return run(c, a, B, m, NULL);
 }
 
 #endif

@@ -42,7 +42,6 @@ hodge_mass_setup(hodge_ctx *c, const hodge_csr *M)
 {
 	hodge_mass *s;
 	int i, n = M->nrows;
-	long t;
 
 	if (!(s = hodge_calloc(c, 1, sizeof *s)))
 		return NULL;
@@ -57,11 +56,9 @@ hodge_mass_setup(hodge_ctx *c, const hodge_csr *M)
 	s->b0 = hodge_malloc(c, (size_t)n + 1, sizeof *s->b0);
 	if (!s->dinv || !s->r || !s->z || !s->p || !s->q || !s->x || !s->b0)
 		goto fail;
+	hodge_csr_diag(M, s->dinv);
 	for (i = 0; i < n; i++) {
-		double d = 0;
-		for (t = M->p[i]; t < M->p[i + 1]; t++)
-			if (M->j[t] == i)
-				d = M->x[t];
+		double d = s->dinv[i];
 		/* hodge_ops_load checked the diagonal of every sparse star */
 		if (!(d > 0)) {
 			hodge_fail(c, HODGE_ENUM, "the mass matrix has a "

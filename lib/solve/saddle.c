@@ -14,13 +14,22 @@
  *
  * K is dense, but applying it is sparse: a solve with S2_X, by Jacobi-
  * preconditioned CG (solve/masscg.c: S2 is spectrally close to its
- * diagonal).
- * K g = b is solved by preconditioned conjugate gradients, the
- * preconditioner the same K with the diagonal substitute S~ for S2
- * (Sec. 5.5), K~ = D2_X S~^{-1} D2_X^T = S3^{-1} L3~ S3^{-1}, factored
- * once (L3~ is what hodge_laplacian builds).  S~ and S2 are spectrally
- * equivalent (mesh-independent bounds), so the iterations do not grow
- * with the mesh: about 20 for 1e-14 on the fixtures and at 100K tets.
+ * diagonal).  Nesting that solve in a CG on K, as this file first did,
+ * costs some 45 products with S2 per step of the outer CG.  So the
+ * whole saddle matrix A is solved instead, by MINRES, preconditioned
+ * by the block diagonal P = diag(diag S2_X, K~), with the Sec. 5.5
+ * substitute K~ = D2_X S~^{-1} D2_X^T = S3^{-1} L3~ S3^{-1} for the
+ * Schur complement K (L3~ is what hodge_laplacian builds; K~^+ is an
+ * exact CHOLMOD solve, or one AMG V-cycle on large meshes, both fixed
+ * symmetric maps as MINRES needs).  diag S2 ~ S2 and K~ ~ K with mesh-
+ * independent bounds (S~ and S2 are spectrally equivalent), so the
+ * iterations do not grow with the mesh.  Each step costs one product
+ * with S2, D2 and D2^T and one application of K~^+.  Exactness comes
+ * from refinement on the true Schur residual b - K g (K applied with
+ * the CG solve of S2 to 1e-15): MINRES solves K dg = R as the saddle
+ * problem with right-hand side (0, -R) to SADDLE_INNER, g += dg, until
+ * |R| <= SADDLE_TOL |b| (SADDLE_TOL_Y for the bases) or it stops
+ * decreasing.
  * (A sparse LU of the whole saddle matrix, tried first, took 5 minutes
  * and 7 GB at 100K tets: its fill is that of an unsymmetric ordering.)
  * ker K holds the oriented constants of each component none of whose
@@ -45,19 +54,37 @@ tet_comp(const hodge_ops *op, int t)
 	return op->vcomp[op->D[0].j[op->D[0].p[e]]];
 }
 
-/* The iteration's bounds: relative residual asked, and steps. */
-#define SADDLE_TOL 1e-14
+/* Refinement stops at this relative residual of K g = b (the true
+ * residual's floor is 1e-14 to 3e-14 from 100K tets on: a third round
+ * only moved it from 1.33e-14 to 1.29e-14); each round's MINRES at
+ * SADDLE_INNER (preconditioned norm), at most SADDLE_MAXIT steps; at
+ * most SADDLE_ROUNDS rounds.  Measured at 290K tets, steps of the two
+ * solves: 187 and 335 for 1e-8, 233 and 406 for 1e-10, 212 and 404
+ * (three rounds) for 1e-6. */
+#define SADDLE_TOL 1e-13
+#define SADDLE_INNER 1e-8
+/* ... and where y is wanted: the bases H2t, H2n, whose error every
+ * split's orthogonality inherits (at 954K tets basis residuals of 5e-15
+ * gave a max_inner of 4.0e-13, residuals of 7e-16 gave 1.7e-14) */
+#define SADDLE_TOL_Y 3e-15
 #define SADDLE_MAXIT 1000
+#define SADDLE_ROUNDS 8
 
 typedef struct {
 	const hodge_ops *op;
 	hodge_csr Dx;          /* D2_X: tets x kept faces */
+	hodge_csr DxT;         /* its transpose (a product by rows) */
+	hodge_csr Mx;          /* S2_X, both triangles */
 	hodge_mass *M;         /* S2_X^{-1} (solve/masscg.c) */
 	hodge_solver *P;       /* L3~ with its kernel */
 	int nf, nt, nker;      /* faces kept, tets, dim ker K */
 	int *comp;             /* component of each tet */
 	unsigned char *kern;   /* components where K has a kernel */
+	double *dinv;          /* 1 / diag S2_X */
 	double *u;             /* nf scratch */
+	double tol;            /* SADDLE_TOL or SADDLE_TOL_Y */
+	long its;              /* MINRES steps, all rounds and columns */
+	int rounds;            /* refinement rounds, all columns */
 } saddle;
 
 /* y = K g = D2_X S2_X^{-1} D2_X^T g */
@@ -153,92 +180,221 @@ out:
 	return rc;
 }
 
-/* PCG for K g = b (g starts at 0); *rel the final |b - K g| / |b|. */
-static int
-pcg(hodge_ctx *c, saddle *S, const double *b, double *g, double *rel,
-    int *iters)
+/* The vector loops of MINRES run on 2 threads (faces and tets of a
+ * large mesh: millions of entries): at 290K tets the two solves took
+ * 4.6 and 8.1 s with threads, 6.1 and 11.1 s without. */
+static double
+dot(const double *a, const double *b, int n)
 {
-	int nt = S->nt, t, it, rc = -1;
-	double *r = hodge_malloc(c, nt + 1, sizeof *r);
-	double *z = hodge_malloc(c, nt + 1, sizeof *z);
-	double *p = hodge_malloc(c, nt + 1, sizeof *p);
-	double *q = hodge_malloc(c, nt + 1, sizeof *q);
-	double *r0 = hodge_malloc(c, nt + 1, sizeof *r0);
-	double nb, rz, nr = 0;
+	double s = 0;
+	int i;
 
-	*iters = 0;
-	if (!r || !z || !p || !q || !r0)
+#pragma omp parallel for reduction(+:s) if (n > 65536)
+	for (i = 0; i < n; i++)
+		s += a[i] * b[i];
+	return s;
+}
+
+/* y = a x + b y + c z */
+static void
+comb(int n, double a, const double *x, double b, double *y, double c,
+    const double *z)
+{
+	int i;
+
+#pragma omp parallel for if (n > 65536)
+	for (i = 0; i < n; i++)
+		y[i] = a * x[i] + b * y[i] + c * z[i];
+}
+
+/* y = A v, A = [S2_X D2_X^T; D2_X 0], v and y (faces, then tets). */
+static void
+amul(saddle *S, const double *v, double *y)
+{
+	int i;
+
+	hodge_csr_mul(&S->Mx, v, 1, y);
+	hodge_csr_mul(&S->DxT, v + S->nf, 1, S->u);
+#pragma omp parallel for if (S->nf > 65536)
+	for (i = 0; i < S->nf; i++)
+		y[i] += S->u[i];
+	hodge_csr_mul(&S->Dx, v, 1, y + S->nf);
+}
+
+/* z = P^{-1} r: Jacobi on the faces, K~^+ on the tets. */
+static int
+pmul(hodge_ctx *c, saddle *S, const double *r, double *z)
+{
+	int i;
+
+	for (i = 0; i < S->nf; i++)
+		z[i] = r[i] * S->dinv[i];
+	return precond(c, S, r + S->nf, z + S->nf);
+}
+
+/*
+ * MINRES (Paige and Saunders; the preconditioned form of Choi, Paige and
+ * Saunders' MINRES-QLP paper, without QLP) on A (u, dg) = (0, -R), which
+ * gives K dg = R; R is compatible (deflated).  Only dg is kept.  Stops
+ * when the preconditioned residual norm falls to tol times its start.
+ */
+static int
+minres(hodge_ctx *c, saddle *S, const double *R, double *dg, double tol)
+{
+	int nf = S->nf, nt = S->nt, n = nf + nt, i, it, rc = -1;
+	/* zeroed: the first steps take 0 times w1 and v */
+	double *buf = hodge_calloc(c, (size_t)7 * n + 1, sizeof *buf);
+	double *r1, *r2, *y, *v, *w, *w1, *w2, *t;
+	double beta1, beta, oldb = 0, dbar = 0, epsln = 0, phibar, cs = -1;
+	double sn = 0;
+
+	if (!buf)
+		return -1;
+	r1 = buf;
+	r2 = buf + n;
+	y = buf + 2 * (size_t)n;
+	v = buf + 3 * (size_t)n;
+	w = buf + 4 * (size_t)n;
+	w1 = buf + 5 * (size_t)n;
+	w2 = buf + 6 * (size_t)n;
+	memset(dg, 0, nt * sizeof *dg);
+	memset(r1, 0, nf * sizeof *r1);
+	for (i = 0; i < nt; i++)
+		r1[nf + i] = -R[i];
+	memcpy(r2, r1, n * sizeof *r2);
+	memset(w, 0, n * sizeof *w);
+	memset(w2, 0, n * sizeof *w2);
+	if (pmul(c, S, r1, y) < 0)
 		goto out;
-	memcpy(r, b, nt * sizeof *r);
+	beta1 = dot(r1, y, n);
+	if (!(beta1 > 0)) {
+		/* R = 0, or R in the null space of P (it is deflated) */
+		rc = 0;
+		goto out;
+	}
+	beta1 = beta = sqrt(beta1);
+	phibar = beta1;
+	for (it = 1; it <= SADDLE_MAXIT; it++) {
+		double alfa, oldeps, delta, gbar, gamma, phi, b2;
+
+		comb(n, 1 / beta, y, 0, v, 0, y);
+		amul(S, v, y);
+		if (it >= 2)
+			comb(n, -beta / oldb, r1, 1, y, 0, y);
+		alfa = dot(v, y, n);
+		comb(n, -alfa / beta, r2, 1, y, 0, y);
+		t = r1;
+		r1 = r2;
+		r2 = y;
+		y = t;
+		memcpy(y, r2, n * sizeof *y);
+		if (pmul(c, S, r2, y) < 0)
+			goto out;
+		oldb = beta;
+		b2 = dot(r2, y, n);
+		if (b2 < 0) {
+			hodge_fail(c, HODGE_ENUM, "the mixed tet-graph solve's "
+			    "preconditioner is not positive (%.3g)", b2);
+			goto out;
+		}
+		beta = sqrt(b2);
+		oldeps = epsln;
+		delta = cs * dbar + sn * alfa;
+		gbar = sn * dbar - cs * alfa;
+		epsln = sn * beta;
+		dbar = -cs * beta;
+		gamma = hypot(gbar, beta);
+		if (gamma == 0)
+			gamma = 1e-300;
+		cs = gbar / gamma;
+		sn = beta / gamma;
+		phi = cs * phibar;
+		phibar *= sn;
+		t = w1;
+		w1 = w2;
+		w2 = w;
+		w = t;
+		/* w = (v - oldeps w1 - delta w2) / gamma */
+		comb(n, -oldeps / gamma, w1, 0, w, -delta / gamma, w2);
+		comb(n, 1 / gamma, v, 1, w, 0, w);
+		comb(nt, phi, w + nf, 1, dg, 0, dg);
+		S->its++;
+		hodge_progress_update(c, "mixed: %ld MINRES steps, residual "
+		    "%.2g", S->its, phibar / beta1);
+		if (phibar <= tol * beta1 || beta == 0)
+			break;
+	}
+	rc = 0;
+out:
+	free(buf);
+	return rc;
+}
+
+/* K g = b by refined MINRES (g starts at 0); *rel the final true
+ * |b - K g| / |b|. */
+static int
+solve(hodge_ctx *c, saddle *S, const double *b, double *g, double *rel)
+{
+	int nt = S->nt, t, round, rc = -1;
+	double *R = hodge_malloc(c, nt + 1, sizeof *R);
+	double *dg = hodge_malloc(c, nt + 1, sizeof *dg);
+	double *q = hodge_malloc(c, nt + 1, sizeof *q);
+	double nb, best, tol;
+
+	if (!R || !dg || !q)
+		goto out;
 	memset(g, 0, nt * sizeof *g);
+	memcpy(R, b, nt * sizeof *R);
 	nb = hodge_norm2(b, nt);
 	*rel = 0;
 	if (nb == 0) {
 		rc = 0;
 		goto out;
 	}
-	if (precond(c, S, r, z) < 0)
-		goto out;
-	memcpy(p, z, nt * sizeof *p);
-	rz = 0;
-	for (t = 0; t < nt; t++)
-		rz += r[t] * z[t];
-	for (it = 1; it <= SADDLE_MAXIT; it++) {
-		double pq = 0, a, rz1 = 0, rz0 = 0;
-		if (kmul(c, S, p, q) < 0)
+	best = 1;
+	for (round = 0; round < SADDLE_ROUNDS; round++) {
+		/* a later round needs only what is left to S->tol, with
+		 * a margin: the true residual came out up to 9 times the
+		 * preconditioned one */
+		tol = SADDLE_INNER;
+		if (round > 0 && 0.05 * S->tol / best > tol)
+			tol = 0.05 * S->tol / best;
+		if (minres(c, S, R, dg, tol) < 0)
+			goto out;
+		S->rounds++;
+		for (t = 0; t < nt; t++)
+			g[t] += dg[t];
+		/* the true residual, with the exact K */
+		if (kmul(c, S, g, q) < 0)
 			goto out;
 		for (t = 0; t < nt; t++)
-			pq += p[t] * q[t];
-		if (!(pq > 0))
+			R[t] = b[t] - q[t];
+		deflate(S, R);
+		*rel = hodge_norm2(R, nt) / nb;
+		if (*rel > best) {
+			/* worse: the last round is undone */
+			for (t = 0; t < nt; t++)
+				g[t] -= dg[t];
+			*rel = best;
 			break;
-		a = rz / pq;
-		memcpy(r0, r, nt * sizeof *r0);
-		for (t = 0; t < nt; t++) {
-			g[t] += a * p[t];
-			r[t] -= a * q[t];
 		}
-		deflate(S, r);
-		nr = hodge_norm2(r, nt);
-		*iters = it;
-		hodge_progress_update(c, "mixed: %d iterations, residual %.2g",
-		    it, nr / nb);
-		if (nr <= SADDLE_TOL * nb)
+		if (*rel <= S->tol || *rel > best / 2)
 			break;
-		if (precond(c, S, r, z) < 0)
-			goto out;
-		/* flexible (Polak-Ribiere) beta: the preconditioner, an AMG
-		 * solve to a loose tolerance on large meshes, varies a little
-		 * from step to step */
-		for (t = 0; t < nt; t++) {
-			rz1 += r[t] * z[t];
-			rz0 += r0[t] * z[t];
-		}
-		for (t = 0; t < nt; t++)
-			p[t] = z[t] + (rz1 - rz0) / rz * p[t];
-		rz = rz1;
+		best = *rel;
 	}
-	/* the true residual, not the recurrence's */
-	if (kmul(c, S, g, q) < 0)
-		goto out;
-	for (t = 0; t < nt; t++)
-		r[t] = b[t] - q[t];
-	deflate(S, r);
-	*rel = hodge_norm2(r, nt) / nb;
-	/* what CG in double reaches: a few eps times the conditioning of
-	 * the preconditioned K, bounded on every mesh */
+	/* what the refinement reaches in double: a few eps times the
+	 * conditioning of the preconditioned K, bounded on every mesh */
 	if (!(*rel <= 1e-11)) {
 		hodge_fail(c, HODGE_ENUM, "the mixed tet-graph solve reached "
-		    "a relative residual of %.3g only (%d iterations)", *rel,
-		    *iters);
+		    "a relative residual of %.3g only (%ld MINRES steps)",
+		    *rel, S->its);
 		goto out;
 	}
 	rc = 0;
 out:
-	free(r);
-	free(z);
-	free(p);
+	free(R);
+	free(dg);
 	free(q);
-	free(r0);
 	return rc;
 }
 
@@ -248,12 +404,12 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
     double *resid)
 {
 	saddle S;
-	hodge_csr Mx, L3;
+	hodge_csr L3;
 	double *K = NULL, *w = NULL, *b = NULL, *gg = NULL, worst = 0, rel;
-	int j, i, t, rc = -1, it, total = 0;
+	int j, i, t, rc = -1;
+	long vc0 = 0;
 
 	memset(&S, 0, sizeof S);
-	memset(&Mx, 0, sizeof Mx);
 	memset(&L3, 0, sizeof L3);
 	if (!hodge_star_sparse(op, 2))
 		return hodge_fail(c, HODGE_EDATA, "the mixed tet-graph solve "
@@ -261,17 +417,23 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	if (hodge_star_diagonal(c, op, 3, "the mixed tet-graph solve") < 0)
 		return -1;
 	S.op = op;
+	S.tol = y ? SADDLE_TOL_Y : SADDLE_TOL;
 	S.nf = r->n[2];
 	S.nt = op->n[3];
 	S.u = hodge_malloc(c, (size_t)S.nf + 1, sizeof *S.u);
+	S.dinv = hodge_malloc(c, (size_t)S.nf + 1, sizeof *S.dinv);
 	b = hodge_malloc(c, (size_t)S.nt + 1, sizeof *b);
 	gg = hodge_malloc(c, (size_t)S.nt + 1, sizeof *gg);
-	if (!S.u || !b || !gg ||
+	if (!S.u || !S.dinv || !b || !gg ||
 	    hodge_csr_select(c, &op->D[2], NULL, 0, r->map[2], S.nf,
-	    &S.Dx) < 0 ||
+	    &S.Dx) < 0 || hodge_csr_transpose(c, &S.Dx, &S.DxT) < 0 ||
 	    hodge_csr_select(c, &op->M[2], r->map[2], S.nf, r->map[2], S.nf,
-	    &Mx) < 0 || !(S.M = hodge_mass_setup(c, &Mx)))
+	    &S.Mx) < 0 || !(S.M = hodge_mass_setup(c, &S.Mx)))
 		goto out;
+	/* positive: hodge_mass_setup checked it */
+	hodge_csr_diag(&S.Mx, S.dinv);
+	for (i = 0; i < S.nf; i++)
+		S.dinv[i] = 1 / S.dinv[i];
 	/* the preconditioner: L3~ (the substitute for S2^{-1}) with the
 	 * kernel of L3 under r */
 	if (hodge_laplacian(c, op, r, 3, &L3) < 0 ||
@@ -280,6 +442,7 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		goto out;
 	if (!(S.P = hodge_solver_setup_precond(c, &L3, K, S.nker, w)))
 		goto out;
+	vc0 = hodge_solver_report(S.P)->iters;
 	hodge_phase(c, "factor", NULL);
 	for (j = 0; j < m; j++) {
 		/* b = D2_X S2_X^{-1} f - x */
@@ -293,9 +456,8 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		for (t = 0; x && t < S.nt; t++)
 			b[t] -= x[(size_t)j * S.nt + t];
 		deflate(&S, b);
-		if (pcg(c, &S, b, gg, &rel, &it) < 0)
+		if (solve(c, &S, b, gg, &rel) < 0)
 			goto out;
-		total += it;
 		if (rel > worst)
 			worst = rel;
 		if (g)
@@ -313,29 +475,34 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	if (resid)
 		*resid = worst;
 	if (c->verbose) {
+		const hodge_solver_info *pi = hodge_solver_report(S.P);
+		char pre[64];
 		long mit;
 		int nfall;
 
-		const hodge_solver_info *pi = hodge_solver_report(S.P);
-		char amg[64] = "";
-
 		hodge_mass_report(S.M, &mit, &nfall);
 		if (pi->method == HODGE_SOLVER_AMG)
-			snprintf(amg, sizeof amg, " to %g, %ld iterations",
-			    pi->tol, pi->iters);
+			snprintf(pre, sizeof pre, "amg, %ld V-cycles",
+			    pi->iters - vc0);
+		else
+			snprintf(pre, sizeof pre, "%s%s",
+			    hodge_solver_name[pi->method],
+			    pi->reused ? " (reused)" : "");
 		hodge_warn(c, "mixed tet-graph solve: %d faces, %d tets, %d "
-		    "columns, %d PCG iterations, residual %.3g; S2 solves by "
-		    "Jacobi-CG, %ld steps, %d by Cholesky; preconditioner "
-		    "%s%s", S.nf, S.nt, m, total, worst, mit, nfall,
-		    hodge_solver_name[pi->method], amg);
+		    "columns, %ld MINRES steps in %d rounds, residual %.3g; "
+		    "S2 solves by Jacobi-CG, %ld steps, %d by Cholesky; "
+		    "preconditioner %s", S.nf, S.nt, m, S.its, S.rounds,
+		    worst, mit, nfall, pre);
 	}
 	hodge_phase(c, "solve", NULL);
 	rc = 0;
 out:
 	hodge_mass_free(S.M);
-	hodge_solver_free(S.P);
+	hodge_solver_release(c, S.P);
 	hodge_csr_free(&S.Dx);
-	hodge_csr_free(&Mx);
+	hodge_csr_free(&S.DxT);
+	hodge_csr_free(&S.Mx);
+	free(S.dinv);
 	hodge_csr_free(&L3);
 	free(S.u);
 	free(S.comp);

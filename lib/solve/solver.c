@@ -36,6 +36,13 @@ const char *const hodge_solver_name[HODGE_NSOLVERS] = {
 #ifndef HODGE_AMG_MAXCOLS
 #define HODGE_AMG_MAXCOLS 4
 #endif
+/* ... and from this many as a preconditioner (one V-cycle a MINRES step
+ * in solve/saddle.c): per tet-graph solve of a Galerkin 2-form split,
+ * 0.28 s against 0.46 s with CHOLMOD at 23K tets, 1.4 s against 2.4 s
+ * at 100K, about even at 10K. */
+#ifndef HODGE_AMG_PRECOND_FROM
+#define HODGE_AMG_PRECOND_FROM 20000
+#endif
 
 /* AMG's refinement stops below this residual relative to the
  * right-hand side. */
@@ -48,14 +55,6 @@ const char *const hodge_solver_name[HODGE_NSOLVERS] = {
 
 /* Relative residual asked of one AMG-CG solve; refinement does the rest. */
 #define HODGE_AMG_TOL 1e-10
-/* ... and of one applied as a preconditioner (hodge_solver_apply in the
- * flexible CG of solve/saddle.c).  At 290K tets (Galerkin 2-form split)
- * its 30 CG steps were the same for 1e-3 as for 1e-6 and for the
- * refined solve to 1e-14, 31 for 1e-2, 38 for 1e-1; wall time 31 s,
- * 41 s and 92 s for the first three. */
-#ifndef HODGE_AMG_PRECOND_TOL
-#define HODGE_AMG_PRECOND_TOL 1e-3
-#endif
 
 struct hodge_solver {
 	const hodge_csr *L;   /* the singular system (not owned, unless
@@ -164,39 +163,31 @@ hodge_solver_free(hodge_solver *s)
  * with few columns (each column is a CG solve, a CHOLMOD solve is
  * cheap). */
 static hodge_solver_method
-pick(const hodge_ctx *c, int n, int ncols)
+pick(const hodge_ctx *c, int n, int ncols, int from)
 {
 	if (c->solver != HODGE_SOLVER_AUTO)
 		return (hodge_solver_method)c->solver;
 	if (c->indefinite)
 		return HODGE_SOLVER_UMFPACK;
-	return n >= HODGE_AMG_FROM && ncols <= HODGE_AMG_MAXCOLS &&
+	return n >= from && ncols <= HODGE_AMG_MAXCOLS &&
 	    hodge_amg_available() ? HODGE_SOLVER_AMG : HODGE_SOLVER_CHOLMOD;
 }
 
 static hodge_solver *setup(hodge_ctx *c, const hodge_csr *L,
-    const double *K, int q, const double *w, int ncols, double amgtol);
+    const double *K, int q, const double *w, hodge_solver_method m);
 
 hodge_solver *
 hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
     const double *w, int ncols)
 {
-	return setup(c, L, K, q, w, ncols, HODGE_AMG_TOL);
-}
-
-hodge_solver *
-hodge_solver_setup_precond(hodge_ctx *c, const hodge_csr *L, const double *K,
-    int q, const double *w)
-{
-	return setup(c, L, K, q, w, 1, HODGE_AMG_PRECOND_TOL);
+	return setup(c, L, K, q, w, pick(c, L->nrows, ncols, HODGE_AMG_FROM));
 }
 
 static hodge_solver *
 setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
-    const double *w, int ncols, double amgtol)
+    const double *w, hodge_solver_method m)
 {
 	hodge_solver *s;
-	hodge_solver_method m = (hodge_solver_method)c->solver;
 	double cond;
 	int i, a, n = L->nrows;
 
@@ -215,7 +206,6 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 		    hodge_solver_name[m]);
 		return NULL;
 	}
-	m = pick(c, n, ncols);
 	if (!(s = hodge_calloc(c, 1, sizeof *s)))
 		return NULL;
 	s->L = L;
@@ -224,7 +214,7 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	s->info.method = m;
 	s->info.n = n;
 	s->info.q = q;
-	s->info.tol = m == HODGE_SOLVER_AMG ? amgtol : 0;
+	s->info.tol = m == HODGE_SOLVER_AMG ? HODGE_AMG_TOL : 0;
 	s->idx = hodge_malloc(c, q + 1, sizeof *s->idx);
 	s->map = hodge_malloc(c, n + 1, sizeof *s->map);
 	s->K = hodge_malloc(c, (size_t)n * q + 1, sizeof *s->K);
@@ -260,7 +250,7 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	    !(s->F = hodge_factor_chol(c, &s->Lr, 0, NULL)))
 		goto fail;
 	if (s->nr > 0 && m == HODGE_SOLVER_AMG &&
-	    !(s->A = hodge_amg_setup(c, &s->Lr, amgtol)))
+	    !(s->A = hodge_amg_setup(c, &s->Lr, HODGE_AMG_TOL)))
 		goto fail;
 	/* the pinned system is non-singular exactly when ker L has the q
 	 * dimensions of K: a singular LU is a kernel the Betti numbers do
@@ -476,10 +466,12 @@ out:
 }
 
 /*
- * One pass of the backend and no refinement: B made compatible, the
- * pinned solve, X w-orthogonal to K.  Exact to round-off with CHOLMOD or
- * UMFPACK; with AMG an approximation to the solver's tolerance (looser
- * for hodge_solver_setup_precond), for a flexible Krylov method.
+ * A fixed symmetric positive semi-definite approximation of L^+, for
+ * MINRES (solve/saddle.c): B made compatible, the pinned solve, X
+ * w-orthogonal to K.  The two projections are each other's transposes,
+ * so the map is symmetric.  With CHOLMOD or UMFPACK it is L^+ to
+ * round-off; with AMG one V-cycle (a solve to a tolerance would not be
+ * a fixed linear map).
  */
 int
 hodge_solver_apply(hodge_ctx *c, hodge_solver *s, double *B, int m)
@@ -497,7 +489,11 @@ hodge_solver_apply(hodge_ctx *c, hodge_solver *s, double *B, int m)
 			if (s->map[i] >= 0)
 				Br[(size_t)j * nr + s->map[i]] =
 				    B[(size_t)j * n + i];
-	rc = inner(c, s, Br, m);
+	if (s->A) {
+		rc = hodge_amg_vcycle(c, s->A, Br, m);
+		s->info.iters += m;
+	} else
+		rc = inner(c, s, Br, m);
 	for (j = 0; rc == 0 && j < m; j++)
 		for (i = 0; i < n; i++)
 			B[(size_t)j * n + i] = s->map[i] >= 0 ?
@@ -536,14 +532,14 @@ same(const void *a, const void *b, size_t n)
  * orthonormalized: the copies of equal inputs are equal. */
 static hodge_solver *
 cache_find(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
-    const double *w, int m)
+    const double *w, hodge_solver_method m)
 {
 	hodge_solver *s;
 	size_t n = (size_t)L->nrows, nnz = (size_t)L->p[L->nrows];
 
 	for (s = c->cache; s; s = s->next)
 		if (s->own.nrows == L->nrows && s->own.ncols == L->ncols &&
-		    s->q == q && s->info.method == pick(c, L->nrows, m) &&
+		    s->q == q && s->info.method == m &&
 		    (size_t)s->own.p[n] == nnz &&
 		    same(s->own.p, L->p, (n + 1) * sizeof *L->p) &&
 		    same(s->own.j, L->j, nnz * sizeof *L->j) &&
@@ -558,7 +554,7 @@ cache_find(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
  * put it in the cache. */
 static hodge_solver *
 cache_add(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
-    const double *w, int m)
+    const double *w, hodge_solver_method m)
 {
 	hodge_solver *s;
 	hodge_csr own;
@@ -588,7 +584,7 @@ cache_add(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 		memcpy(K0, K, n * q * sizeof *K0);
 		memcpy(w0, w, n * sizeof *w0);
 	}
-	if (!(s = hodge_solver_setup(c, &own, K, q, w, m))) {
+	if (!(s = setup(c, &own, K, q, w, m))) {
 		hodge_csr_free(&own);
 		free(K0);
 		free(w0);
@@ -603,6 +599,34 @@ cache_add(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	return s;
 }
 
+/* A solver of L to apply as a preconditioner (hodge_solver_apply), from
+ * the stage's cache when it caches: the 2-form routes precondition the
+ * tet-graph solves of a basis and of a potential with the same L3~.
+ * Give it back with hodge_solver_release. */
+hodge_solver *
+hodge_solver_setup_precond(hodge_ctx *c, const hodge_csr *L, const double *K,
+    int q, const double *w)
+{
+	hodge_solver *s;
+	hodge_solver_method m = pick(c, L->nrows, 1, HODGE_AMG_PRECOND_FROM);
+
+	if (!c->caching)
+		return setup(c, L, K, q, w, m);
+	if ((s = cache_find(c, L, K, q, w, m))) {
+		s->info.reused = 1;
+		return s;
+	}
+	return cache_add(c, L, K, q, w, m);
+}
+
+/* Free s unless the cache owns it. */
+void
+hodge_solver_release(hodge_ctx *c, hodge_solver *s)
+{
+	if (s && !s->own.p)
+		hodge_solver_free(s);
+}
+
 /* One system, one call: set up (or find in the cache), solve, report
  * (-v), free (unless cached). */
 int
@@ -610,17 +634,18 @@ hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
     int q, const double *w, double *B, int m, double *resid, int *steps)
 {
 	hodge_solver *s = NULL;
+	hodge_solver_method meth = pick(c, L->nrows, m, HODGE_AMG_FROM);
 	int rc;
 
 	if (steps)
 		*steps = 0;
 	if (L->nrows == 0 || m == 0)
 		return 0;
-	if (c->caching && (s = cache_find(c, L, K, q, w, m)))
+	if (c->caching && (s = cache_find(c, L, K, q, w, meth)))
 		s->info.reused = 1;
 	else {
-		if (!(s = c->caching ? cache_add(c, L, K, q, w, m) :
-		    hodge_solver_setup(c, L, K, q, w, m)))
+		if (!(s = c->caching ? cache_add(c, L, K, q, w, meth) :
+		    setup(c, L, K, q, w, meth)))
 			return -1;
 		hodge_phase(c, "factor", NULL);
 	}
