@@ -247,8 +247,9 @@ int hodge_whitney_mass(hodge_ctx *c, const hodge_complex *k, int d,
 /* y = A x and y = A^T x, m columns, column-major. */
 void hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y);
 void hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y);
-/* d[i] = A(i, i) (0 where row i has none). */
+/* d[i] = A(i, i) (0 where row i has none); the sum of them. */
 void hodge_csr_diag(const hodge_csr *A, double *d);
+double hodge_csr_trace(const hodge_csr *A);
 
 /* ---- the operators of a mesh (dec/ops.c) ----------------------------- */
 
@@ -455,6 +456,10 @@ int hodge_betti_relative(hodge_ctx *c, const hodge_ops *op,
 int hodge_eig_star(hodge_ctx *c, const hodge_csr *A, const hodge_ops *op,
     const hodge_restrict *r, int k, int nev, double sigma, double *vals,
     double *vecs);
+/* The shift sigma of the kernel eigenproblems L h = lambda S h: -1e-6
+ * times the scale of the spectrum, the mean diagonal of S^{-1} L, from
+ * the traces trl of L and trs of S. */
+double hodge_eig_shift(double trl, double trs);
 
 /* ---- cohomology generators (solve/cohom.c) --------------------------- */
 

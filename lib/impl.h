@@ -91,6 +91,8 @@ int hodge_wt_make(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 /* A diagonal weight on an array the caller keeps. */
 void hodge_wt_diag(hodge_wt *W, const double *w, int n);
 void hodge_wt_free(hodge_wt *W);
+/* The sum of W's diagonal. */
+double hodge_wt_trace(const hodge_wt *W);
 /* y = W x, m columns (x, y distinct). */
 void hodge_wt_mul(const hodge_wt *W, const double *x, int m, double *y);
 /* a^T W b: in double, as sum a[i] * w[i] * b[i]; and in long double. */

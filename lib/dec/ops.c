@@ -155,6 +155,19 @@ hodge_wt_free(hodge_wt *W)
 	memset(W, 0, sizeof *W);
 }
 
+double
+hodge_wt_trace(const hodge_wt *W)
+{
+	double s = 0;
+	int i;
+
+	if (W->M.p)
+		return hodge_csr_trace(&W->M);
+	for (i = 0; i < W->n; i++)
+		s += W->w[i];
+	return s;
+}
+
 void
 hodge_wt_mul(const hodge_wt *W, const double *x, int m, double *y)
 {

@@ -303,6 +303,21 @@ hodge_csr_diag(const hodge_csr *A, double *d)
 	}
 }
 
+/* The sum of the diagonal entries. */
+double
+hodge_csr_trace(const hodge_csr *A)
+{
+	double s = 0;
+	int r;
+	long q;
+
+	for (r = 0; r < A->nrows; r++)
+		for (q = A->p[r]; q < A->p[r + 1]; q++)
+			if (A->j[q] == r)
+				s += A->x[q];
+	return s;
+}
+
 /* y = A^T x for m columns. */
 void
 hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y)

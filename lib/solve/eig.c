@@ -56,6 +56,12 @@ check_args(hodge_ctx *c, const hodge_csr *A, const hodge_wt *W, int nev,
 	return 0;
 }
 
+double
+hodge_eig_shift(double trl, double trs)
+{
+	return -1e-6 * (trs > 0 ? trl / trs : 1);
+}
+
 /*
  * Small problems: dense A and B = diag(m) for dsygv, which returns all
  * eigenvalues ascending and B-orthonormal vectors; the nev nearest sigma

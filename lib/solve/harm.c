@@ -565,8 +565,7 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 		rc = -1;
 	} else {
 		int nev = dim + HODGE_HARM_EXTRA, nz = 0;
-		double trl = 0, trs = 0, sigma;
-		long q;
+		double sigma;
 
 		if (nev > n)
 			nev = n;
@@ -574,19 +573,8 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 		 * S_{k-1}^{-1} (hodge_laplacian), which keeps the kernel */
 		if (hodge_laplacian(c, op, &r, k, &L) < 0)
 			goto out;
-		/* scale of the spectrum: mean diagonal of S^{-1} L */
-		for (i = 0; i < n; i++) {
-			for (q = L.p[i]; q < L.p[i + 1]; q++)
-				if (L.j[q] == i)
-					trl += L.x[q];
-			if (W.w)
-				trs += W.w[i];
-			else
-				for (q = W.M.p[i]; q < W.M.p[i + 1]; q++)
-					if (W.M.j[q] == i)
-						trs += W.M.x[q];
-		}
-		sigma = -1e-6 * (trs > 0 ? trl / trs : 1);
+		sigma = hodge_eig_shift(hodge_csr_trace(&L),
+		    hodge_wt_trace(&W));
 		info->nev = nev;
 		info->sigma = sigma;
 		if (!(info->vals = hodge_malloc(c, nev ? nev : 1,

@@ -180,16 +180,17 @@ out:
 	return rc;
 }
 
-/* The vector loops of MINRES run on 2 threads (faces and tets of a
- * large mesh: millions of entries): at 290K tets the two solves took
- * 4.6 and 8.1 s with threads, 6.1 and 11.1 s without. */
+/* The loops of MINRES run in one thread.  On 2 threads they took 4.0
+ * and 7.3 s for the two solves at 290K tets against 4.6 and 8.1 s, on a
+ * quiet machine; but with one core busy elsewhere the ten parallel
+ * regions of each step wait on each other: a 23K-tet split took 27 to
+ * 35 s against 2.2 s in one thread. */
 static double
 dot(const double *a, const double *b, int n)
 {
 	double s = 0;
 	int i;
 
-#pragma omp parallel for reduction(+:s) if (n > 65536)
 	for (i = 0; i < n; i++)
 		s += a[i] * b[i];
 	return s;
@@ -202,9 +203,23 @@ comb(int n, double a, const double *x, double b, double *y, double c,
 {
 	int i;
 
-#pragma omp parallel for if (n > 65536)
 	for (i = 0; i < n; i++)
 		y[i] = a * x[i] + b * y[i] + c * z[i];
+}
+
+/* y = A x, one column */
+static void
+mv(const hodge_csr *A, const double *x, double *y)
+{
+	int r;
+	long t;
+
+	for (r = 0; r < A->nrows; r++) {
+		double a = 0;
+		for (t = A->p[r]; t < A->p[r + 1]; t++)
+			a += A->x[t] * x[A->j[t]];
+		y[r] = a;
+	}
 }
 
 /* y = A v, A = [S2_X D2_X^T; D2_X 0], v and y (faces, then tets). */
@@ -213,12 +228,11 @@ amul(saddle *S, const double *v, double *y)
 {
 	int i;
 
-	hodge_csr_mul(&S->Mx, v, 1, y);
-	hodge_csr_mul(&S->DxT, v + S->nf, 1, S->u);
-#pragma omp parallel for if (S->nf > 65536)
+	mv(&S->Mx, v, y);
+	mv(&S->DxT, v + S->nf, S->u);
 	for (i = 0; i < S->nf; i++)
 		y[i] += S->u[i];
-	hodge_csr_mul(&S->Dx, v, 1, y + S->nf);
+	mv(&S->Dx, v, y + S->nf);
 }
 
 /* z = P^{-1} r: Jacobi on the faces, K~^+ on the tets. */

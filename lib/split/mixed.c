@@ -37,9 +37,8 @@ hodge_kernel_basis_exact(hodge_ctx *c, const hodge_ops *op,
 {
 	hodge_csr L;
 	hodge_wt W;
-	double *vals = NULL, *vecs = NULL, trl = 0, trs = 0;
-	int n = r->n[k], nev = expect + HODGE_HARM_EXTRA, i, nz, rc = -1;
-	long q;
+	double *vals = NULL, *vecs = NULL;
+	int n = r->n[k], nev = expect + HODGE_HARM_EXTRA, nz, rc = -1;
 
 	*K = NULL;
 	memset(&L, 0, sizeof L);
@@ -59,21 +58,11 @@ hodge_kernel_basis_exact(hodge_ctx *c, const hodge_ops *op,
 	if (hodge_wt_make(c, op, r, k, &W) < 0 ||
 	    hodge_laplacian(c, op, r, k, &L) < 0)
 		goto out;
-	for (i = 0; i < n; i++) {
-		if (W.w)
-			trs += W.w[i];
-		else
-			for (q = W.M.p[i]; q < W.M.p[i + 1]; q++)
-				if (W.M.j[q] == i)
-					trs += W.M.x[q];
-		for (q = L.p[i]; q < L.p[i + 1]; q++)
-			if (L.j[q] == i)
-				trl += L.x[q];
-	}
 	vals = hodge_malloc(c, nev, sizeof *vals);
 	vecs = hodge_malloc(c, (size_t)n * nev, sizeof *vecs);
 	if (!vals || !vecs || hodge_eig_near_wt(c, &L, &W, nev,
-	    -1e-6 * (trs > 0 ? trl / trs : 1), vals, vecs) < 0)
+	    hodge_eig_shift(hodge_csr_trace(&L), hodge_wt_trace(&W)), vals,
+	    vecs) < 0)
 		goto out;
 	for (nz = 0; nz < nev; nz++)
 		if (fabs(vals[nz]) > ZERO_TOL * fabs(vals[nev - 1]))

@@ -129,9 +129,8 @@ spectrum(hodge_ctx *c, const hodge_harm_args *o, const hodge_ops *op, int k,
 	char bcl = bc == HODGE_BC_TANGENTIAL ? 't' : 'n', name[32];
 	hodge_restrict r;
 	hodge_csr L;
-	double *vals = NULL, *vecs = NULL, trl = 0, trs = 0, t0;
+	double *vals = NULL, *vecs = NULL, trs = 0, t0;
 	int n, nev, i, rc = -1;
-	long q;
 
 	memset(&L, 0, sizeof L);
 	if (hodge_restrict_make(c, op, bc, NULL, &r) < 0)
@@ -154,14 +153,10 @@ spectrum(hodge_ctx *c, const hodge_harm_args *o, const hodge_ops *op, int k,
 	 * are exact) */
 	if (!vals || !vecs || hodge_laplacian(c, op, &r, k, &L) < 0)
 		goto done;
-	for (i = 0; i < n; i++) {
+	for (i = 0; i < n; i++)
 		trs += hodge_star_entry(op, k, r.idx[k][i]);
-		for (q = L.p[i]; q < L.p[i + 1]; q++)
-			if (L.j[q] == i)
-				trl += L.x[q];
-	}
-	if (hodge_eig_star(c, &L, op, &r, k, nev, -1e-6 * (trs > 0 ? trl /
-	    trs : 1), vals, vecs) < 0)
+	if (hodge_eig_star(c, &L, op, &r, k, nev,
+	    hodge_eig_shift(hodge_csr_trace(&L), trs), vals, vecs) < 0)
 		goto done;
 	if (!o->quiet) {
 		hodge_harm_info in = {n, 0, nev, 0, vals, 0, 0};
