@@ -98,19 +98,12 @@ kmul(hodge_ctx *c, saddle *S, const double *g, double *y)
 	return 0;
 }
 
-/* z = K~^+ r = S3 L3~^+ S3 r */
+/* z = K~^+ r */
 static int
 precond(hodge_ctx *c, saddle *S, const double *r, double *z)
 {
-	int t;
-
-	for (t = 0; t < S->nt; t++)
-		z[t] = S->op->S[3][t] * r[t];
-	if (hodge_solver_apply(c, S->P, z, 1) < 0)
-		return -1;
-	for (t = 0; t < S->nt; t++)
-		z[t] *= S->op->S[3][t];
-	return 0;
+	memcpy(z, r, S->nt * sizeof *z);
+	return hodge_solver_apply(c, S->P, z, 1);
 }
 
 /* Off the oriented constants of the components with a kernel. */
@@ -138,9 +131,9 @@ deflate(const saddle *S, double *b)
 	}
 }
 
-/* The components where K has a kernel, and its S3-orthonormal basis
- * for L3~ = S3 K~ S3 (the oriented 1/S3 of each, as hodge_harm_basis
- * makes for L3n): *K (nt x S->nker). */
+/* The components where K has a kernel, and its basis, the oriented
+ * constants of each, orthonormal in diag(1/S3) (the weights that make
+ * K~'s canonical solution the one L3~'s had): *K (nt x S->nker). */
 static int
 kernel_of(hodge_ctx *c, saddle *S, const hodge_restrict *r, double **K)
 {
@@ -170,9 +163,8 @@ kernel_of(hodge_ctx *c, saddle *S, const hodge_restrict *r, double **K)
 		goto out;
 	for (t = 0; t < S->nt; t++)
 		if (col[S->comp[t]] >= 0)
-			(*K)[(size_t)col[S->comp[t]] * S->nt + t] =
-			    op->orient[t] / op->S[3][t];
-	if ((w = hodge_star_kept(c, op, r, 3, 0)))
+			(*K)[(size_t)col[S->comp[t]] * S->nt + t] = op->orient[t];
+	if ((w = hodge_star_kept(c, op, r, 3, 1)))
 		rc = hodge_orthonormalize(c, *K, S->nt, S->nker, w);
 out:
 	free(col);
@@ -448,12 +440,19 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	hodge_csr_diag(&S.Mx, S.dinv);
 	for (i = 0; i < S.nf; i++)
 		S.dinv[i] = 1 / S.dinv[i];
-	/* the preconditioner: L3~ (the substitute for S2^{-1}) with the
-	 * kernel of L3 under r */
+	/* the preconditioner: K~ = S3^{-1} L3~ S3^{-1} (L3~ with the
+	 * substitute for S2^{-1}) and its kernel.  AMG is given K~, not
+	 * L3~: K~'s near-kernel is the oriented constants, which AMG's
+	 * interpolation keeps, while L3~'s is the oriented volumes.  At
+	 * 290K tets MINRES took 136 and 140 steps with K~ against 175 and
+	 * 302 with S3 L3~^+ S3 (the second, the normal restriction, is
+	 * singular, where this matters most); with CHOLMOD 99 and 93. */
 	if (hodge_laplacian(c, op, r, 3, &L3) < 0 ||
 	    kernel_of(c, &S, r, &K) < 0 ||
-	    !(w = hodge_star_kept(c, op, r, 3, 0)))
+	    !(w = hodge_star_kept(c, op, r, 3, 1)))
 		goto out;
+	hodge_csr_scale_rows(&L3, w);
+	hodge_csr_scale_cols(&L3, w);
 	if (!(S.P = hodge_solver_setup_precond(c, &L3, K, S.nker, w)))
 		goto out;
 	vc0 = hodge_solver_report(S.P)->iters;
