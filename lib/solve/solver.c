@@ -68,6 +68,7 @@ struct hodge_solver {
 	hodge_csr Lr;         /* the pinned system */
 	hodge_factor *F;
 	hodge_amg *A;
+	double *d;            /* AMG solves D L D (NULL: L itself) */
 	hodge_lu *U;
 	hodge_solver_info info;
 };
@@ -155,6 +156,7 @@ hodge_solver_free(hodge_solver *s)
 	free(s->w);
 	free(s->idx);
 	free(s->map);
+	free(s->d);
 	free(s);
 }
 
@@ -175,6 +177,48 @@ pick(const hodge_ctx *c, int n, int ncols, int from)
 
 static hodge_solver *setup(hodge_ctx *c, const hodge_csr *L,
     const double *K, int q, const double *w, hodge_solver_method m);
+
+/*
+ * AMG's interpolation keeps constants, so it converges best where the
+ * near-kernel is constant (up to the signs balance_signs takes off).
+ * When the kernel is known and nowhere zero, d = the sum of its
+ * columns' magnitudes, and AMG gets D L D, whose kernel is constant: the
+ * tet-graph Laplacians' kernel is the oriented volumes.  (At 290K tets
+ * a Galerkin 2-form's MINRES took 140 steps with the scaled
+ * preconditioner against 302.)  AMG is not pinned, so Lr is L.
+ */
+static int
+amg_scale(hodge_ctx *c, hodge_solver *s)
+{
+	int n = s->n, i, a;
+	double mx = 0;
+
+	if (s->q == 0 || s->nr != n)
+		return 0;
+	if (!(s->d = hodge_malloc(c, (size_t)n + 1, sizeof *s->d)))
+		return -1;
+	for (i = 0; i < n; i++) {
+		double v = 0;
+		for (a = 0; a < s->q; a++)
+			v += fabs(s->K[(size_t)a * n + i]);
+		s->d[i] = v;
+		if (v > mx)
+			mx = v;
+	}
+	for (i = 0; i < n; i++)
+		if (!(s->d[i] > 1e-8 * mx) || !isfinite(s->d[i])) {
+			/* a kernel vector that vanishes somewhere gives no
+			 * useful scale */
+			free(s->d);
+			s->d = NULL;
+			return 0;
+		}
+	for (i = 0; i < n; i++)
+		s->d[i] /= mx;
+	hodge_csr_scale_rows(&s->Lr, s->d);
+	hodge_csr_scale_cols(&s->Lr, s->d);
+	return 0;
+}
 
 hodge_solver *
 hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
@@ -249,6 +293,8 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	if (s->nr > 0 && m == HODGE_SOLVER_CHOLMOD &&
 	    !(s->F = hodge_factor_chol(c, &s->Lr, 0, NULL)))
 		goto fail;
+	if (s->nr > 0 && m == HODGE_SOLVER_AMG && amg_scale(c, s) < 0)
+		goto fail;
 	if (s->nr > 0 && m == HODGE_SOLVER_AMG &&
 	    !(s->A = hodge_amg_setup(c, &s->Lr, HODGE_AMG_TOL)))
 		goto fail;
@@ -270,6 +316,17 @@ hodge_solver_report(const hodge_solver *s)
 	return &s->info;
 }
 
+/* B <- D B (AMG's scaling), m columns of the pinned system. */
+static void
+dscale(const hodge_solver *s, double *B, int m)
+{
+	size_t i, nm = (size_t)s->nr * m;
+
+	if (s->d)
+		for (i = 0; i < nm; i++)
+			B[i] *= s->d[i % s->nr];
+}
+
 /* The backend on the pinned system, in place, m columns. */
 static int
 inner(hodge_ctx *c, hodge_solver *s, double *B, int m)
@@ -282,8 +339,10 @@ inner(hodge_ctx *c, hodge_solver *s, double *B, int m)
 		return hodge_factor_solve(c, s->F, B, m);
 	if (s->U)
 		return hodge_lu_solve(c, s->U, B, m);
+	dscale(s, B, m);
 	if (hodge_amg_solve(c, s->A, B, m, &it) < 0)
 		return -1;
+	dscale(s, B, m);
 	s->info.iters += it;
 	return 0;
 }
@@ -490,7 +549,9 @@ hodge_solver_apply(hodge_ctx *c, hodge_solver *s, double *B, int m)
 				Br[(size_t)j * nr + s->map[i]] =
 				    B[(size_t)j * n + i];
 	if (s->A) {
+		dscale(s, Br, m);
 		rc = hodge_amg_vcycle(c, s->A, Br, m);
+		dscale(s, Br, m);
 		s->info.iters += m;
 	} else
 		rc = inner(c, s, Br, m);
