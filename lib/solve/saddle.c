@@ -58,9 +58,9 @@ tet_comp(const hodge_ops *op, int t)
  * residual's floor is 1e-14 to 3e-14 from 100K tets on: a third round
  * only moved it from 1.33e-14 to 1.29e-14); each round's MINRES at
  * SADDLE_INNER (preconditioned norm), at most SADDLE_MAXIT steps; at
- * most SADDLE_ROUNDS rounds.  Measured at 290K tets, steps of the two
- * solves: 187 and 335 for 1e-8, 233 and 406 for 1e-10, 212 and 404
- * (three rounds) for 1e-6. */
+ * most SADDLE_ROUNDS rounds.  Measured at 290K tets (before AMG was
+ * given K~ itself), steps of the two solves: 187 and 335 for 1e-8, 233
+ * and 406 for 1e-10, 212 and 404 (three rounds) for 1e-6. */
 #define SADDLE_TOL 1e-13
 #define SADDLE_INNER 1e-8
 /* ... and where y is wanted: the bases H2t, H2n, whose error every
@@ -76,7 +76,7 @@ typedef struct {
 	hodge_csr DxT;         /* its transpose (a product by rows) */
 	hodge_csr Mx;          /* S2_X, both triangles */
 	hodge_mass *M;         /* S2_X^{-1} (solve/masscg.c) */
-	hodge_solver *P;       /* L3~ with its kernel */
+	hodge_solver *P;       /* K~ with its kernel */
 	int nf, nt, nker;      /* faces kept, tets, dim ker K */
 	int *comp;             /* component of each tet */
 	unsigned char *kern;   /* components where K has a kernel */
@@ -239,10 +239,10 @@ pmul(hodge_ctx *c, saddle *S, const double *r, double *z)
 }
 
 /*
- * MINRES (Paige and Saunders; the preconditioned form of Choi, Paige and
- * Saunders' MINRES-QLP paper, without QLP) on A (u, dg) = (0, -R), which
- * gives K dg = R; R is compatible (deflated).  Only dg is kept.  Stops
- * when the preconditioned residual norm falls to tol times its start.
+ * Preconditioned MINRES (Paige and Saunders 1975) on A (u, dg) =
+ * (0, -R), which gives K dg = R; R is compatible (deflated).  Only dg
+ * is kept.  Stops when the preconditioned residual norm falls to tol
+ * times its start.
  */
 static int
 minres(hodge_ctx *c, saddle *S, const double *R, double *dg, double tol)
