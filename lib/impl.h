@@ -42,6 +42,11 @@ double hodge_mem_left(const char **which);
 void hodge_tet_gradients(const double *xyz, const int *v, double g[4][3]);
 /* The Euclidean norm of x (n values). */
 double hodge_norm2(const double *x, int n);
+/* a^T b, in one thread. */
+double hodge_dot(const double *a, const double *b, int n);
+/* y = A x, one column, in one thread (hodge_csr_mul splits rows among
+ * threads). */
+void hodge_csr_mv1(const hodge_csr *A, const double *x, double *y);
 
 /* Format-specific readers, on an open stream; used by hodge_mesh_read. */
 int hodge_read_tetgen(hodge_ctx *c, FILE *node, const char *nodename,
@@ -110,6 +115,8 @@ typedef struct hodge_mass hodge_mass;
 hodge_mass *hodge_mass_setup(hodge_ctx *c, const hodge_csr *M);
 int hodge_mass_solve(hodge_ctx *c, hodge_mass *s, double *B, int m);
 void hodge_mass_report(const hodge_mass *s, long *iters, int *fallbacks);
+/* 1 / diag M, the Jacobi preconditioner (n entries, owned by s). */
+const double *hodge_mass_jacobi(const hodge_mass *s);
 void hodge_mass_free(hodge_mass *s);
 int hodge_mass_solve_once(hodge_ctx *c, const hodge_csr *M, double *B,
     int m);

@@ -333,6 +333,33 @@ hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y)
 				    x[(size_t)j * A->nrows + r];
 }
 
+/* y = A x, one column, in one thread: inside an iteration a parallel
+ * product loses (solve/masscg.c, solve/saddle.c say by how much). */
+void
+hodge_csr_mv1(const hodge_csr *A, const double *x, double *y)
+{
+	int r;
+	long q;
+
+	for (r = 0; r < A->nrows; r++) {
+		double a = 0;
+		for (q = A->p[r]; q < A->p[r + 1]; q++)
+			a += A->x[q] * x[A->j[q]];
+		y[r] = a;
+	}
+}
+
+double
+hodge_dot(const double *a, const double *b, int n)
+{
+	double s = 0;
+	int i;
+
+	for (i = 0; i < n; i++)
+		s += a[i] * b[i];
+	return s;
+}
+
 double
 hodge_norm2(const double *x, int n)
 {

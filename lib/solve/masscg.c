@@ -91,34 +91,11 @@ hodge_mass_free(hodge_mass *s)
 	free(s);
 }
 
-static double
-dot(const double *a, const double *b, int n)
-{
-	double s = 0;
-	int i;
-
-	for (i = 0; i < n; i++)
-		s += a[i] * b[i];
-	return s;
-}
-
-/* y = M x, one column, in one thread: the product is bound by memory.
- * Split among 2 threads it took 6x the CPU time at 25K tets on a loaded
- * machine, and at 290K tets on a quiet one (a 2-form split) 24.4 s wall
- * and 35.7 s CPU against 27.2 s and 27.0 s in one thread. */
-static void
-mv(const hodge_csr *M, const double *x, double *y)
-{
-	int r;
-	long t;
-
-	for (r = 0; r < M->nrows; r++) {
-		double a = 0;
-		for (t = M->p[r]; t < M->p[r + 1]; t++)
-			a += M->x[t] * x[M->j[t]];
-		y[r] = a;
-	}
-}
+/* The products with M are hodge_csr_mv1's, in one thread: the product
+ * is bound by memory.  Split among 2 threads it took 6x the CPU time at
+ * 25K tets on a loaded machine, and at 290K tets on a quiet one (a
+ * 2-form split) 24.4 s wall and 35.7 s CPU against 27.2 s and 27.0 s
+ * in one thread. */
 
 /* One column in place by PCG; returns the true relative residual, not
  * the recurrence's. */
@@ -137,19 +114,19 @@ cg1(hodge_mass *s, double *b)
 		p[i] = z[i];
 		x[i] = 0;
 	}
-	rz = dot(r, z, n);
+	rz = hodge_dot(r, z, n);
 	best = nb;
 	for (it = 0; it < MASS_MAXIT; it++) {
 		double a, rz1;
 
-		mv(s->M, p, q);
-		a = rz / dot(p, q, n);
+		hodge_csr_mv1(s->M, p, q);
+		a = rz / hodge_dot(p, q, n);
 		for (i = 0; i < n; i++) {
 			x[i] += a * p[i];
 			r[i] -= a * q[i];
 		}
 		s->iters++;
-		nr = sqrt(dot(r, r, n));
+		nr = sqrt(hodge_dot(r, r, n));
 		if (nr <= MASS_TOL * nb)
 			break;
 		if (nr < best) {
@@ -159,12 +136,12 @@ cg1(hodge_mass *s, double *b)
 			break;
 		for (i = 0; i < n; i++)
 			z[i] = r[i] * s->dinv[i];
-		rz1 = dot(r, z, n);
+		rz1 = hodge_dot(r, z, n);
 		for (i = 0; i < n; i++)
 			p[i] = z[i] + rz1 / rz * p[i];
 		rz = rz1;
 	}
-	mv(s->M, x, q);
+	hodge_csr_mv1(s->M, x, q);
 	for (i = 0; i < n; i++) {
 		r[i] = b[i] - q[i];
 		b[i] = x[i];
@@ -200,6 +177,12 @@ hodge_mass_report(const hodge_mass *s, long *iters, int *fallbacks)
 {
 	*iters = s->iters;
 	*fallbacks = s->nfall;
+}
+
+const double *
+hodge_mass_jacobi(const hodge_mass *s)
+{
+	return s->dinv;
 }
 
 int

@@ -80,7 +80,7 @@ typedef struct {
 	int nf, nt, nker;      /* faces kept, tets, dim ker K */
 	int *comp;             /* component of each tet */
 	unsigned char *kern;   /* components where K has a kernel */
-	double *dinv;          /* 1 / diag S2_X */
+	const double *dinv;    /* 1 / diag S2_X (the mass solve's) */
 	double *u;             /* nf scratch */
 	double tol;            /* SADDLE_TOL or SADDLE_TOL_Y */
 	long its;              /* MINRES steps, all rounds and columns */
@@ -172,23 +172,12 @@ out:
 	return rc;
 }
 
-/* The loops of MINRES run in one thread.  On 2 threads they took 4.0
- * and 7.3 s for the two solves at 290K tets against 4.6 and 8.1 s, on a
- * quiet machine; but with one core busy elsewhere the ten parallel
- * regions of each step wait on each other: a 23K-tet split took 27 to
- * 35 s against 2.2 s in one thread. */
-static double
-dot(const double *a, const double *b, int n)
-{
-	double s = 0;
-	int i;
-
-	for (i = 0; i < n; i++)
-		s += a[i] * b[i];
-	return s;
-}
-
-/* y = a x + b y + c z */
+/* The loops of MINRES run in one thread (comb, hodge_dot,
+ * hodge_csr_mv1).  On 2 threads they took 4.0 and 7.3 s for the two
+ * solves at 290K tets against 4.6 and 8.1 s, on a quiet machine; but
+ * with one core busy elsewhere the ten parallel regions of each step
+ * wait on each other: a 23K-tet split took 27 to 35 s against 2.2 s in
+ * one thread.  y = a x + b y + c z: */
 static void
 comb(int n, double a, const double *x, double b, double *y, double c,
     const double *z)
@@ -199,32 +188,17 @@ comb(int n, double a, const double *x, double b, double *y, double c,
 		y[i] = a * x[i] + b * y[i] + c * z[i];
 }
 
-/* y = A x, one column */
-static void
-mv(const hodge_csr *A, const double *x, double *y)
-{
-	int r;
-	long t;
-
-	for (r = 0; r < A->nrows; r++) {
-		double a = 0;
-		for (t = A->p[r]; t < A->p[r + 1]; t++)
-			a += A->x[t] * x[A->j[t]];
-		y[r] = a;
-	}
-}
-
 /* y = A v, A = [S2_X D2_X^T; D2_X 0], v and y (faces, then tets). */
 static void
 amul(saddle *S, const double *v, double *y)
 {
 	int i;
 
-	mv(&S->Mx, v, y);
-	mv(&S->DxT, v + S->nf, S->u);
+	hodge_csr_mv1(&S->Mx, v, y);
+	hodge_csr_mv1(&S->DxT, v + S->nf, S->u);
 	for (i = 0; i < S->nf; i++)
 		y[i] += S->u[i];
-	mv(&S->Dx, v, y + S->nf);
+	hodge_csr_mv1(&S->Dx, v, y + S->nf);
 }
 
 /* z = P^{-1} r: Jacobi on the faces, K~^+ on the tets. */
@@ -272,7 +246,7 @@ minres(hodge_ctx *c, saddle *S, const double *R, double *dg, double tol)
 	memset(w2, 0, n * sizeof *w2);
 	if (pmul(c, S, r1, y) < 0)
 		goto out;
-	beta1 = dot(r1, y, n);
+	beta1 = hodge_dot(r1, y, n);
 	if (!(beta1 > 0)) {
 		/* R = 0, or R in the null space of P (it is deflated) */
 		rc = 0;
@@ -287,17 +261,16 @@ minres(hodge_ctx *c, saddle *S, const double *R, double *dg, double tol)
 		amul(S, v, y);
 		if (it >= 2)
 			comb(n, -beta / oldb, r1, 1, y, 0, y);
-		alfa = dot(v, y, n);
+		alfa = hodge_dot(v, y, n);
 		comb(n, -alfa / beta, r2, 1, y, 0, y);
 		t = r1;
 		r1 = r2;
 		r2 = y;
 		y = t;
-		memcpy(y, r2, n * sizeof *y);
 		if (pmul(c, S, r2, y) < 0)
 			goto out;
 		oldb = beta;
-		b2 = dot(r2, y, n);
+		b2 = hodge_dot(r2, y, n);
 		if (b2 < 0) {
 			hodge_fail(c, HODGE_ENUM, "the mixed tet-graph solve's "
 			    "preconditioner is not positive (%.3g)", b2);
@@ -427,19 +400,15 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	S.nf = r->n[2];
 	S.nt = op->n[3];
 	S.u = hodge_malloc(c, (size_t)S.nf + 1, sizeof *S.u);
-	S.dinv = hodge_malloc(c, (size_t)S.nf + 1, sizeof *S.dinv);
 	b = hodge_malloc(c, (size_t)S.nt + 1, sizeof *b);
 	gg = hodge_malloc(c, (size_t)S.nt + 1, sizeof *gg);
-	if (!S.u || !S.dinv || !b || !gg ||
+	if (!S.u || !b || !gg ||
 	    hodge_csr_select(c, &op->D[2], NULL, 0, r->map[2], S.nf,
 	    &S.Dx) < 0 || hodge_csr_transpose(c, &S.Dx, &S.DxT) < 0 ||
 	    hodge_csr_select(c, &op->M[2], r->map[2], S.nf, r->map[2], S.nf,
 	    &S.Mx) < 0 || !(S.M = hodge_mass_setup(c, &S.Mx)))
 		goto out;
-	/* positive: hodge_mass_setup checked it */
-	hodge_csr_diag(&S.Mx, S.dinv);
-	for (i = 0; i < S.nf; i++)
-		S.dinv[i] = 1 / S.dinv[i];
+	S.dinv = hodge_mass_jacobi(S.M);
 	/* the preconditioner: K~ = S3^{-1} L3~ S3^{-1} (L3~ with the
 	 * substitute for S2^{-1}) and its kernel.  AMG is given K~, not
 	 * L3~: K~'s near-kernel is the oriented constants, which AMG's
@@ -515,7 +484,6 @@ out:
 	hodge_csr_free(&S.Dx);
 	hodge_csr_free(&S.DxT);
 	hodge_csr_free(&S.Mx);
-	free(S.dinv);
 	hodge_csr_free(&L3);
 	free(S.u);
 	free(S.comp);

@@ -184,8 +184,9 @@ static hodge_solver *setup(hodge_ctx *c, const hodge_csr *L,
  * When the kernel is known and nowhere zero, d = the sum of its
  * columns' magnitudes, and AMG gets D L D, whose kernel is constant: the
  * tet-graph Laplacians' kernel is the oriented volumes.  (At 290K tets
- * a Galerkin 2-form's MINRES took 140 steps with the scaled
- * preconditioner against 302.)  AMG is not pinned, so Lr is L.
+ * the default star's singular tet-graph AMG-CG solves took 43 and 66
+ * iterations scaled against 154 and 234.)  AMG is not pinned, so Lr is
+ * L.
  */
 static int
 amg_scale(hodge_ctx *c, hodge_solver *s)
