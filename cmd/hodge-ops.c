@@ -11,8 +11,9 @@ static const char *prog = "hodge-ops";
 static const hodge_opt table[] = {
 	{'M', "mesh-format", "format", "tetgen, gmsh or medit (default: from "
 	    "the name or the content)"},
-	{'s', "star", "star", "auto (default), circumcentric, "
-	    "circumcentric-unsigned, barycentric, galerkin (sparse)"},
+	{'s', "star", "star", "galerkin (default: Whitney mass matrices, "
+	    "sparse), diagonal (the first positive of circumcentric, "
+	    "circumcentric-unsigned, barycentric), or one of those three"},
 	{'I', "indefinite", NULL, "write a star even with non-positive "
 	    "entries"},
 	{'F', NULL, "format", "", "the mesh format is -M now (-F is a field "
@@ -29,6 +30,7 @@ parse(int argc, char **argv, hodge_ops_args *o)
 	int ch;
 
 	memset(o, 0, sizeof *o);
+	o->star = HODGE_STAR_GALERKIN;	/* the consistent one: hodge-ops.1 */
 	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0)
 		switch (ch) {
 		case 'F':
@@ -44,9 +46,8 @@ parse(int argc, char **argv, hodge_ops_args *o)
 		case 's':
 			if (hodge_star_parse(arg, &o->star) < 0)
 				return hodge_cli_usage(&cl, "unknown star '%s' "
-				    "(auto, circumcentric, "
-				    "circumcentric-unsigned, barycentric, "
-				    "galerkin)", arg);
+				    "(galerkin, diagonal, circumcentric, "
+				    "circumcentric-unsigned, barycentric)", arg);
 			break;
 		}
 	if (ch < 0 || hodge_cli_end(&cl) < 0)

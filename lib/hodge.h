@@ -201,7 +201,8 @@ void hodge_complex_free(hodge_complex *k);
 /* ---- Hodge stars (dec/star.c) ---------------------------------------- */
 
 typedef enum {
-	HODGE_STAR_AUTO = 0,       /* per dimension, first positive of the chain */
+	HODGE_STAR_AUTO = 0,       /* "diagonal": the first kind of the chain
+	                            * positive in every dimension */
 	HODGE_STAR_CIRCUM,         /* signed circumcentric duals */
 	HODGE_STAR_CIRCUM_UNSIGNED,/* same pieces, summed without sign */
 	HODGE_STAR_BARY,           /* barycentric duals */

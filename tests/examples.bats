@@ -2,7 +2,7 @@
 # examples/: the small version of the convergence study, run as a user runs
 # it (make SMALL=1, the committed coarse meshes, no gmsh), and the errors
 # and orders it finds checked against what was measured (see
-# examples/convergence/README: with the default diagonal star the errors
+# examples/convergence/README: with its default STAR=auto (diagonal) the errors
 # do not converge on these Gmsh meshes, and those checks guard the
 # measured levels; with the Galerkin star they converge, and its test
 # checks the orders); examples/fig1.
@@ -67,7 +67,7 @@ setup_file() {
 	assert_output ""
 }
 
-@test "examples/convergence SMALL=1 STAR=galerkin: the parts converge with the Galerkin star, where the default star's level off" {
+@test "examples/convergence SMALL=1 STAR=galerkin: the parts converge with the Galerkin star, where the diagonal star's level off" {
 	O=$T/gal
 	make -s -C "$TOP/examples/convergence" SMALL=1 STAR=galerkin OUT="$O" \
 		BIN="$HODGE_BIN" PYTHON="$PYTHON" orders > "$T/log" 2>&1 ||
@@ -80,7 +80,7 @@ setup_file() {
 		-p shell:eta=1 -p shell:delta_beta=1 -p shell:h_t=1.5 \
 		-p torus:eta=1 -p torus:h_t=1 -p torus:h_n=1.2 "$O/errors.dat"
 	assert_success
-	# the same check fails on the default star's errors
+	# the same check fails on the diagonal star's errors
 	run "$PYTHON" "$TOP/examples/convergence/errors.py" orders -M 1.2 \
 		"$BATS_FILE_TMPDIR/out/errors.dat"
 	assert_failure

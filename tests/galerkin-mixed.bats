@@ -110,7 +110,7 @@ CASES=("torus-cut:t=1 u=2:-:2" "torus-cut:n=2 t=1:2:2" "tube:t=1 u=2,3:-:2,3"
 	done
 	# a basis of the diagonal star's is not S-orthonormal in the
 	# Galerkin one, nor coclosed there
-	hodge-ops -q "$MESHES/torus-cut.msh" > "$T/d"
+	hodge-ops -q -s diagonal "$MESHES/torus-cut.msh" > "$T/d"
 	hodge-harm -q -N -b t=1 -b n=2 -i "$T/d" > "$T/x"
 	run mixcheck basis "$T/torus-cut.g" "$T/x" H2n_mixed 2 1
 	assert_failure

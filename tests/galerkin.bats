@@ -23,7 +23,7 @@ galcheck() {
 	# 3-4% low on these meshes (hodge-ops.1, ACCURACY)
 	hodge-ops -q -s galerkin "$MESHES/cube-pi-1.msh" > "$T/g1"
 	hodge-ops -q -s galerkin "$MESHES/cube-pi-2.msh" > "$T/g2"
-	hodge-ops -q "$MESHES/cube-pi-2.msh" > "$T/d2"
+	hodge-ops -q -s diagonal "$MESHES/cube-pi-2.msh" > "$T/d2"
 	e1=$(galcheck spectrum "$T/g1" 5)
 	e2=$(galcheck spectrum "$T/g2" 5)
 	d2=$(galcheck spectrum "$T/d2" 5)

@@ -8,13 +8,14 @@ check() {
 	"$PYTHON" "$TESTS/lib/check_get.py" "$@"
 }
 
-# The streams are made once: hodge-ops is not under test here.
+# The streams are made once: hodge-ops is not under test here.  The
+# diagonal star, whose entry counts the tests below know.
 setup_file() {
 	local d=$BATS_FILE_TMPDIR
-	hodge-ops -q "$BATS_TEST_DIRNAME/meshes/torus.msh" > "$d/torus.hodge"
-	hodge-ops -q "$BATS_TEST_DIRNAME/meshes/torus_tet.node" > "$d/tet.hodge"
-	hodge-ops -q "$BATS_TEST_DIRNAME/meshes/one-tet.node" > "$d/one.hodge"
-	hodge-ops -q "$BATS_TEST_DIRNAME/meshes/ball.msh" |
+	hodge-ops -q -s diagonal "$BATS_TEST_DIRNAME/meshes/torus.msh" > "$d/torus.hodge"
+	hodge-ops -q -s diagonal "$BATS_TEST_DIRNAME/meshes/torus_tet.node" > "$d/tet.hodge"
+	hodge-ops -q -s diagonal "$BATS_TEST_DIRNAME/meshes/one-tet.node" > "$d/one.hodge"
+	hodge-ops -q -s diagonal "$BATS_TEST_DIRNAME/meshes/ball.msh" |
 		hodge-lap 1t > "$d/ball.hodge"
 	# matrices written by scipy.io.mmwrite, hard doubles (check_get.py)
 	mkdir "$d/sw"

@@ -32,7 +32,8 @@ set_star() {
 }
 
 @test "hardening: star entries of 0 and 1e308 into hodge-lap" {
-	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	# set_star edits a diagonal star's entries
+	hodge-ops -q -s diagonal "$MESHES/torus.msh" > "$T/s"
 	set_star "$T/s" S0 0 > "$T/zero"
 	fails_one_line 3 '^hodge-lap: S0 entry 1 is 0' hodge-lap -i "$T/zero" 1t
 	# the same stream is refused by the stages that need positive stars
@@ -58,7 +59,9 @@ set_star() {
 }
 
 @test "hardening: a field of 1.7e308 into hodge-split and hodge-solve" {
-	hodge-ops -q "$MESHES/torus.msh" > "$T/s"
+	# a diagonal S1: S1 V overflows (the Galerkin S1's rows sum the
+	# alternating signs, and its potentials are finite and right)
+	hodge-ops -q -s diagonal "$MESHES/torus.msh" > "$T/s"
 	n=$(hodge-get -i "$T/s" D0 | grep -v '^%' | head -n 1 | cut -d' ' -f1)
 	awk -v n="$n" 'BEGIN { print "%%MatrixMarket matrix array real general"
 		print n, 1; for (i = 0; i < n; i++) print (i % 2 ? "1.7e308" : "-1.7e308") }' \

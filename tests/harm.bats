@@ -12,7 +12,9 @@ harmcheck() {
 
 @test "hodge-harm: dimensions = Betti numbers, H^T S H = I, L H = 0, both routes agree" {
 	for f in $FIXTURES; do
-		hodge-ops -q "$MESHES/$f" > "$T/ops"
+		# check_harm.py models the diagonal stars; the Galerkin
+		# bases are checked in galerkin.bats
+		hodge-ops -q -s diagonal "$MESHES/$f" > "$T/ops"
 		hodge-harm -q -i "$T/ops" 0t 0n 1t 1n 2t 2n 3t 3n > "$T/e" ||
 			fail "$f: eigen route failed"
 		hodge-harm -q -a free -i "$T/ops" 0t 0n 1t 1n 2t 2n 3t 3n > "$T/f" ||

@@ -11,7 +11,7 @@ field() { "$PYTHON" "$TESTS/lib/make_field.py" "$@"; }
 # ops MESH: the signed star of MESH in $T/ops (no -I)
 ops() { hodge-ops -q -s circumcentric "$MESHES/$1" > "$T/ops"; }
 
-@test "indefinite: -s circumcentric writes the star with negative entries, saying so; -s auto never picks it" {
+@test "indefinite: -s circumcentric writes the star with negative entries, saying so; -s diagonal (or auto) never picks it" {
 	run --separate-stderr hodge-ops -s circumcentric "$MESHES/torus-cavity.msh"
 	assert_success
 	printf '%s\n' "$output" > "$T/ops"
@@ -20,11 +20,13 @@ ops() { hodge-ops -q -s circumcentric "$MESHES/$1" > "$T/ops"; }
 	run indef negative "$T/ops"
 	assert_success
 	assert_output $'S0 0 of 748\nS1 31 of 3997\nS2 54 of 5930\nS3 0 of 2680'
-	# auto takes the first positive kind of its chain: not this one
-	run --separate-stderr hodge-ops -s auto "$MESHES/torus-cavity.msh"
+	# diagonal (also spelt auto) takes the first positive kind of its
+	# chain: not this one
+	run --separate-stderr hodge-ops -s diagonal "$MESHES/torus-cavity.msh"
 	assert_success
 	printf '%s\n' "$output" > "$T/auto"
-	[[ "$stderr" == *"star: circumcentric-unsigned, chosen by auto;"* ]] || fail "$stderr"
+	[[ "$stderr" == *"star: circumcentric-unsigned, chosen by -s diagonal;"* ]] || fail "$stderr"
+	hodge-ops -q -s auto "$MESHES/torus-cavity.msh" | cmp - "$T/auto"
 	run indef negative "$T/auto"
 	assert_output $'S0 0 of 748\nS1 0 of 3997\nS2 0 of 5930\nS3 0 of 2680'
 }
@@ -137,7 +139,7 @@ ops() { hodge-ops -q -s circumcentric "$MESHES/$1" > "$T/ops"; }
 	# the sum of S1 over its 4 edges, which +1 -1 +1 -1 makes 0
 	printf '5 3 0 0\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n5 0.25 0.25 0.25\n' > "$T/m.node"
 	printf '4 4 0\n1 5 2 3 4\n2 1 5 3 4\n3 1 2 5 4\n4 1 2 3 5\n' > "$T/m.ele"
-	hodge-ops -q "$T/m.node" > "$T/pos"
+	hodge-ops -q -s diagonal "$T/m.node" > "$T/pos"
 	indef singular "$T/pos" "$T/ops"
 	hodge-field -q -i "$T/ops" 1 0 0 > "$T/f"
 	fails_cleanly 3 hodge-split -q -k 1 -i "$T/f"

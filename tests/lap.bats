@@ -12,7 +12,7 @@ entries() { # object of a stream file -> its data lines
 }
 
 @test "hodge-lap: one tet, by hand" {
-	hodge-ops -q "$MESHES/one-tet.node" | hodge-lap all > "$T/s"
+	hodge-ops -q -s diagonal "$MESHES/one-tet.node" | hodge-lap all > "$T/s"
 	# every simplex is on the boundary: the normal Laplacians of k < 3 are empty
 	for k in 0 1 2; do
 		run bash -c "hodge-get -i '$T/s' L${k}n | grep -v '^%' | head -n 1"
@@ -43,10 +43,12 @@ entries() { # object of a stream file -> its data lines
 	assert_output "1"
 }
 
+# (check_lap.py builds the diagonal stars' Laplacians; the Galerkin ones
+# are checked in galerkin.bats)
 @test "hodge-lap: all L_{k,t} and L_{k,n} match a scipy recomputation on every fixture" {
 	for f in ball.msh torus.msh shell.mesh torus-cavity.msh two-tunnels.msh \
 	    two-balls.msh torus_tet.node; do
-		hodge-ops -q "$MESHES/$f" | hodge-lap all > "$T/s"
+		hodge-ops -q -s diagonal "$MESHES/$f" | hodge-lap all > "$T/s"
 		run lapcheck "$T/s"
 		assert_success
 		assert_output "8"
@@ -54,7 +56,7 @@ entries() { # object of a stream file -> its data lines
 }
 
 @test "hodge-lap: L_{k,A} on a tagged region matches scipy; a wrong region does not" {
-	hodge-ops -q "$MESHES/tee.msh" | hodge-lap -b n=2,3 0A 1A 2A 3A > "$T/s"
+	hodge-ops -q -s diagonal "$MESHES/tee.msh" | hodge-lap -b n=2,3 0A 1A 2A 3A > "$T/s"
 	run lapcheck "$T/s" 2,3
 	assert_success
 	assert_output "4"

@@ -8,9 +8,11 @@ field() { "$PYTHON" "$TESTS/lib/make_field.py" "$@"; }
 splitcheck() { "$PYTHON" "$TESTS/lib/check_split.py" "$@"; }
 relbetti() { "$PYTHON" "$TESTS/lib/relbetti.py" "$@"; }
 
-# ops MESH: the operators of tests/meshes/MESH.msh in $T/MESH.ops
+# ops MESH: the operators of tests/meshes/MESH.msh in $T/MESH.ops, with
+# the diagonal star that check_split.py models (galerkin-mixed.bats: the
+# Galerkin one)
 ops() {
-	[ -f "$T/$1.ops" ] || hodge-ops -q "$MESHES/$1.msh" > "$T/$1.ops"
+	[ -f "$T/$1.ops" ] || hodge-ops -q -s diagonal "$MESHES/$1.msh" > "$T/$1.ops"
 }
 
 # betti MESH K REGION...: the mixed split of a random K-form with the

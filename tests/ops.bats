@@ -57,12 +57,32 @@ betti_of() { # stream -> "b0 b1 b2 b3" from the betti object
 	assert_failure
 }
 
-@test "hodge-ops: the default star is positive on every fixture" {
+@test "hodge-ops: the default star (galerkin) and -s diagonal are positive on every fixture" {
 	for fb in $FIXTURES; do
 		f=${fb%%:*}
 		hodge-ops -q "$MESHES/$f" > "$T/s"
 		check positive "$T/s" || fail "$f"
+		hodge-ops -q -s diagonal "$MESHES/$f" > "$T/s"
+		check positive "$T/s" || fail "$f -s diagonal"
 	done
+}
+
+@test "hodge-ops: the default star is galerkin: sparse symmetric S0..S2, as -s galerkin writes them" {
+	run --separate-stderr hodge-ops "$MESHES/torus-cavity.msh"
+	assert_success
+	[[ "$stderr" == *"star: galerkin, the Whitney mass matrices"* ]] ||
+		fail "$stderr"
+	printf '%s\n' "$output" > "$T/def"
+	hodge-ops -q -s galerkin "$MESHES/torus-cavity.msh" | cmp - "$T/def"
+	for k in 0 1 2 3; do
+		hodge-get -i "$T/def" "S$k" > "$T/S"
+		grep -q '^%%MatrixMarket matrix coordinate real symmetric$' "$T/S" ||
+			fail "S$k: $(head -n 2 "$T/S")"
+		grep -q '^%hodge .*kind=galerkin' "$T/S" || fail "S$k kind"
+	done
+	# off-diagonal entries in S1 (a diagonal star has none)
+	hodge-get -i "$T/def" S1 | awk '!/^%/ && NF == 3 && $1 != $2 { n++ }
+	    END { exit !(n > 0) }'
 }
 
 @test "hodge-ops: reports the true non-positive counts of a real mesh" {
@@ -70,9 +90,9 @@ betti_of() { # stream -> "b0 b1 b2 b3" from the betti object
 	hodge-ops -q -I -s circumcentric "$MESHES/torus_tet.node" > "$T/s"
 	read -r _ n1 _ n2 <<< "$(check nonpos "$T/s")"
 	[ "$n1" -gt 0 ] && [ "$n2" -gt 0 ]
-	run --separate-stderr hodge-ops "$MESHES/torus_tet.node"
+	run --separate-stderr hodge-ops -s diagonal "$MESHES/torus_tet.node"
 	assert_success
-	[[ "$stderr" == *"star: circumcentric-unsigned, chosen by auto"* ]]
+	[[ "$stderr" == *"star: circumcentric-unsigned, chosen by -s diagonal"* ]]
 	[[ "$stderr" == *"S1: $n1 of 986, S2: $n2 of 1374"* ]] ||
 		fail "stderr: $stderr"
 	# and the stream says which kind it holds
@@ -94,7 +114,7 @@ betti_of() { # stream -> "b0 b1 b2 b3" from the betti object
 	hodge-ops -q -I -s circumcentric "$MESHES/cube-pi-2.msh" > "$T/s"
 	run check nonpos "$T/s"
 	assert_output "S1 157 S2 319"
-	run --separate-stderr hodge-ops "$MESHES/cube-pi-2.msh"
+	run --separate-stderr hodge-ops -s diagonal "$MESHES/cube-pi-2.msh"
 	[[ "$stderr" == *"S1: 157 of 17406, S2: 319 of 27725"* ]]
 }
 

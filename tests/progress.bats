@@ -101,7 +101,7 @@ assert len(last) > 2 and last[-1] == b"" and last[-2].strip() == b"", last[-3:]'
 	run cat "$T/lines"
 	assert_line --regexp "^hodge-ops: read /.*"   # cut at the width
 	assert_line --regexp '^hodge-ops: complex: [0-9]+ vertices, [0-9]+ tets$'
-	assert_line --regexp '^hodge-ops: stars: auto, [0-9]+ faces, [0-9]+ edges$'
+	assert_line --regexp '^hodge-ops: stars: galerkin, [0-9]+ faces, [0-9]+ edges$'
 	assert_line --regexp '^hodge-ops: write: object 1, betti$'
 	hodge-ops "$MESHES/torus-cavity.msh" 2> "$T/err" | cmp - "$T/ops"
 	cmp "$T/rest" "$T/err"

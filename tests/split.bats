@@ -8,6 +8,8 @@ two-balls.msh torus_tet.node"
 
 field() { "$PYTHON" "$TESTS/lib/make_field.py" "$@"; }
 splitcheck() { "$PYTHON" "$TESTS/lib/check_split.py" "$@"; }
+# check_split.py and check_extra.py model the diagonal stars: the tests
+# that use them take -s diagonal (galerkin*.bats check the Galerkin star)
 
 # split FIELD.mtx [options]: ops in $T/ops, all objects out in $T/out
 split() {
@@ -18,7 +20,7 @@ split() {
 
 @test "hodge-split: orthogonal parts that add up to the input, every fixture, 1- and 2-forms" {
 	for m in $FIXTURES; do
-		hodge-ops -q "$MESHES/$m" > "$T/ops"
+		hodge-ops -q -s diagonal "$MESHES/$m" > "$T/ops"
 		for k in 1 2; do
 			field random "$T/ops" "$T/V.mtx" 3 "$k"
 			split "$T/V.mtx"
@@ -54,7 +56,7 @@ split() {
 }
 
 @test "hodge-split: fields built to lie in one part land there" {
-	hodge-ops -q "$MESHES/torus-cavity.msh" | hodge-harm -q > "$T/ops"
+	hodge-ops -q -s diagonal "$MESHES/torus-cavity.msh" | hodge-harm -q > "$T/ops"
 	field grad0 "$T/ops" "$T/V.mtx"
 	split "$T/V.mtx"
 	splitcheck slot "$T/out" d_alpha
@@ -113,7 +115,7 @@ for p in ['d_alpha', 'delta_beta', 'h_t', 'h_n', 'eta']:
 }
 
 @test "hodge-split: Helmholtz and Friedrichs groupings are orthogonal and complete" {
-	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	hodge-ops -q -s diagonal "$MESHES/torus-cavity.msh" > "$T/ops"
 	field random "$T/ops" "$T/V.mtx" 1 1
 	for mode in helmholtz-grad helmholtz-curl friedrichs-t friedrichs-n; do
 		split "$T/V.mtx" -m "$mode"
@@ -203,7 +205,7 @@ eta"
 @test "hodge-split: mixed conditions, openings unconstrained and walls tangential: dim = openings - 1" {
 	for c in tube.msh:2,3:1 tee.msh:2,3,4:2; do
 		IFS=: read -r m open want <<< "$c"
-		hodge-ops -q "$MESHES/$m" > "$T/ops"
+		hodge-ops -q -s diagonal "$MESHES/$m" > "$T/ops"
 		field random "$T/ops" "$T/V.mtx" 2 1
 		hodge-split -N -F "$T/V.mtx" -b t=1 -b u="$open" -r "$T/rep" -i "$T/ops" > "$T/out"
 		grep -q "^dims h_t 0 h_n $want " "$T/rep" || fail "$m: $(cat "$T/rep")"
@@ -235,7 +237,7 @@ eta"
 }
 
 @test "hodge-solve -e -p -w t: the potentials of eta, of the harmonic parts, and Newtonian" {
-	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	hodge-ops -q -s diagonal "$MESHES/torus-cavity.msh" > "$T/ops"
 	for k in 1 2; do
 		field random "$T/ops" "$T/V.mtx" 2 "$k"
 		hodge-solve -q -e -p -w t -F "$T/V.mtx" -i "$T/ops" > "$T/pot"
@@ -355,7 +357,7 @@ scipy.io.mmwrite('$T/V.mtx', V)"
 	# which needs whole stacks
 	[ "${HODGE_SANITIZE-}" != 1 ] ||
 		export ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0"
-	hodge-ops -q "$MESHES/torus-cavity-11k.msh" > "$T/ops"
+	hodge-ops -q -s diagonal "$MESHES/torus-cavity-11k.msh" > "$T/ops"
 	if hodge-split -q --solver amg -N -i "$T/ops" -F /dev/null 2>&1 |
 	    grep -q 'not built in'; then
 		skip "built without hypre (make HYPRE=0)"

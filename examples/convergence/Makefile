@@ -9,7 +9,8 @@
 #   make H='0.2 0.1'     other mesh sizes (gmsh -setnumber h)
 #   make BIN=dir         the hodge commands of dir (default ../../cmd, the
 #                        build tree); BIN= takes them from PATH
-#   make STAR=barycentric  another Hodge star (hodge-ops -s)
+#   make STAR=galerkin   another Hodge star (hodge-ops -s; the default
+#                        auto is -s diagonal, whose levels the README gives)
 #   make meshes          regenerate meshes/ (the SMALL meshes) with gmsh
 #   make clean
 #

@@ -28,7 +28,7 @@ static const int ES[4][4] = {
 static const int TF[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
 
 static const char *const names[] = {
-	"auto", "circumcentric", "circumcentric-unsigned", "barycentric",
+	"diagonal", "circumcentric", "circumcentric-unsigned", "barycentric",
 	"galerkin"
 };
 
@@ -43,6 +43,11 @@ hodge_star_parse(const char *s, hodge_star_kind *k)
 {
 	int i;
 
+	/* "auto" was the default's name while the default was diagonal */
+	if (strcmp(s, "auto") == 0) {
+		*k = HODGE_STAR_AUTO;
+		return 0;
+	}
 	for (i = 0; i < 5; i++)
 		if (strcmp(s, names[i]) == 0) {
 			*k = (hodge_star_kind)i;

@@ -68,6 +68,27 @@ hodge_amg_available(void)
 	return 1;
 }
 
+/*
+ * A process not started by mpirun is an Open MPI singleton, whose
+ * MPI_Init spawned an orted daemon and probed UCX: 0.31 s of init and
+ * 0.05 s of finalize in every stage that used AMG, a fifth of a 25K-tet
+ * split.  Isolated (no daemon) with the ob1 messaging layer it takes
+ * 0.03 s.  Only where the user set neither and no launcher is seen.
+ */
+static void
+singleton_env(void)
+{
+	static const char *const launched[] = { "OMPI_COMM_WORLD_SIZE",
+	    "PMIX_RANK", "PMI_RANK", "PMI_SIZE" };
+	size_t i;
+
+	for (i = 0; i < sizeof(launched) / sizeof(launched[0]); i++)
+		if (getenv(launched[i]))
+			return;
+	setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+	setenv("OMPI_MCA_pml", "ob1", 0);
+}
+
 /* MPI once per process, a single rank; finalized at exit. */
 static void
 fin(void)
@@ -87,6 +108,7 @@ mpi_once(hodge_ctx *c)
 	MPI_Initialized(&ok);
 	if (ok)
 		return 0;
+	singleton_env();
 	if (MPI_Init(NULL, NULL) != MPI_SUCCESS)
 		return hodge_fail(c, HODGE_ENUM, "MPI_Init failed");
 	atexit(fin);

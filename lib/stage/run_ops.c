@@ -53,7 +53,7 @@ summary(hodge_ctx *c, const hodge_ops_args *o, const hodge_mesh *m,
 	if (n == 0)
 		hodge_warn(c, "star: %s%s (the signed circumcentric star is "
 		    "positive)", hodge_star_name(s->kind[0]),
-		    o->star == HODGE_STAR_AUTO ? ", chosen by auto" : "");
+		    o->star == HODGE_STAR_AUTO ? ", chosen by -s diagonal" : "");
 	else if (s->kind[0] == HODGE_STAR_CIRCUM && !o->indefinite)
 		hodge_warn(c, "star: circumcentric, indefinite (asked for "
 		    "explicitly); negative entries:%s; the stages solve its "
@@ -64,7 +64,7 @@ summary(hodge_ctx *c, const hodge_ops_args *o, const hodge_mesh *m,
 	else
 		hodge_warn(c, "star: %s%s; the signed circumcentric star has "
 		    "non-positive entries:%s", hodge_star_name(s->kind[0]),
-		    o->star == HODGE_STAR_AUTO ? ", chosen by auto" : "", why);
+		    o->star == HODGE_STAR_AUTO ? ", chosen by -s diagonal" : "", why);
 }
 
 int
@@ -92,8 +92,7 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 	hodge_progress(&c, "complex: %d vertices, %d tets", m.nv, m.nt);
 	if (hodge_complex_build(&c, &m, &k) < 0)
 		goto out;
-	hodge_progress(&c, "stars: %s, %d faces, %d edges", o.star ==
-	    HODGE_STAR_AUTO ? "auto" : hodge_star_name(o.star), k.n[2], k.n[1]);
+	hodge_progress(&c, "stars: %s, %d faces, %d edges", hodge_star_name(o.star), k.n[2], k.n[1]);
 	if (hodge_star_build(&c, &k, o.star, &s) < 0)
 		goto out;
 	hodge_phase(&c, "assemble", NULL);
@@ -110,14 +109,15 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 				    "circumcentric star S%d has %d of %d "
 				    "entries 0 or not finite (cospherical or "
 				    "degenerate simplices), which no stage can "
-				    "invert (use -s auto, or -I to write it "
-				    "anyway)", m.name, d, noinv(&s, d, k.n[d]),
+				    "invert (use -s galerkin, the default, or "
+				    "-s diagonal; or -I to write it anyway)", m.name, d, noinv(&s, d, k.n[d]),
 				    k.n[d]);
 			else
 				hodge_fail(&c, HODGE_ENUM, "%s: the %s star S%d "
 				    "has %d of %d entries non-positive: the "
 				    "Laplacians would be indefinite (use -s "
-				    "auto, or -I to write it anyway)", m.name,
+				    "galerkin, the default, or -s diagonal; or -I "
+				    "to write it anyway)", m.name,
 				    hodge_star_name(s.kind[d]), d, s.nonpos[d],
 				    k.n[d]);
 			goto out;

@@ -3,7 +3,9 @@
 usage: check_ops.py CHECK STREAM [args]
   exact        D1 D0 = 0 and D2 D1 = 0 exactly, D_k entries +-1, k+2 a row
   identities   signed circumcentric identities to relative 1e-12
-  positive     every S_k entry > 0
+  positive     every S_k positive: diagonal with entries > 0, or (sparse,
+               the Galerkin star) symmetric with all pivots of an LU in
+               a symmetric ordering without pivoting > 0 (Sylvester)
   nonpos       print "S1 n1 S2 n2" counts of non-positive S1, S2 entries
   betti        print beta0..beta3 from an independent count (Euler, components)
   orient       simplex lists sorted, D_k matches the sorted orientation
@@ -67,10 +69,24 @@ def identities(o):
 
 
 def positive(o):
+    import scipy.sparse.linalg as sla
     for k in range(4):
-        s = star(o, k)
-        if np.any(~(s > 0)):
-            die("S%d has %d non-positive entries" % (k, np.sum(~(s > 0))))
+        S = sp.csc_matrix(o["S%d" % k][1])
+        if (S - sp.diags(S.diagonal())).count_nonzero() == 0:
+            s = S.diagonal()
+            if np.any(~(s > 0)):
+                die("S%d has %d non-positive entries" % (k, np.sum(~(s > 0))))
+            continue
+        if abs(S - S.T).max() > 0:
+            die("S%d is not symmetric" % k)
+        lu = sla.splu(S, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0,
+                      options={"SymmetricMode": True})
+        if not np.all(lu.perm_r == lu.perm_c):
+            die("S%d: the LU pivoted off the diagonal" % k)
+        u = lu.U.diagonal()
+        if np.any(~(u > 0)):
+            die("S%d is not positive definite: %d pivots <= 0"
+                % (k, np.sum(~(u > 0))))
 
 
 def nonpos(o):
