@@ -107,6 +107,7 @@ parse(int argc, char **argv, hodge_field_args *o)
 	o->quiet = cl.quiet;
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
+	o->binary = cl.binary;
 	memcpy(o->expr, cl.operand, sizeof o->expr);
 	o->nexpr = cl.noperand;
 	if (o->data && o->nexpr)

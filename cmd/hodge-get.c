@@ -43,6 +43,7 @@ parse(int argc, char **argv, hodge_get_args *op)
 	op->quiet = cl.quiet;
 	op->verbose = cl.verbose;
 	op->solver = cl.solver;
+	op->binary = cl.binary;
 	memcpy(op->names, cl.operand, sizeof op->names);
 	op->nnames = cl.noperand;
 	if (op->list && op->dir)

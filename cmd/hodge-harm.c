@@ -74,6 +74,7 @@ parse(int argc, char **argv, hodge_harm_args *o)
 	o->quiet = cl.quiet;
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
+	o->binary = cl.binary;
 	for (i = 0; i < cl.noperand; i++) {
 		if ((x = hodge_cli_laplacian(&cl, cl.operand[i], "tn", &k)) < 0)
 			return HODGE_EUSAGE;

@@ -71,6 +71,7 @@ parse(int argc, char **argv, hodge_lap_args *o)
 	o->quiet = cl.quiet;
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
+	o->binary = cl.binary;
 	for (i = 0; i < cl.noperand; i++) {
 		if (strcmp(cl.operand[i], "all") == 0) {
 			for (k = 0; k < 4; k++)

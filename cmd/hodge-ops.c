@@ -57,6 +57,7 @@ parse(int argc, char **argv, hodge_ops_args *o)
 	o->quiet = cl.quiet;
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
+	o->binary = cl.binary;
 	return -1;
 }
 

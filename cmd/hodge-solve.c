@@ -77,6 +77,7 @@ parse(int argc, char **argv, hodge_solve_args *o)
 	o->quiet = cl.quiet;
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
+	o->binary = cl.binary;
 	if (o->reg.object && (o->reg.tags[0] || o->reg.tags[1] ||
 	    o->reg.tags[2]))
 		return hodge_cli_usage(&cl, "-B and -b exclude each other");

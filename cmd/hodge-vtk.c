@@ -53,6 +53,9 @@ parse(int argc, char **argv, hodge_vtk_args *o)
 	o->quiet = cl.quiet;
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
+	if (cl.binary)
+		return hodge_cli_usage(&cl, "--%s: hodge-vtk writes a .vtu, "
+		    "not a stream", cl.binary > 0 ? "binary" : "text");
 	memcpy(o->names, cl.operand, sizeof o->names);
 	o->nnames = cl.noperand;
 	for (k = 0; k < o->nnames; k++)

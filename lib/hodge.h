@@ -50,6 +50,9 @@ typedef struct hodge_ctx {
 	FILE *log;        /* where warnings and notes go (stderr) */
 	int verbose;      /* -v: a line per phase on the log (hodge_phase) */
 	int solver;       /* hodge_solver_method of the scalar solves */
+	int binary;       /* objects written: 1 binary, -1 text, 0 binary
+	                   * if an object read was (stream/binary.c) */
+	int read_binary;  /* a binary object was read */
 	int indefinite;   /* a star with negative entries is in use: the
 	                   * Laplacians are symmetric indefinite (auto
 	                   * solver: umfpack; no eigen route) */

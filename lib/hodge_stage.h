@@ -247,6 +247,7 @@ typedef struct hodge_cli {
 	int quiet;                    /* -q */
 	int verbose;                  /* -v */
 	int solver;                   /* --solver: hodge_solver_method */
+	int binary;                   /* --binary 1, --text -1, else 0 */
 	int status;                   /* exit status once next/end fail */
 	int noperand;
 	const char *operand[HODGE_CLI_MAXOPERAND];
@@ -280,6 +281,8 @@ int hodge_cli_laplacian(const hodge_cli *cl, const char *spec,
 
 /* The key of the common long option --solver. */
 #define HODGE_OPT_SOLVER_KEY 300
+#define HODGE_OPT_BINARY_KEY 301
+#define HODGE_OPT_TEXT_KEY   302
 /* -a: how hodge-split and hodge-solve find the parts (hodge_route). */
 #define HODGE_OPT_ROUTE {'a', "route", "route", \
 	"scalar (default: scalar Laplacians only) or paper (the paper's " \
@@ -447,6 +450,7 @@ typedef struct hodge_ops_args {
 	int quiet;
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
+	int binary;           /* --binary 1, --text -1, 0 as read */
 } hodge_ops_args;
 int hodge_run_ops(const char *prog, const hodge_ops_args *a);
 
@@ -458,6 +462,7 @@ typedef struct hodge_lap_args {
 	int quiet;
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
+	int binary;           /* --binary 1, --text -1, 0 as read */
 } hodge_lap_args;
 int hodge_run_lap(const char *prog, const hodge_lap_args *a);
 
@@ -470,6 +475,7 @@ typedef struct hodge_harm_args {
 	int quiet;                 /* -q */
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
+	int binary;           /* --binary 1, --text -1, 0 as read */
 	hodge_specs sp;
 } hodge_harm_args;
 int hodge_run_harm(const char *prog, const hodge_harm_args *a);
@@ -486,6 +492,7 @@ typedef struct hodge_field_args {
 	int quiet;
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
+	int binary;           /* --binary 1, --text -1, 0 as read */
 } hodge_field_args;
 int hodge_run_field(const char *prog, const hodge_field_args *a);
 
@@ -498,6 +505,7 @@ typedef struct hodge_get_args {
 	int quiet;
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
+	int binary;           /* --binary 1, --text -1, 0 as read */
 } hodge_get_args;
 int hodge_run_get(const char *prog, const hodge_get_args *a);
 
@@ -507,6 +515,7 @@ typedef struct hodge_vtk_args {
 	int quiet;          /* -q */
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
+	int binary;           /* --binary 1, --text -1, 0 as read */
 	const char *names[HODGE_CLI_MAXOPERAND]; /* none: the defaults */
 	int nnames;
 } hodge_vtk_args;
@@ -517,6 +526,7 @@ typedef struct hodge_solve_args {
 	int quiet;           /* -q */
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
+	int binary;           /* --binary 1, --text -1, 0 as read */
 	int eta;             /* -e: potentials of eta */
 	int harm;            /* -p: potentials of h_t and h_n */
 	char newton;         /* -w t|n: Newtonian potential */
@@ -542,6 +552,7 @@ typedef struct hodge_split_args {
 	int quiet;           /* -q */
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
+	int binary;           /* --binary 1, --text -1, 0 as read */
 	hodge_route route;   /* -a: scalar (default) or paper */
 	hodge_regions reg;   /* -b, -B: mixed conditions */
 } hodge_split_args;

@@ -25,6 +25,10 @@ static const hodge_opt common[] = {
 	{HODGE_OPT_SOLVER_KEY, "solver", "name", "the scalar solves: auto "
 	    "(default: umfpack for an indefinite star, else amg from 100000 "
 	    "unknowns and up to 4 columns), cholmod, amg, umfpack"},
+	{HODGE_OPT_BINARY_KEY, "binary", NULL, "write the stream's objects "
+	    "in binary (hodge.5; default: binary if the input was)"},
+	{HODGE_OPT_TEXT_KEY, "text", NULL, "write them as text (Matrix "
+	    "Market), even if the input was binary"},
 	{'h', "help", NULL, "this help"},
 	{'V', "version", NULL, "the version of the suite"},
 	{0, NULL, NULL, NULL}
@@ -258,6 +262,16 @@ hodge_cli_next(hodge_cli *cl, int argc, char **argv, const char **arg)
 				return -1;
 			}
 			cl->solver = i;
+			continue;
+		case HODGE_OPT_BINARY_KEY:
+		case HODGE_OPT_TEXT_KEY:
+			if (cl->binary && cl->binary !=
+			    (ch == HODGE_OPT_BINARY_KEY ? 1 : -1)) {
+				cl->status = hodge_cli_usage(cl, "--binary and "
+				    "--text exclude each other");
+				return -1;
+			}
+			cl->binary = ch == HODGE_OPT_BINARY_KEY ? 1 : -1;
 			continue;
 		}
 		o = find(cl, ch);

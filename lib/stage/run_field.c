@@ -172,6 +172,7 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 	c.quiet = o.quiet;
 	c.verbose = o.verbose;
 	c.solver = o.solver;
+	c.binary = o.binary;
 	nfield = o.nexpr / 3;
 	/* every expression is checked before any input is read */
 	if (!(ex = hodge_calloc(&c, (size_t)o.nexpr, sizeof *ex)))

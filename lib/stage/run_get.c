@@ -199,6 +199,8 @@ hodge_run_get(const char *progname, const hodge_get_args *args)
 	c.quiet = op.quiet;
 	c.verbose = op.verbose;
 	c.solver = op.solver;
+	/* text unless asked: hodge-get's objects are for other programs */
+	c.binary = op.binary ? op.binary : -1;
 	if (op.input && strcmp(op.input, "-") != 0) {
 		file = op.input;
 		if (!(in = fopen(file, "r"))) {

@@ -260,6 +260,7 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 	c.quiet = o.quiet;
 	c.verbose = o.verbose;
 	c.solver = o.solver;
+	c.binary = o.binary;
 	from = o.input ? o.input : "<stdin>";
 	/* everything the one exit frees, empty first */
 	hodge_set_init(&set);

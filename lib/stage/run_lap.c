@@ -121,6 +121,7 @@ hodge_run_lap(const char *progname, const hodge_lap_args *args)
 	c.quiet = o.quiet;
 	c.verbose = o.verbose;
 	c.solver = o.solver;
+	c.binary = o.binary;
 	from = o.input ? o.input : "<stdin>";
 	if (hodge_stage_read(&c, o.input, &set) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)

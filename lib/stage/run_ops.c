@@ -84,6 +84,7 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 	c.quiet = o.quiet;
 	c.verbose = o.verbose;
 	c.solver = o.solver;	/* from the first message on */
+	c.binary = o.binary;
 	memset(&m, 0, sizeof m);
 	hodge_progress(&c, "read %s", o.mesh ? o.mesh : "<stdin>");
 	if (hodge_mesh_read(&c, o.mesh, o.format, &m) < 0)

@@ -207,6 +207,7 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 	c.quiet = o.quiet;
 	c.verbose = o.verbose;
 	c.solver = o.solver;
+	c.binary = o.binary;
 	/* everything the one exit frees, empty first */
 	hodge_set_init(&in);
 	hodge_set_init(&out);

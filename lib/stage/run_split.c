@@ -175,6 +175,7 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	c.quiet = o.quiet;
 	c.verbose = o.verbose;
 	c.solver = o.solver;
+	c.binary = o.binary;
 	/* everything the one exit frees, empty first */
 	hodge_set_init(&in);
 	hodge_set_init(&out);

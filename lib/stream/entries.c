@@ -181,8 +181,8 @@ fast_entry(hodge_obj *o, long k, const char *p, const char *e)
 
 /* Room for at least n entries; grown as they arrive, so that a size
  * line promising more than the input holds costs no huge allocation. */
-static int
-reserve(hodge_reader *r, hodge_obj *o, long *cap, long n, long lines)
+int
+hodge_rd_reserve(hodge_reader *r, hodge_obj *o, long *cap, long n, long lines)
 {
 	long c = *cap;
 	double *v;
@@ -276,7 +276,7 @@ hodge_rd_read_entries(hodge_reader *r, hodge_obj *o, long lines)
 				return -1;
 			continue;
 		}
-		if (reserve(r, o, &cap, k + n, lines) < 0)
+		if (hodge_rd_reserve(r, o, &cap, k + n, lines) < 0)
 			return -1;
 		first = n;
 		canon = 1;
@@ -301,7 +301,7 @@ hodge_rd_read_entries(hodge_reader *r, hodge_obj *o, long lines)
 			const char *s = r->buf + r->ls[first];
 			/* a banner among the entries: the object was cut short */
 			if (r->ls[first + 1] - r->ls[first] >= 14 &&
-			    strncasecmp(s, "%%MatrixMarket", 14) == 0)
+			    hodge_rd_is_banner(s))
 				return hodge_rd_bad(r, r->line + 1 + first, NULL, "%s: "
 				    "expected %ld entries, got %ld before the "
 				    "next object's banner",
@@ -417,7 +417,8 @@ out:
 }
 
 /* Duplicate (i,j) entries of a coordinate object whose entries start at
- * line line0, in O(nnz + nrows + ncols). */
+ * line line0 (a binary object's, line0 < 0, are named by their number),
+ * in O(nnz + nrows + ncols). */
 int
 hodge_rd_check_duplicates(hodge_reader *r, hodge_obj *o, long line0)
 {
@@ -438,6 +439,10 @@ hodge_rd_check_duplicates(hodge_reader *r, hodge_obj *o, long line0)
 		dup = dup_any(r, o, &orig);
 	if (dup == -2)
 		return -1;
+	if (dup >= 0 && line0 < 0)
+		return hodge_rd_bad(r, o->line, o, "binary entry %ld: duplicate "
+		    "entry (%d,%d), first as entry %ld", dup + 1, o->i[dup] + 1,
+		    o->j[dup] + 1, orig + 1);
 	if (dup >= 0)
 		return hodge_rd_bad(r, line0 + dup, o, "duplicate entry (%d,%d), first "
 		    "at line %ld", o->i[dup] + 1, o->j[dup] + 1, line0 + orig);

@@ -14,11 +14,27 @@
 
 /* ---- the header --------------------------------------------------- */
 
+/* The length of the banner's first word: %%MatrixMarket or, for a
+ * binary object, %%HodgeBinary; 0 if neither. */
+static size_t
+banner_len(const char *s)
+{
+	static const char *const word[] = { "%%MatrixMarket", BIN_BANNER };
+	size_t i, n;
+
+	for (i = 0; i < 2; i++) {
+		n = strlen(word[i]);
+		if (strncasecmp(s, word[i], n) == 0 &&
+		    (s[n] == '\0' || isblank_(s[n])))
+			return n;
+	}
+	return 0;
+}
+
 int
 hodge_rd_is_banner(const char *s)
 {
-	return strncasecmp(s, "%%MatrixMarket", 14) == 0 &&
-	    (s[14] == '\0' || isblank_(s[14]));
+	return banner_len(s) > 0;
 }
 
 int
@@ -32,9 +48,11 @@ hodge_rd_is_marker(const char *s)
 int
 hodge_rd_parse_banner(hodge_reader *r, hodge_obj *o, const char *s, const char *e)
 {
-	const char *w[5], *we[5], *p = s + 14;
+	const char *w[5], *we[5], *p = s + banner_len(s);
 	char q[MAXSHOW + 4];
 	int n;
+
+	r->bin = p - s != 14;
 
 	for (n = 0; n < 5 && (w[n] = hodge_rd_word(&p, e, &we[n])); n++)
 		;

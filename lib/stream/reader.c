@@ -141,8 +141,13 @@ read_object(hodge_reader *r, hodge_obj *o)
 	if (hodge_rd_parse_banner(r, o, s, e) < 0 || hodge_rd_read_header(r, o, &lines) < 0)
 		return -1;
 	line0 = r->line + 1;
-	if (hodge_rd_read_entries(r, o, lines) < 0)
+	if ((r->bin ? hodge_rd_read_binary(r, o, lines) :
+	    hodge_rd_read_entries(r, o, lines)) < 0)
 		return -1;
+	if (r->bin) {
+		line0 = -1;
+		r->c->read_binary = 1;
+	}
 	hodge_rd_objref(o, r->prev, sizeof r->prev);
 	r->prevlines = lines;
 	if (o->layout == HODGE_MM_COORD && hodge_rd_check_duplicates(r, o, line0) < 0)

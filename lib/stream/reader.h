@@ -15,6 +15,10 @@
 #define MAXBATCH (1 << 17)
 #define MAXSHOW  40
 
+/* The banner of a binary object (stream/binary.c, hodge.5): the Matrix
+ * Market header lines with this first word, then the entries' bytes. */
+#define BIN_BANNER "%%HodgeBinary"
+
 /* Used inside formats, hence the doubled percent signs. */
 #define BANNER_FORM "'%%%%MatrixMarket matrix <coordinate|array> " \
 	"<real|integer> <general|symmetric>'"
@@ -28,6 +32,7 @@ struct hodge_reader {
 	size_t *ls;            /* starts of the lines of a batch */
 	long line;             /* lines consumed so far */
 	int eof, failed;
+	int bin;               /* the object being read is binary */
 	char prev[HODGE_NAMELEN + 40]; /* the last object, for messages */
 	long prevlines;
 	int nobj;
@@ -81,8 +86,15 @@ int hodge_rd_parse_banner(hodge_reader *r, hodge_obj *o, const char *s,
     const char *e);
 int hodge_rd_read_header(hodge_reader *r, hodge_obj *o, long *lines);
 
+/* binary.c: a binary object's entries, read and checked; written */
+int hodge_rd_read_binary(hodge_reader *r, hodge_obj *o, long n);
+int hodge_bin_write_entries(hodge_ctx *c, FILE *f, const hodge_obj *o);
+
 /* entries.c */
 int hodge_rd_read_entries(hodge_reader *r, hodge_obj *o, long lines);
+/* Room in o for at least n of its lines entries (grown by doubling). */
+int hodge_rd_reserve(hodge_reader *r, hodge_obj *o, long *cap, long n,
+    long lines);
 int hodge_rd_check_duplicates(hodge_reader *r, hodge_obj *o, long line0);
 int hodge_rd_unpack_symmetric(hodge_reader *r, hodge_obj *o);
 

@@ -8,7 +8,7 @@
 
 #include <omp.h>
 
-#include "hodge_stage.h"
+#include "reader.h"
 
 /* Entries per formatting chunk, and a bound on one formatted entry:
  * two 10-digit indices, a 24-character double, two spaces, a newline;
@@ -371,15 +371,15 @@ write_error(hodge_ctx *c, int err)
 }
 
 static int
-write_header(hodge_ctx *c, FILE *f, const hodge_obj *o)
+write_header(hodge_ctx *c, FILE *f, const hodge_obj *o, int bin)
 {
 	const char *key[] = { "name", "mesh", "rows", "cols", "kind" };
 	const char *val[] = { o->name, o->mesh, o->rows, o->cols, o->kind };
 	size_t k;
 	int any = 0;
 
-	fprintf(f, "%%%%MatrixMarket matrix %s %s %s\n",
-	    layout_word[o->layout], field_word[o->field],
+	fprintf(f, "%s matrix %s %s %s\n",
+	    bin ? BIN_BANNER : "%%MatrixMarket", layout_word[o->layout], field_word[o->field],
 	    sym_word[o->symmetry]);
 	for (k = 0; k < sizeof key / sizeof key[0]; k++)
 		if (val[k][0])
@@ -459,11 +459,15 @@ hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o)
 	char *buf;
 	size_t len[64 * ROUND];	/* up to 64 threads */
 	long nchunk, nbuf, c0, c1, ch, n;
-	int nt, rc = 0;
+	/* binary when asked, or when the input was and text was not asked */
+	int nt, rc = 0, bin = c->binary > 0 || (c->binary == 0 &&
+	    c->read_binary);
 
 	/* Nothing of an object that could not be read back goes out. */
-	if (hodge_obj_check(c, o) < 0 || write_header(c, f, o) < 0)
+	if (hodge_obj_check(c, o) < 0 || write_header(c, f, o, bin) < 0)
 		return -1;
+	if (bin)
+		return hodge_bin_write_entries(c, f, o);
 	/* read and not changed since: its entry lines as they came */
 	if (o->raw && hodge_obj_sum(o) == o->rawsum) {
 		if (fwrite(o->raw, 1, o->rawlen, f) != o->rawlen)
