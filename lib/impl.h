@@ -186,14 +186,15 @@ int hodge_symv(hodge_ctx *c, const hodge_csr *L, const double *x,
     const double *b, int m, double *y);
 
 /* BoomerAMG-preconditioned CG on a definite lower-CSR matrix (solve/amg.c,
- * hypre; stubs unless built with HYPRE=1).  B (n x m) in place; *iters:
- * CG iterations of all columns.  hodge_amg_vcycle: one V-cycle from 0
+ * hypre; stubs unless built with HYPRE=1).  B (n x m) in place, each
+ * column to the relative residual tol (0: the setup's); *iters: CG
+ * iterations of all columns.  hodge_amg_vcycle: one V-cycle from 0
  * instead, a fixed symmetric positive map (a preconditioner for MINRES). */
 typedef struct hodge_amg hodge_amg;
 int hodge_amg_available(void);
 hodge_amg *hodge_amg_setup(hodge_ctx *c, const hodge_csr *A, double tol);
 int hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m,
-    long *iters);
+    double tol, long *iters);
 int hodge_amg_vcycle(hodge_ctx *c, hodge_amg *a, double *B, int m);
 void hodge_amg_free(hodge_amg *a);
 

@@ -27,7 +27,8 @@ hodge_amg_setup(hodge_ctx *c, const hodge_csr *A, double tol)
 }
 
 int
-hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
+hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m, double tol,
+    long *iters)
 {
 	return hodge_fail(c, HODGE_EUSAGE, "the AMG solver is not built in");
 }
@@ -325,6 +326,13 @@ run(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
 		idx[i] = i;
 	for (j = 0; j < m; j++) {
 		double *bj = B + (size_t)j * n;
+
+		/* a zero column (one that refinement is done with) is its
+		 * own solution */
+		for (i = 0; i < n && bj[i] == 0; i++)
+			;
+		if (i == n)
+			continue;
 		if (a->sign)
 			for (i = 0; i < n; i++)
 				bj[i] *= a->sign[i];
@@ -350,8 +358,13 @@ run(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
 }
 
 int
-hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
+hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m, double tol,
+    long *iters)
 {
+	if (tol > 0 && tol != a->tol) {
+		HYPRE_PCGSetTol(a->pcg, tol);
+		a->tol = tol;
+	}
 	return run(c, a, B, m, iters);
 }
 

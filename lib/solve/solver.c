@@ -330,7 +330,7 @@ dscale(const hodge_solver *s, double *B, int m)
 
 /* The backend on the pinned system, in place, m columns. */
 static int
-inner(hodge_ctx *c, hodge_solver *s, double *B, int m)
+inner(hodge_ctx *c, hodge_solver *s, double *B, int m, double tol)
 {
 	long it = 0;
 
@@ -341,7 +341,7 @@ inner(hodge_ctx *c, hodge_solver *s, double *B, int m)
 	if (s->U)
 		return hodge_lu_solve(c, s->U, B, m);
 	dscale(s, B, m);
-	if (hodge_amg_solve(c, s->A, B, m, &it) < 0)
+	if (hodge_amg_solve(c, s->A, B, m, tol, &it) < 0)
 		return -1;
 	dscale(s, B, m);
 	s->info.iters += it;
@@ -430,16 +430,37 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 		done[j] = !(nb[j] > 0);
 	}
 	for (it = 0, more = 1; more && it <= maxsteps; it++) {
+		double tol = HODGE_AMG_TOL;
+
 		hodge_progress(c, "solve: %d unknowns, %d column%s, %s %d", n,
 		    m, m == 1 ? "" : "s", it ? "refinement" : "step", it ? it :
 		    1);
+		/*
+		 * A refinement step asks AMG only for what is left down to
+		 * the floor (the strictest column's need, with a margin of
+		 * 10), not 1e-10 again: at 954K tets the second of two
+		 * steps had taken as many CG iterations as the first.
+		 * Columns done are not solved again (a zero column).
+		 */
+		if (it > 0) {
+			tol = 0.1;
+			for (j = 0; j < m; j++)
+				if (!done[j] && 0.1 * floor * nb[j] / last[j] <
+				    tol)
+					tol = 0.1 * floor * nb[j] / last[j];
+			if (tol < HODGE_AMG_TOL)
+				tol = HODGE_AMG_TOL;
+		}
+		for (j = 0; j < m; j++)
+			if (done[j])
+				memset(R + (size_t)j * n, 0, n * sizeof *R);
 		/* the correction: R, pinned solve, scattered, w-orthogonal */
 		for (j = 0; j < m; j++)
 			for (i = 0; i < n; i++)
 				if (map[i] >= 0)
 					Br[(size_t)j * nr + map[i]] =
 					    R[(size_t)j * n + i];
-		if (inner(c, s, Br, m) < 0)
+		if (inner(c, s, Br, m, s->A ? tol : 0) < 0)
 			goto out;
 		for (j = 0; j < m; j++)
 			for (i = 0; i < n; i++)
@@ -555,7 +576,7 @@ hodge_solver_apply(hodge_ctx *c, hodge_solver *s, double *B, int m)
 		dscale(s, Br, m);
 		s->info.iters += m;
 	} else
-		rc = inner(c, s, Br, m);
+		rc = inner(c, s, Br, m, 0);
 	for (j = 0; rc == 0 && j < m; j++)
 		for (i = 0; i < n; i++)
 			B[(size_t)j * n + i] = s->map[i] >= 0 ?
