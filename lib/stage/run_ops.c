@@ -64,7 +64,8 @@ summary(hodge_ctx *c, const hodge_ops_args *o, const hodge_mesh *m,
 	else
 		hodge_warn(c, "star: %s%s; the signed circumcentric star has "
 		    "non-positive entries:%s", hodge_star_name(s->kind[0]),
-		    o->star == HODGE_STAR_AUTO ? ", chosen by -s diagonal" : "", why);
+		    o->star == HODGE_STAR_AUTO ? ", chosen by -s diagonal" : "",
+		    why);
 }
 
 int
@@ -93,7 +94,8 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 	hodge_progress(&c, "complex: %d vertices, %d tets", m.nv, m.nt);
 	if (hodge_complex_build(&c, &m, &k) < 0)
 		goto out;
-	hodge_progress(&c, "stars: %s, %d faces, %d edges", hodge_star_name(o.star), k.n[2], k.n[1]);
+	hodge_progress(&c, "stars: %s, %d faces, %d edges",
+	    hodge_star_name(o.star), k.n[2], k.n[1]);
 	if (hodge_star_build(&c, &k, o.star, &s) < 0)
 		goto out;
 	hodge_phase(&c, "assemble", NULL);
@@ -111,8 +113,8 @@ hodge_run_ops(const char *progname, const hodge_ops_args *args)
 				    "entries 0 or not finite (cospherical or "
 				    "degenerate simplices), which no stage can "
 				    "invert (use -s galerkin, the default, or "
-				    "-s diagonal; or -I to write it anyway)", m.name, d, noinv(&s, d, k.n[d]),
-				    k.n[d]);
+				    "-s diagonal; or -I to write it anyway)",
+				    m.name, d, noinv(&s, d, k.n[d]), k.n[d]);
 			else
 				hodge_fail(&c, HODGE_ENUM, "%s: the %s star S%d "
 				    "has %d of %d entries non-positive: the "

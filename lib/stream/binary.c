@@ -5,8 +5,9 @@
  * an array's values as IEEE 754 doubles, a coordinate object's entries
  * as 16-byte records (row and column, 1-based, as 32-bit integers, then
  * the value), all little-endian.  Text costs a formatted and a parsed
- * number per value: at 954K tets a 16-column split spent 11 s of 28 in
- * them.  Read, a binary object is checked as its text is: indices in
+ * number per value: at 954K tets a 16-column split spends 16 s of 35 in
+ * its read and write, 2.3 s of 20 from binary.  Read, a binary object
+ * is checked as its text is: indices in
  * range, the lower triangle of a symmetric object, values finite (and
  * whole in an integer object), no duplicates.
  */

@@ -52,8 +52,7 @@ hodge_rd_parse_banner(hodge_reader *r, hodge_obj *o, const char *s, const char *
 	char q[MAXSHOW + 4];
 	int n;
 
-	r->bin = p - s != 14;
-
+	r->bin = strncasecmp(s, BIN_BANNER, sizeof BIN_BANNER - 1) == 0;
 	for (n = 0; n < 5 && (w[n] = hodge_rd_word(&p, e, &we[n])); n++)
 		;
 	if (n < 4)

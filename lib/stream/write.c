@@ -379,8 +379,8 @@ write_header(hodge_ctx *c, FILE *f, const hodge_obj *o, int bin)
 	int any = 0;
 
 	fprintf(f, "%s matrix %s %s %s\n",
-	    bin ? BIN_BANNER : "%%MatrixMarket", layout_word[o->layout], field_word[o->field],
-	    sym_word[o->symmetry]);
+	    bin ? BIN_BANNER : "%%MatrixMarket", layout_word[o->layout],
+	    field_word[o->field], sym_word[o->symmetry]);
 	for (k = 0; k < sizeof key / sizeof key[0]; k++)
 		if (val[k][0])
 			fprintf(f, "%s%s=%s", any++ ? " " : "%hodge ", key[k],
