@@ -132,14 +132,14 @@ deflate(const saddle *S, double *b)
 }
 
 /* The components where K has a kernel, and its basis, the oriented
- * constants of each, orthonormal in diag(1/S3) (the weights that make
- * K~'s canonical solution the one L3~'s had): *K (nt x S->nker). */
+ * constants of each, orthonormal in diag(w), w = 1/S3 (the weights that
+ * make K~'s canonical solution the one L3~'s had): *K (nt x S->nker). */
 static int
-kernel_of(hodge_ctx *c, saddle *S, const hodge_restrict *r, double **K)
+kernel_of(hodge_ctx *c, saddle *S, const hodge_restrict *r, const double *w,
+    double **K)
 {
 	const hodge_ops *op = S->op;
 	int t, f, cc, *col = NULL, rc = -1;
-	double *w = NULL;
 
 	*K = NULL;
 	S->comp = hodge_malloc(c, (size_t)S->nt + 1, sizeof *S->comp);
@@ -164,11 +164,9 @@ kernel_of(hodge_ctx *c, saddle *S, const hodge_restrict *r, double **K)
 	for (t = 0; t < S->nt; t++)
 		if (col[S->comp[t]] >= 0)
 			(*K)[(size_t)col[S->comp[t]] * S->nt + t] = op->orient[t];
-	if ((w = hodge_star_kept(c, op, r, 3, 1)))
-		rc = hodge_orthonormalize(c, *K, S->nt, S->nker, w);
+	rc = hodge_orthonormalize(c, *K, S->nt, S->nker, w);
 out:
 	free(col);
-	free(w);
 	return rc;
 }
 
@@ -417,8 +415,8 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	 * 302 with S3 L3~^+ S3 (the second, the normal restriction, is
 	 * singular, where this matters most); with CHOLMOD 99 and 93. */
 	if (hodge_laplacian(c, op, r, 3, &L3) < 0 ||
-	    kernel_of(c, &S, r, &K) < 0 ||
-	    !(w = hodge_star_kept(c, op, r, 3, 1)))
+	    !(w = hodge_star_kept(c, op, r, 3, 1)) ||
+	    kernel_of(c, &S, r, w, &K) < 0)
 		goto out;
 	hodge_csr_scale_rows(&L3, w);
 	hodge_csr_scale_cols(&L3, w);

@@ -460,7 +460,7 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 				if (map[i] >= 0)
 					Br[(size_t)j * nr + map[i]] =
 					    R[(size_t)j * n + i];
-		if (inner(c, s, Br, m, s->A ? tol : 0) < 0)
+		if (inner(c, s, Br, m, tol) < 0)
 			goto out;
 		for (j = 0; j < m; j++)
 			for (i = 0; i < n; i++)
