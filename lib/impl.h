@@ -197,6 +197,17 @@ int hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m,
     double tol, long *iters);
 int hodge_amg_vcycle(hodge_ctx *c, hodge_amg *a, double *B, int m);
 void hodge_amg_free(hodge_amg *a);
+/* The signs E that make E L E an M-matrix pattern (solve/amg.c, also
+ * without HYPRE=1), U the transpose of L: NULL when none is needed
+ * (*balanced 1) or none exists (*balanced 0). */
+signed char *hodge_amg_balance_signs(hodge_ctx *c, const hodge_csr *L,
+    const hodge_csr *U, int *balanced);
+
+/* MPI for hypre and PETSc (solve/mpi.c): initialised once, as an
+ * isolated singleton unless a launcher (mpirun) started the process,
+ * finalized at exit; c may be NULL (then no message). */
+int hodge_mpi_once(hodge_ctx *c);
+int hodge_mpi_launched(void);
 
 /* Fill the report fields of s from its parts. */
 int hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,

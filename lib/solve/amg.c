@@ -1,14 +1,83 @@
 /*
  * amg.c - BoomerAMG-preconditioned conjugate gradients (hypre), one MPI
- * rank, behind hodge_amg so no other file sees hypre or MPI.  Built only
- * with HYPRE=1 (the default when Debian's libhypre-dev, with Open MPI,
- * is installed); without
- * it hodge_amg_available() is 0 and the rest are stubs.
+ * rank (MPI started by mpi.c), behind hodge_amg so no other file sees
+ * hypre.  Built only with HYPRE=1 (the default when Debian's
+ * libhypre-dev, with Open MPI, is installed); without it
+ * hodge_amg_available() is 0 and the rest are stubs.
  */
 #include <stdlib.h>
 #include <string.h>
 
 #include "impl.h"
+
+/*
+ * Classical AMG takes a negative off-diagonal entry for a strong
+ * connection and a positive one for a weak one.  The tet-graph
+ * Laplacians have off-diagonals of either sign (tets are oriented by
+ * their sorted vertices, not by space), so BoomerAMG saw no strong
+ * connection and CG took hundreds of iterations.  A diagonal of signs
+ * E (E_j = -sign(L_ij) E_i along a spanning forest, by breadth first)
+ * makes every off-diagonal of E L E non-positive when the signs are
+ * balanced, as they are for any scalar Laplacian of an orientable
+ * graph; then L x = b is solved as (E L E)(E x) = E b (here and in
+ * petsc.c).  U: the transpose of L.  Returns the signs, or NULL with
+ * *balanced = 0 if some cycle disagrees (L is then given to AMG as it
+ * is) or on no memory (an error recorded); NULL with *balanced = 1 if
+ * no sign needs flipping.
+ */
+signed char *
+hodge_amg_balance_signs(hodge_ctx *c, const hodge_csr *L, const hodge_csr *U,
+    int *balanced)
+{
+	int n = L->nrows, *queue, head, tail, r, flip = 0;
+	signed char *e = hodge_calloc(c, n + 1, sizeof *e);
+	long t;
+
+	*balanced = 0;
+	queue = hodge_malloc(c, n + 1, sizeof *queue);
+	if (!e || !queue) {
+		free(e);
+		free(queue);
+		return NULL;
+	}
+	for (r = 0; r < n; r++) {
+		if (e[r])
+			continue;
+		e[r] = 1;
+		queue[0] = r;
+		for (head = 0, tail = 1; head < tail; head++) {
+			int u = queue[head], pass;
+			for (pass = 0; pass < 2; pass++) {
+				const hodge_csr *M = pass ? U : L;
+				for (t = M->p[u]; t < M->p[u + 1]; t++) {
+					int v = M->j[t];
+					signed char want;
+					if (v == u || M->x[t] == 0)
+						continue;
+					want = (signed char)(M->x[t] > 0 ?
+					    -e[u] : e[u]);
+					if (!e[v]) {
+						e[v] = want;
+						queue[tail++] = v;
+						flip |= want < 0;
+					} else if (e[v] != want) {
+						free(queue);
+						free(e);
+						return NULL;
+					}
+				}
+			}
+		}
+	}
+	free(queue);
+	*balanced = 1;
+	if (!flip) {
+		/* already an M-matrix pattern (vertex Laplacians) */
+		free(e);
+		return NULL;
+	}
+	return e;
+}
 
 #ifndef HODGE_HYPRE
 
@@ -69,53 +138,6 @@ hodge_amg_available(void)
 	return 1;
 }
 
-/*
- * A process not started by mpirun is an Open MPI singleton, whose
- * MPI_Init spawned an orted daemon and probed UCX: 0.31 s of init and
- * 0.05 s of finalize in every stage that used AMG, a fifth of a 25K-tet
- * split.  Isolated (no daemon) with the ob1 messaging layer it takes
- * 0.03 s.  Only where the user set neither and no launcher is seen.
- */
-static void
-singleton_env(void)
-{
-	static const char *const launched[] = { "OMPI_COMM_WORLD_SIZE",
-	    "PMIX_RANK", "PMI_RANK", "PMI_SIZE" };
-	size_t i;
-
-	for (i = 0; i < sizeof(launched) / sizeof(launched[0]); i++)
-		if (getenv(launched[i]))
-			return;
-	setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
-	setenv("OMPI_MCA_pml", "ob1", 0);
-}
-
-/* MPI once per process, a single rank; finalized at exit. */
-static void
-fin(void)
-{
-	int f = 0;
-
-	MPI_Finalized(&f);
-	if (!f)
-		MPI_Finalize();
-}
-
-static int
-mpi_once(hodge_ctx *c)
-{
-	int ok = 0;
-
-	MPI_Initialized(&ok);
-	if (ok)
-		return 0;
-	singleton_env();
-	if (MPI_Init(NULL, NULL) != MPI_SUCCESS)
-		return hodge_fail(c, HODGE_ENUM, "MPI_Init failed");
-	atexit(fin);
-	return 0;
-}
-
 void
 hodge_amg_free(hodge_amg *a)
 {
@@ -135,73 +157,6 @@ hodge_amg_free(hodge_amg *a)
 	free(a);
 }
 
-/*
- * Classical AMG takes a negative off-diagonal entry for a strong
- * connection and a positive one for a weak one.  The tet-graph
- * Laplacians have off-diagonals of either sign (tets are oriented by
- * their sorted vertices, not by space), so BoomerAMG saw no strong
- * connection and CG took hundreds of iterations.  A diagonal of signs
- * E (E_j = -sign(L_ij) E_i along a spanning forest, by breadth first)
- * makes every off-diagonal of E L E non-positive when the signs are
- * balanced, as they are for any scalar Laplacian of an orientable
- * graph; then L x = b is solved as (E L E)(E x) = E b.  Returns the
- * signs, or NULL with *balanced = 0 if some cycle disagrees (L is then
- * given to AMG as it is) or on no memory (an error recorded).
- */
-static signed char *
-balance_signs(hodge_ctx *c, const hodge_csr *L, const hodge_csr *U,
-    int *balanced)
-{
-	int n = L->nrows, *queue, head, tail, r, flip = 0;
-	signed char *e = hodge_calloc(c, n + 1, sizeof *e);
-	long t;
-
-	*balanced = 0;
-	queue = hodge_malloc(c, n + 1, sizeof *queue);
-	if (!e || !queue) {
-		free(e);
-		free(queue);
-		return NULL;
-	}
-	for (r = 0; r < n; r++) {
-		if (e[r])
-			continue;
-		e[r] = 1;
-		queue[0] = r;
-		for (head = 0, tail = 1; head < tail; head++) {
-			int u = queue[head], pass;
-			for (pass = 0; pass < 2; pass++) {
-				const hodge_csr *M = pass ? U : L;
-				for (t = M->p[u]; t < M->p[u + 1]; t++) {
-					int v = M->j[t];
-					signed char want;
-					if (v == u || M->x[t] == 0)
-						continue;
-					want = (signed char)(M->x[t] > 0 ?
-					    -e[u] : e[u]);
-					if (!e[v]) {
-						e[v] = want;
-						queue[tail++] = v;
-						flip |= want < 0;
-					} else if (e[v] != want) {
-						free(queue);
-						free(e);
-						return NULL;
-					}
-				}
-			}
-		}
-	}
-	free(queue);
-	*balanced = 1;
-	if (!flip) {
-		/* already an M-matrix pattern (vertex Laplacians) */
-		free(e);
-		return NULL;
-	}
-	return e;
-}
-
 hodge_amg *
 hodge_amg_setup(hodge_ctx *c, const hodge_csr *L, double tol)
 {
@@ -211,7 +166,7 @@ hodge_amg_setup(hodge_ctx *c, const hodge_csr *L, double tol)
 	double *val = NULL;
 	long t, nnz;
 
-	if (mpi_once(c) < 0 || !(a = hodge_calloc(c, 1, sizeof *a)))
+	if (hodge_mpi_once(c) < 0 || !(a = hodge_calloc(c, 1, sizeof *a)))
 		return NULL;
 	a->n = n;
 	a->tol = tol;
@@ -222,7 +177,7 @@ hodge_amg_setup(hodge_ctx *c, const hodge_csr *L, double tol)
 	}
 	{
 		int balanced;
-		a->sign = balance_signs(c, L, &U, &balanced);
+		a->sign = hodge_amg_balance_signs(c, L, &U, &balanced);
 		if (!a->sign && c->status != HODGE_OK)
 			goto fail;
 		a->balanced = balanced;

@@ -1,0 +1,79 @@
+/*
+ * mpi.c - MPI, initialised once per process for hypre (amg.c) and PETSc
+ * (petsc.c), whichever needs it first, and finalized at exit.  Built
+ * with HYPRE=1 or PETSC=1; without either there is no MPI and the
+ * stubs say so.
+ */
+#include <stdlib.h>
+
+#include "impl.h"
+
+static const char *const launched_by[] = { "OMPI_COMM_WORLD_SIZE",
+    "PMIX_RANK", "PMI_RANK", "PMI_SIZE" };
+
+/* Whether a launcher (mpirun, mpiexec, srun) started this process. */
+int
+hodge_mpi_launched(void)
+{
+	size_t i;
+
+	for (i = 0; i < sizeof launched_by / sizeof launched_by[0]; i++)
+		if (getenv(launched_by[i]))
+			return 1;
+	return 0;
+}
+
+#if !defined(HODGE_HYPRE) && !defined(HODGE_PETSC)
+
+int
+hodge_mpi_once(hodge_ctx *c)
+{
+	return hodge_fail(c, HODGE_EUSAGE, "built without MPI");
+}
+
+#else
+
+#include <mpi.h>
+
+/*
+ * A process not started by mpirun is an Open MPI singleton, whose
+ * MPI_Init spawned an orted daemon and probed UCX: 0.31 s of init and
+ * 0.05 s of finalize in every stage that used AMG, a fifth of a 25K-tet
+ * split.  Isolated (no daemon) with the ob1 messaging layer it takes
+ * 0.03 s.  Only where the user set neither and no launcher is seen.
+ */
+static void
+singleton_env(void)
+{
+	if (hodge_mpi_launched())
+		return;
+	setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
+	setenv("OMPI_MCA_pml", "ob1", 0);
+}
+
+static void
+fin(void)
+{
+	int f = 0;
+
+	MPI_Finalized(&f);
+	if (!f)
+		MPI_Finalize();
+}
+
+int
+hodge_mpi_once(hodge_ctx *c)
+{
+	int ok = 0;
+
+	MPI_Initialized(&ok);
+	if (ok)
+		return 0;
+	singleton_env();
+	if (MPI_Init(NULL, NULL) != MPI_SUCCESS)
+		return c ? hodge_fail(c, HODGE_ENUM, "MPI_Init failed") : -1;
+	atexit(fin);
+	return 0;
+}
+
+#endif
