@@ -45,6 +45,22 @@ HYPRE_CFLAGS := -DHODGE_HYPRE -I/usr/include/hypre \
 HYPRE_LIBS := -lHYPRE $(shell $(PKG_CONFIG) --libs mpi-c 2>/dev/null || echo -lmpi)
 endif
 
+# The PETSc solver (--solver petsc: CG with hypre's BoomerAMG through
+# PETSc, distributed under mpirun; Debian libpetsc-real-dev, which
+# scripts/install-deps installs): built in when PETSc's pkg-config file
+# or /usr/lib/petsc is there; make PETSC=0 leaves it out.  With it, a
+# stage started by mpirun initialises MPI at start-up and its ranks
+# above 0 serve rank 0's solves (hodge(7) SOLVERS).
+ifndef PETSC
+PETSC := $(if $(or $(shell $(PKG_CONFIG) --exists PETSc 2>/dev/null && echo y),$(wildcard /usr/lib/petsc/include/petsc.h)),1,0)
+endif
+ifeq ($(PETSC),1)
+PETSC_CFLAGS := -DHODGE_PETSC $(shell $(PKG_CONFIG) --cflags PETSc 2>/dev/null || echo -I/usr/lib/petsc/include) \
+	$(shell $(PKG_CONFIG) --cflags mpi-c 2>/dev/null)
+PETSC_LIBS := $(shell $(PKG_CONFIG) --libs PETSc 2>/dev/null || echo -L/usr/lib/petsc/lib -lpetsc_real) \
+	$(shell $(PKG_CONFIG) --libs mpi-c 2>/dev/null || echo -lmpi)
+endif
+
 # SANITIZE=1: every error of ASan/UBSan is fatal, leaks too (tests/run
 # sets the options).  Its objects, library and commands go to build/asan/
 # (B), so the normal build in lib/ and cmd/ stays as it is.
@@ -55,9 +71,9 @@ B = build/asan/
 endif
 
 ALL_CFLAGS = $(SAN_FLAGS) -std=c11 -D_POSIX_C_SOURCE=200809L -fopenmp $(WARN) -Ilib \
-	$(SS_CFLAGS) $(ARPACK_CFLAGS) $(HYPRE_CFLAGS) $(CFLAGS)
+	$(SS_CFLAGS) $(ARPACK_CFLAGS) $(HYPRE_CFLAGS) $(PETSC_CFLAGS) $(CFLAGS)
 # zlib: the compressed arrays of .vtu files (VTK's default compressor).
-LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(HYPRE_LIBS) $(BLAS_LIBS) -lz -fopenmp -lm $(SAN_FLAGS)
+LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(HYPRE_LIBS) $(PETSC_LIBS) $(BLAS_LIBS) -lz -fopenmp -lm $(SAN_FLAGS)
 
 LIBDIRS = util mesh dec solve split field stream stage vtk
 LIBSRC = $(foreach d,$(LIBDIRS),$(wildcard lib/$(d)/*.c))
@@ -77,7 +93,8 @@ LIBHDR = lib/hodge.h lib/hodge_stage.h lib/impl.h $(wildcard lib/*/*.h) \
 	$(B)lib/.flags
 
 # The compiler and flags of the last build in this tree (lib/ or
-# build/asan/lib/): a change of CC, CFLAGS or HYPRE rebuilds everything.
+# build/asan/lib/): a change of CC, CFLAGS, HYPRE or PETSC rebuilds
+# everything.
 FLAGS_NOW := $(CC) $(ALL_CFLAGS) $(LDLIBS) $(LDFLAGS)
 ifneq ($(FLAGS_NOW),$(shell cat $(B)lib/.flags 2>/dev/null))
 $(shell mkdir -p $(B)lib && printf '%s\n' '$(FLAGS_NOW)' > $(B)lib/.flags)

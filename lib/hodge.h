@@ -363,7 +363,7 @@ hodge_lu *hodge_lu_factor(hodge_ctx *c, const hodge_csr *A, double *rcond);
 int hodge_lu_solve(hodge_ctx *c, hodge_lu *f, double *B, int ncol);
 void hodge_lu_free(hodge_lu *f);
 
-/* ---- solvers (solve/solver.c, solve/amg.c) ------------------------- */
+/* ---- solvers (solve/solver.c, solve/amg.c, solve/petsc.c) ---------- */
 
 /*
  * Set up once from a symmetric semi-definite L (lower CSR; it must
@@ -377,14 +377,17 @@ void hodge_lu_free(hodge_lu *f);
  * HODGE_AMG_MAXCOLS; UMFPACK (sparse LU with pivoting) for a symmetric
  * indefinite L, which auto takes when c->indefinite is set (and only
  * then: AMG-CG and Cholesky need a definite system, and refuse one when
- * c->indefinite is set).  Refinement on the residual of the singular
+ * c->indefinite is set); PETSC (CG with BoomerAMG through PETSc, built
+ * in unless make PETSC=0; distributed over the ranks under mpirun,
+ * hodge_petsc_start), which auto never takes and which is set up as AMG
+ * is.  Refinement on the residual of the singular
  * system (long double) brings any of them to working precision.  The
  * weights w only choose the canonical solution: their magnitudes are
  * used, so an indefinite star's diagonal may be passed as it is.
  */
 typedef enum {
 	HODGE_SOLVER_AUTO = 0, HODGE_SOLVER_CHOLMOD, HODGE_SOLVER_AMG,
-	HODGE_SOLVER_UMFPACK, HODGE_NSOLVERS
+	HODGE_SOLVER_UMFPACK, HODGE_SOLVER_PETSC, HODGE_NSOLVERS
 } hodge_solver_method;
 extern const char *const hodge_solver_name[HODGE_NSOLVERS];
 typedef struct hodge_solver hodge_solver;

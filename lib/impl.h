@@ -209,6 +209,19 @@ signed char *hodge_amg_balance_signs(hodge_ctx *c, const hodge_csr *L,
 int hodge_mpi_once(hodge_ctx *c);
 int hodge_mpi_launched(void);
 
+/* CG preconditioned by BoomerAMG (PCGAMG where PETSc has no hypre),
+ * through PETSc, the matrix distributed by blocks of rows over the
+ * ranks of mpirun (solve/petsc.c; stubs unless built with PETSC=1).
+ * Called on rank 0; the other ranks take part from hodge_petsc_serve
+ * (hodge_stage.h).  Same contract as hodge_amg_*. */
+typedef struct hodge_petsc hodge_petsc;
+int hodge_petsc_available(void);
+hodge_petsc *hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol);
+int hodge_petsc_solve(hodge_ctx *c, hodge_petsc *p, double *B, int m,
+    double tol, long *iters);
+int hodge_petsc_vcycle(hodge_ctx *c, hodge_petsc *p, double *B, int m);
+void hodge_petsc_free(hodge_petsc *p);
+
 /* Fill the report fields of s from its parts. */
 int hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, hodge_split *s);

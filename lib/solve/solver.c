@@ -21,7 +21,7 @@
 #include "impl.h"
 
 const char *const hodge_solver_name[HODGE_NSOLVERS] = {
-	"auto", "cholmod", "amg", "umfpack"
+	"auto", "cholmod", "amg", "umfpack", "petsc"
 };
 
 /* Unknowns from which the automatic choice takes AMG, when built in.
@@ -70,12 +70,15 @@ struct hodge_solver {
 	hodge_amg *A;
 	double *d;            /* AMG solves D L D (NULL: L itself) */
 	hodge_lu *U;
+	hodge_petsc *P;       /* PETSc's CG, set up as AMG's (d, no pins) */
 	hodge_solver_info info;
 };
 
 int
 hodge_solver_available(hodge_solver_method m)
 {
+	if (m == HODGE_SOLVER_PETSC)
+		return hodge_petsc_available();
 	return m != HODGE_SOLVER_AMG || hodge_amg_available();
 }
 
@@ -148,6 +151,7 @@ hodge_solver_free(hodge_solver *s)
 	hodge_factor_free(s->F);
 	hodge_amg_free(s->A);
 	hodge_lu_free(s->U);
+	hodge_petsc_free(s->P);
 	hodge_csr_free(&s->Lr);
 	hodge_csr_free(&s->own);
 	free(s->K0);
@@ -235,14 +239,20 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	hodge_solver *s;
 	double cond;
 	int i, a, n = L->nrows;
+	/* the CG backends: a tolerance, no pins, AMG's scaling */
+	int cg = m == HODGE_SOLVER_AMG || m == HODGE_SOLVER_PETSC;
 
 	if (m == HODGE_SOLVER_AMG && !hodge_amg_available()) {
 		hodge_fail(c, HODGE_EUSAGE, "the AMG solver is not built in "
 		    "(it needs libhypre-dev; make HYPRE=0 was used)");
 		return NULL;
 	}
-	if (c->indefinite && (m == HODGE_SOLVER_AMG ||
-	    m == HODGE_SOLVER_CHOLMOD)) {
+	if (m == HODGE_SOLVER_PETSC && !hodge_petsc_available()) {
+		hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not built in "
+		    "(it needs libpetsc-real-dev; make PETSC=0 was used)");
+		return NULL;
+	}
+	if (c->indefinite && (cg || m == HODGE_SOLVER_CHOLMOD)) {
 		/* CG on an indefinite matrix may break down or stall, and
 		 * Cholesky has no pivot for a negative one: say so now */
 		hodge_fail(c, HODGE_ENUM, "--solver %s needs a definite "
@@ -259,7 +269,7 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	s->info.method = m;
 	s->info.n = n;
 	s->info.q = q;
-	s->info.tol = m == HODGE_SOLVER_AMG ? HODGE_AMG_TOL : 0;
+	s->info.tol = cg ? HODGE_AMG_TOL : 0;
 	s->idx = hodge_malloc(c, q + 1, sizeof *s->idx);
 	s->map = hodge_malloc(c, n + 1, sizeof *s->map);
 	s->K = hodge_malloc(c, (size_t)n * q + 1, sizeof *s->K);
@@ -283,7 +293,7 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	/* CG needs no pins: it solves the singular system itself for a
 	 * compatible right-hand side (refinement projects each one), and on
 	 * a pinned Laplacian it took a quarter more iterations (290K tets) */
-	for (a = 0; a < q && m != HODGE_SOLVER_AMG; a++)
+	for (a = 0; a < q && !cg; a++)
 		s->map[s->idx[a]] = -1;
 	for (s->nr = 0, i = 0; i < n; i++)
 		if (s->map[i] == 0)
@@ -294,10 +304,13 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	if (s->nr > 0 && m == HODGE_SOLVER_CHOLMOD &&
 	    !(s->F = hodge_factor_chol(c, &s->Lr, 0, NULL)))
 		goto fail;
-	if (s->nr > 0 && m == HODGE_SOLVER_AMG && amg_scale(c, s) < 0)
+	if (s->nr > 0 && cg && amg_scale(c, s) < 0)
 		goto fail;
 	if (s->nr > 0 && m == HODGE_SOLVER_AMG &&
 	    !(s->A = hodge_amg_setup(c, &s->Lr, HODGE_AMG_TOL)))
+		goto fail;
+	if (s->nr > 0 && m == HODGE_SOLVER_PETSC &&
+	    !(s->P = hodge_petsc_setup(c, &s->Lr, HODGE_AMG_TOL)))
 		goto fail;
 	/* the pinned system is non-singular exactly when ker L has the q
 	 * dimensions of K: a singular LU is a kernel the Betti numbers do
@@ -341,7 +354,8 @@ inner(hodge_ctx *c, hodge_solver *s, double *B, int m, double tol)
 	if (s->U)
 		return hodge_lu_solve(c, s->U, B, m);
 	dscale(s, B, m);
-	if (hodge_amg_solve(c, s->A, B, m, tol, &it) < 0)
+	if (s->P ? hodge_petsc_solve(c, s->P, B, m, tol, &it) < 0 :
+	    hodge_amg_solve(c, s->A, B, m, tol, &it) < 0)
 		return -1;
 	dscale(s, B, m);
 	s->info.iters += it;
@@ -368,8 +382,8 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
     double *resid, int *steps)
 {
 	int n = s->n, nr = s->nr, q = s->q, i, j, rc = -1, it, more;
-	int maxsteps = s->A ? 30 : 10;
-	double floor = s->A ? HODGE_RESID_FLOOR : 0;
+	int maxsteps = s->A || s->P ? 30 : 10;
+	double floor = s->A || s->P ? HODGE_RESID_FLOOR : 0;
 	const int *map = s->map;
 	double *Br = NULL, *B0 = NULL, *X = NULL, *R = NULL;
 	double *nb = NULL, *best = NULL, *last = NULL;
@@ -570,9 +584,10 @@ hodge_solver_apply(hodge_ctx *c, hodge_solver *s, double *B, int m)
 			if (s->map[i] >= 0)
 				Br[(size_t)j * nr + s->map[i]] =
 				    B[(size_t)j * n + i];
-	if (s->A) {
+	if (s->A || s->P) {
 		dscale(s, Br, m);
-		rc = hodge_amg_vcycle(c, s->A, Br, m);
+		rc = s->P ? hodge_petsc_vcycle(c, s->P, Br, m) :
+		    hodge_amg_vcycle(c, s->A, Br, m);
 		dscale(s, Br, m);
 		s->info.iters += m;
 	} else

@@ -24,7 +24,8 @@ static const hodge_opt common[] = {
 	    "peak memory, and what each solver did"},
 	{HODGE_OPT_SOLVER_KEY, "solver", "name", "the scalar solves: auto "
 	    "(default: umfpack for an indefinite star, else amg from 100000 "
-	    "unknowns and up to 4 columns), cholmod, amg, umfpack"},
+	    "unknowns and up to 4 columns), cholmod, amg, umfpack, petsc "
+	    "(distributed under mpirun)"},
 	{HODGE_OPT_BINARY_KEY, "binary", NULL, "write the stream's objects "
 	    "in binary (hodge.5; default: binary if the input was)"},
 	{HODGE_OPT_TEXT_KEY, "text", NULL, "write them as text (Matrix "
@@ -256,9 +257,11 @@ hodge_cli_next(hodge_cli *cl, int argc, char **argv, const char **arg)
 				return -1;
 			}
 			if (!hodge_solver_available((hodge_solver_method)i)) {
+				int petsc = i == HODGE_SOLVER_PETSC;
 				cl->status = hodge_cli_usage(cl, "--solver %s: "
-				    "not built in (needs libhypre-dev; make "
-				    "HYPRE=0 was used)", optarg);
+				    "not built in (needs %s; make %s=0 was used)",
+				    optarg, petsc ? "libpetsc-real-dev" :
+				    "libhypre-dev", petsc ? "PETSC" : "HYPRE");
 				return -1;
 			}
 			cl->solver = i;

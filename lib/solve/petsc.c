@@ -1,0 +1,645 @@
+/*
+ * petsc.c - CG preconditioned by hypre's BoomerAMG through PETSc
+ * (PCGAMG where the PETSc build has no hypre), the matrix distributed
+ * by rows over the ranks of mpirun, behind hodge_petsc so no other file
+ * sees PETSc.  Built only with PETSC=1 (the default when Debian's
+ * libpetsc-real-dev is installed); without it hodge_petsc_available()
+ * is 0, the rest are stubs and mpirun changes nothing.
+ *
+ * Under mpirun rank 0 runs the stage, reads the stream and writes it;
+ * it alone assembles the systems.  The other ranks never touch a
+ * stream: from hodge_petsc_start they serve, taking the commands rank
+ * 0 broadcasts (start PETSc, set up a system, solve a column, apply a
+ * V-cycle, free a system, quit with a status) and taking part in
+ * PETSc's collective calls.  A system's rows are cut in contiguous
+ * blocks, as PETSC_DECIDE cuts them (no partition of the mesh yet):
+ * rank 0 sends each rank its rows in CSR (MPI_Scatterv), never the
+ * whole matrix, and each right-hand side and solution the same way.
+ * Every command ends with all ranks agreeing whether one failed, so an
+ * error on any rank is an error of the stage, and the ranks stay in
+ * step for the quit that follows it.
+ */
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "impl.h"
+#include "hodge_stage.h"
+
+#ifndef HODGE_PETSC
+
+int
+hodge_petsc_available(void)
+{
+	return 0;
+}
+
+hodge_petsc *
+hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol)
+{
+	hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not built in (it "
+	    "needs libpetsc-real-dev; make PETSC=0 was used)");
+	return NULL;
+}
+
+int
+hodge_petsc_solve(hodge_ctx *c, hodge_petsc *p, double *B, int m,
+    double tol, long *iters)
+{
+	return hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not built in");
+}
+
+int
+hodge_petsc_vcycle(hodge_ctx *c, hodge_petsc *p, double *B, int m)
+{
+	return hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not built in");
+}
+
+void
+hodge_petsc_free(hodge_petsc *p)
+{
+}
+
+int
+hodge_petsc_start(void)
+{
+	return -1;
+}
+
+int
+hodge_petsc_finish(int rc)
+{
+	return rc;
+}
+
+#else
+
+#include <mpi.h>
+#include <petscksp.h>
+
+/* The commands of rank 0 to the others, broadcast. */
+enum { CMD_INIT = 1, CMD_SETUP, CMD_SOLVE, CMD_APPLY, CMD_FREE, CMD_QUIT };
+typedef struct cmd {
+	int op, id, n, status;
+	double tol;
+} cmd;
+
+struct hodge_petsc {
+	int id, n, nloc;
+	int announced;        /* rank 0: the others set it up too */
+	double tol;
+	signed char *sign;    /* rank 0: E of hodge_amg_balance_signs */
+	int *rows, *first;    /* rank 0: each rank's row count, first row */
+	Mat A;
+	Vec b, x;
+	KSP ksp;
+	PC pc;
+	hodge_petsc *next;    /* a serving rank's systems */
+};
+
+static int rank, size = 1;
+static int served;            /* started by hodge_petsc_start, size > 1 */
+static int lastid;
+static hodge_petsc *systems;  /* on a serving rank */
+
+/* BoomerAMG as amg.c sets it up; options the user gave (PETSC_OPTIONS,
+ * e.g. -pc_hypre_boomeramg_strong_threshold 0.5) take precedence. */
+static const char *const amg_opts[][2] = {
+	{"-pc_hypre_boomeramg_coarsen_type", "HMIS"},
+	{"-pc_hypre_boomeramg_interp_type", "ext+i"},
+	{"-pc_hypre_boomeramg_P_max", "4"},
+	{"-pc_hypre_boomeramg_agg_nl", "1"},
+	{"-pc_hypre_boomeramg_strong_threshold", "0.25"},
+	/* hypre's relaxation 8, symmetric l1 Gauss-Seidel: a symmetric
+	 * V-cycle, as CG needs */
+	{"-pc_hypre_boomeramg_relax_type_all", "l1scaled-SOR/Jacobi"},
+	/* and on the coarsest level too, not PETSc's Gaussian elimination:
+	 * the singular systems are not pinned (solver.c) */
+	{"-pc_hypre_boomeramg_relax_type_coarse", "l1scaled-SOR/Jacobi"},
+};
+
+/* The rows of rank r in a system of n: PETSC_DECIDE's split. */
+static int
+share(int n, int r)
+{
+	return n / size + (r < n % size);
+}
+
+static int
+first_row(int n, int r)
+{
+	return r * (n / size) + (r < n % size ? r : n % size);
+}
+
+/* Rank 0: a command to the others. */
+static void
+say(const cmd *k)
+{
+	MPI_Request rq;
+	cmd t = *k;
+
+	/* the others wait for it: no way on but MPI's abort */
+	if (MPI_Ibcast(&t, (int)sizeof t, MPI_BYTE, 0, MPI_COMM_WORLD, &rq) !=
+	    MPI_SUCCESS || MPI_Wait(&rq, MPI_STATUS_IGNORE) != MPI_SUCCESS)
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
+}
+
+/* A serving rank: the next command.  It sleeps while it waits, so that
+ * it takes no core from rank 0 between solves (Open MPI polls). */
+static int
+hear(cmd *k)
+{
+	MPI_Request rq;
+	struct timespec ts = {0, 200000};
+	int done = 0;
+
+	if (MPI_Ibcast(k, (int)sizeof *k, MPI_BYTE, 0, MPI_COMM_WORLD, &rq) !=
+	    MPI_SUCCESS)
+		return -1;
+	for (;;) {
+		if (MPI_Test(&rq, &done, MPI_STATUS_IGNORE) != MPI_SUCCESS)
+			return -1;
+		if (done)
+			return 0;
+		nanosleep(&ts, NULL);
+	}
+}
+
+/* Whether any rank failed (bad on this one), agreed by all. */
+static int
+agree(int bad)
+{
+	int any = bad != 0;
+
+	if (served && MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX,
+	    MPI_COMM_WORLD) != MPI_SUCCESS)
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
+	return any != 0;
+}
+
+static void
+fin_petsc(void)
+{
+	if (PetscInitializeCalled && !PetscFinalizeCalled)
+		PetscFinalize();
+}
+
+/* PETSc on this rank: nothing on stdout (rank 0's is the stream, the
+ * others' reach mpirun's), errors returned, not printed, and PETSc's
+ * signal handlers left out. */
+static int
+init_petsc(void)
+{
+	size_t i;
+	PetscBool has;
+
+	if (PetscInitializeCalled)
+		return 0;
+	if (!served)
+		PETSC_COMM_WORLD = MPI_COMM_SELF;
+	PETSC_STDOUT = stderr;
+	if (PetscOptionsSetValue(NULL, "-no_signal_handler", NULL) != 0 ||
+	    PetscInitialize(NULL, NULL, NULL, NULL) != 0)
+		return -1;
+	PETSC_STDOUT = stderr;
+	atexit(fin_petsc);
+	PetscPushErrorHandler(PetscReturnErrorHandler, NULL);
+	for (i = 0; i < sizeof amg_opts / sizeof amg_opts[0]; i++)
+		if (PetscOptionsHasName(NULL, NULL, amg_opts[i][0], &has) != 0 ||
+		    (!has && PetscOptionsSetValue(NULL, amg_opts[i][0],
+		    amg_opts[i][1]) != 0))
+			return -1;
+	return 0;
+}
+
+/* Rank 0: MPI and PETSc, on every rank. */
+static int
+begin(hodge_ctx *c)
+{
+	cmd k = {CMD_INIT, 0, 0, 0, 0};
+
+	if (PetscInitializeCalled)
+		return 0;
+	if (hodge_mpi_once(c) < 0)
+		return -1;
+	if (served)
+		say(&k);
+	if (agree(init_petsc() < 0))
+		return hodge_fail(c, HODGE_ENUM, "PETSc: PetscInitialize "
+		    "failed");
+	return 0;
+}
+
+static PetscErrorCode
+destroy(hodge_petsc *p)
+{
+	PetscCall(KSPDestroy(&p->ksp));
+	PetscCall(MatDestroy(&p->A));
+	PetscCall(VecDestroy(&p->b));
+	PetscCall(VecDestroy(&p->x));
+	return 0;
+}
+
+/*
+ * Every rank: its nloc rows (cnt entries each, global columns cols,
+ * values val) as one distributed matrix, and CG with BoomerAMG on it,
+ * set up.  The rows are copied: the arrays may go.
+ */
+static PetscErrorCode
+assemble(hodge_petsc *p, const PetscInt *cnt, const PetscInt *cols,
+    const PetscScalar *val)
+{
+	PetscInt *ia, i;
+	PetscErrorCode e;
+
+	PetscCall(PetscMalloc1(p->nloc + 1, &ia));
+	ia[0] = 0;
+	for (i = 0; i < p->nloc; i++)
+		ia[i + 1] = ia[i] + cnt[i];
+	e = MatCreateMPIAIJWithArrays(PETSC_COMM_WORLD, p->nloc, p->nloc,
+	    p->n, p->n, ia, cols, val, &p->A);
+	PetscCall(PetscFree(ia));
+	PetscCall(e);
+	PetscCall(MatSetOption(p->A, MAT_SYMMETRIC, PETSC_TRUE));
+	PetscCall(MatCreateVecs(p->A, &p->x, &p->b));
+	PetscCall(KSPCreate(PETSC_COMM_WORLD, &p->ksp));
+	PetscCall(KSPSetOperators(p->ksp, p->A, p->A));
+	PetscCall(KSPSetType(p->ksp, KSPCG));
+	/* relative to |b| in the 2-norm, as amg.c's PCG */
+	PetscCall(KSPSetNormType(p->ksp, KSP_NORM_UNPRECONDITIONED));
+	PetscCall(KSPSetTolerances(p->ksp, p->tol, PETSC_DEFAULT, PETSC_DEFAULT,
+	    500));
+	PetscCall(KSPGetPC(p->ksp, &p->pc));
+	/* hypre may be missing from a PETSc build: known only by trying */
+	if (PCSetType(p->pc, PCHYPRE) != 0 ||
+	    PCHYPRESetType(p->pc, "boomeramg") != 0)
+		PetscCall(PCSetType(p->pc, PCGAMG));
+	PetscCall(KSPSetFromOptions(p->ksp));
+	PetscCall(KSPSetUp(p->ksp));
+	return 0;
+}
+
+/*
+ * Every rank: one column, full (n values) on rank 0, to its rows, then
+ * CG to tol (iters: its iterations) or (iters NULL) one V-cycle, and
+ * back into full.  Collective steps are all taken even after an error,
+ * which is returned: the ranks stay in step.
+ */
+static int
+column(hodge_petsc *p, double *full, double tol, long *iters)
+{
+	PetscScalar *xb;
+	const PetscScalar *xa;
+	PetscInt it = 0;
+	int bad = 0;
+
+	if (tol > 0 && tol != p->tol) {
+		bad |= KSPSetTolerances(p->ksp, tol, PETSC_DEFAULT,
+		    PETSC_DEFAULT, 500) != 0;
+		p->tol = tol;
+	}
+	if (VecGetArray(p->b, &xb) != 0)
+		return -1;
+	if (served)
+		bad |= MPI_Scatterv(full, p->rows, p->first, MPI_DOUBLE, xb,
+		    p->nloc, MPI_DOUBLE, 0, MPI_COMM_WORLD) != MPI_SUCCESS;
+	else
+		memcpy(xb, full, (size_t)p->nloc * sizeof *xb);
+	bad |= VecRestoreArray(p->b, &xb) != 0;
+	if (iters) {
+		/* not converged is no error: refinement decides */
+		bad |= KSPSolve(p->ksp, p->b, p->x) != 0;
+		bad |= KSPGetIterationNumber(p->ksp, &it) != 0;
+		*iters = it;
+	} else
+		bad |= PCApply(p->pc, p->b, p->x) != 0;
+	if (VecGetArrayRead(p->x, &xa) != 0)
+		return -1;
+	if (served)
+		bad |= MPI_Gatherv(xa, p->nloc, MPI_DOUBLE, full, p->rows,
+		    p->first, MPI_DOUBLE, 0, MPI_COMM_WORLD) != MPI_SUCCESS;
+	else
+		memcpy(full, xa, (size_t)p->nloc * sizeof *full);
+	bad |= VecRestoreArrayRead(p->x, &xa) != 0;
+	return bad ? -1 : 0;
+}
+
+int
+hodge_petsc_available(void)
+{
+	return 1;
+}
+
+void
+hodge_petsc_free(hodge_petsc *p)
+{
+	cmd k = {CMD_FREE, 0, 0, 0, 0};
+
+	if (!p)
+		return;
+	if (PetscInitializeCalled && !PetscFinalizeCalled) {
+		if (p->announced && served) {
+			k.id = p->id;
+			say(&k);
+		}
+		destroy(p);
+	}
+	free(p->sign);
+	free(p->rows);
+	free(p->first);
+	free(p);
+}
+
+hodge_petsc *
+hodge_petsc_setup(hodge_ctx *c, const hodge_csr *L, double tol)
+{
+	hodge_petsc *p;
+	hodge_csr U;
+	int n = L->nrows, i, r, balanced, *nnzc = NULL, *nnzd = NULL;
+	PetscInt *cnt = NULL, *cols = NULL;
+	PetscScalar *val = NULL;
+	long t, nnz = 2 * (long)L->p[n];
+	cmd k = {CMD_SETUP, 0, n, 0, tol};
+
+	memset(&U, 0, sizeof U);
+	if (begin(c) < 0)
+		return NULL;
+	if (nnz > INT_MAX) {
+		hodge_fail(c, HODGE_ENUM, "PETSc: %ld entries are more than "
+		    "32-bit indices hold", nnz);
+		return NULL;
+	}
+	if (!(p = hodge_calloc(c, 1, sizeof *p)))
+		return NULL;
+	p->id = ++lastid;
+	p->n = n;
+	p->tol = tol;
+	p->nloc = share(n, 0);
+	if (hodge_csr_transpose(c, L, &U) < 0)
+		goto fail;
+	p->sign = hodge_amg_balance_signs(c, L, &U, &balanced);
+	if (!p->sign && c->status != HODGE_OK)
+		goto fail;
+	cnt = hodge_malloc(c, n + 1, sizeof *cnt);
+	cols = hodge_malloc(c, nnz + 1, sizeof *cols);
+	val = hodge_malloc(c, nnz + 1, sizeof *val);
+	p->rows = hodge_malloc(c, size, sizeof *p->rows);
+	p->first = hodge_malloc(c, size, sizeof *p->first);
+	nnzc = hodge_malloc(c, size, sizeof *nnzc);
+	nnzd = hodge_malloc(c, size, sizeof *nnzd);
+	if (!cnt || !cols || !val || !p->rows || !p->first || !nnzc || !nnzd)
+		goto fail;
+	/* the full rows from the lower triangle, L + L^T - diag, E L E */
+	for (nnz = 0, i = 0; i < n; i++) {
+		long k0 = nnz;
+		for (t = L->p[i]; t < L->p[i + 1]; t++) {
+			cols[nnz] = L->j[t];
+			val[nnz++] = p->sign ? L->x[t] * p->sign[i] *
+			    p->sign[L->j[t]] : L->x[t];
+		}
+		for (t = U.p[i]; t < U.p[i + 1]; t++)
+			if (U.j[t] != i) {
+				cols[nnz] = U.j[t];
+				val[nnz++] = p->sign ? U.x[t] * p->sign[i] *
+				    p->sign[U.j[t]] : U.x[t];
+			}
+		cnt[i] = (PetscInt)(nnz - k0);
+	}
+	hodge_csr_free(&U);
+	for (r = 0; r < size; r++) {
+		p->rows[r] = share(n, r);
+		p->first[r] = first_row(n, r);
+		nnzc[r] = 0;
+		for (i = p->first[r]; i < p->first[r] + p->rows[r]; i++)
+			nnzc[r] += (int)cnt[i];
+		nnzd[r] = r ? nnzd[r - 1] + nnzc[r - 1] : 0;
+	}
+	if (served) {
+		k.id = p->id;
+		say(&k);
+		p->announced = 1;
+		if (MPI_Scatterv(cnt, p->rows, p->first, MPIU_INT,
+		    MPI_IN_PLACE, p->nloc, MPIU_INT, 0, MPI_COMM_WORLD) !=
+		    MPI_SUCCESS || MPI_Scatterv(cols, nnzc, nnzd, MPIU_INT,
+		    MPI_IN_PLACE, nnzc[0], MPIU_INT, 0, MPI_COMM_WORLD) !=
+		    MPI_SUCCESS || MPI_Scatterv(val, nnzc, nnzd, MPIU_SCALAR,
+		    MPI_IN_PLACE, nnzc[0], MPIU_SCALAR, 0, MPI_COMM_WORLD) !=
+		    MPI_SUCCESS)
+			MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
+	}
+	if (agree(assemble(p, cnt, cols, val) != 0)) {
+		hodge_fail(c, HODGE_ENUM, "PETSc: the setup of CG with "
+		    "BoomerAMG on the %d x %d system failed", n, n);
+		goto fail;
+	}
+	free(cnt);
+	free(cols);
+	free(val);
+	free(nnzc);
+	free(nnzd);
+	return p;
+fail:
+	hodge_csr_free(&U);
+	free(cnt);
+	free(cols);
+	free(val);
+	free(nnzc);
+	free(nnzd);
+	hodge_petsc_free(p);
+	return NULL;
+}
+
+/* Rank 0: the m columns of B in place, CG (iters) or a V-cycle. */
+static int
+run(hodge_ctx *c, hodge_petsc *p, double *B, int m, double tol, long *iters)
+{
+	cmd k = {iters ? CMD_SOLVE : CMD_APPLY, p->id, p->n, 0, tol};
+	int j, i, n = p->n;
+	long it = 0;
+
+	if (iters)
+		*iters = 0;
+	for (j = 0; j < m; j++) {
+		double *bj = B + (size_t)j * n;
+
+		/* a zero column (one that refinement is done with) is its
+		 * own solution */
+		for (i = 0; i < n && bj[i] == 0; i++)
+			;
+		if (i == n)
+			continue;
+		if (p->sign)
+			for (i = 0; i < n; i++)
+				bj[i] *= p->sign[i];
+		if (served)
+			say(&k);
+		if (agree(column(p, bj, tol, iters ? &it : NULL) < 0))
+			return hodge_fail(c, HODGE_ENUM, "PETSc: the %s of "
+			    "the %d x %d system failed", iters ? "CG solve" :
+			    "V-cycle", n, n);
+		if (iters)
+			*iters += it;
+		if (p->sign)
+			for (i = 0; i < n; i++)
+				bj[i] *= p->sign[i];
+	}
+	return 0;
+}
+
+int
+hodge_petsc_solve(hodge_ctx *c, hodge_petsc *p, double *B, int m,
+    double tol, long *iters)
+{
+	return run(c, p, B, m, tol, iters);
+}
+
+int
+hodge_petsc_vcycle(hodge_ctx *c, hodge_petsc *p, double *B, int m)
+{
+	return run(c, p, B, m, 0, NULL);
+}
+
+/* ---- the ranks above 0 ---------------------------------------------- */
+
+static hodge_petsc *
+find(int id)
+{
+	hodge_petsc *p;
+
+	for (p = systems; p && p->id != id; p = p->next)
+		;
+	return p;
+}
+
+/* A serving rank's part of a setup: its rows, then assemble. */
+static int
+serve_setup(const cmd *k)
+{
+	hodge_petsc *p = calloc(1, sizeof *p);
+	PetscInt *cnt, *cols, i;
+	PetscScalar *val;
+	int nz = 0, bad;
+
+	if (!p)
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
+	p->id = k->id;
+	p->n = k->n;
+	p->tol = k->tol;
+	p->nloc = share(k->n, rank);
+	p->next = systems;
+	systems = p;
+	if (!(cnt = malloc(((size_t)p->nloc + 1) * sizeof *cnt)))
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
+	if (MPI_Scatterv(NULL, NULL, NULL, MPIU_INT, cnt, p->nloc, MPIU_INT,
+	    0, MPI_COMM_WORLD) != MPI_SUCCESS)
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
+	for (i = 0; i < p->nloc; i++)
+		nz += (int)cnt[i];
+	cols = malloc(((size_t)nz + 1) * sizeof *cols);
+	val = malloc(((size_t)nz + 1) * sizeof *val);
+	if (!cols || !val)
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
+	if (MPI_Scatterv(NULL, NULL, NULL, MPIU_INT, cols, nz, MPIU_INT, 0,
+	    MPI_COMM_WORLD) != MPI_SUCCESS || MPI_Scatterv(NULL, NULL, NULL,
+	    MPIU_SCALAR, val, nz, MPIU_SCALAR, 0, MPI_COMM_WORLD) !=
+	    MPI_SUCCESS)
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
+	bad = assemble(p, cnt, cols, val) != 0;
+	free(cnt);
+	free(cols);
+	free(val);
+	return bad;
+}
+
+static void
+serve_free(int id)
+{
+	hodge_petsc **pp, *p;
+
+	for (pp = &systems; *pp && (*pp)->id != id; pp = &(*pp)->next)
+		;
+	if (!(p = *pp))
+		return;
+	*pp = p->next;
+	destroy(p);
+	free(p);
+}
+
+/* Until rank 0 says quit: its status. */
+static int
+serve(void)
+{
+	cmd k;
+	hodge_petsc *p;
+	long it;
+
+	for (;;) {
+		if (hear(&k) < 0)
+			return HODGE_ENUM;
+		switch (k.op) {
+		case CMD_INIT:
+			agree(init_petsc() < 0);
+			break;
+		case CMD_SETUP:
+			agree(serve_setup(&k));
+			break;
+		case CMD_SOLVE:
+		case CMD_APPLY:
+			if (!(p = find(k.id)))
+				MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
+			agree(column(p, NULL, k.tol, k.op == CMD_SOLVE ? &it :
+			    NULL) < 0);
+			break;
+		case CMD_FREE:
+			serve_free(k.id);
+			break;
+		case CMD_QUIT:
+			while (systems)
+				serve_free(systems->id);
+			fin_petsc();
+			MPI_Finalize();
+			return k.status;
+		}
+	}
+}
+
+int
+hodge_petsc_start(void)
+{
+	if (!hodge_mpi_launched())
+		return -1;
+	if (hodge_mpi_once(NULL) < 0) {
+		fprintf(stderr, "hodge: MPI_Init failed under mpirun\n");
+		return HODGE_ENUM;
+	}
+	MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+	MPI_Comm_size(MPI_COMM_WORLD, &size);
+	served = size > 1;
+	return rank == 0 ? -1 : serve();
+}
+
+int
+hodge_petsc_finish(int rc)
+{
+	int on = 0, off = 0;
+	cmd k = {CMD_QUIT, 0, 0, 0, 0};
+
+	MPI_Initialized(&on);
+	if (!on)
+		return rc;
+	MPI_Finalized(&off);
+	if (off)
+		return rc;
+	if (served) {
+		k.status = rc;
+		say(&k);
+		served = 0;
+	}
+	fin_petsc();
+	MPI_Finalize();
+	return rc;
+}
+
+#endif
