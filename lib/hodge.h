@@ -403,6 +403,8 @@ typedef struct hodge_solver_info {
 	int reused;       /* set up before, for the same system (cache) */
 	double rcond;     /* umfpack: reciprocal condition estimate of the
 	                   * pinned system (0: another backend) */
+	int ranks;        /* petsc: the MPI ranks the system is
+	                   * distributed over (0: another backend) */
 } hodge_solver_info;
 
 int hodge_solver_available(hodge_solver_method m);

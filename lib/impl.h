@@ -213,10 +213,12 @@ int hodge_mpi_launched(void);
  * through PETSc, the matrix distributed by blocks of rows over the
  * ranks of mpirun (solve/petsc.c; stubs unless built with PETSC=1).
  * Called on rank 0; the other ranks take part from hodge_petsc_serve
- * (hodge_stage.h).  Same contract as hodge_amg_*. */
+ * (hodge_stage.h).  Same contract as hodge_amg_*; *ranks: the ranks
+ * the system is distributed over. */
 typedef struct hodge_petsc hodge_petsc;
 int hodge_petsc_available(void);
-hodge_petsc *hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol);
+hodge_petsc *hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol,
+    int *ranks);
 int hodge_petsc_solve(hodge_ctx *c, hodge_petsc *p, double *B, int m,
     double tol, long *iters);
 int hodge_petsc_vcycle(hodge_ctx *c, hodge_petsc *p, double *B, int m);

@@ -37,7 +37,7 @@ hodge_petsc_available(void)
 }
 
 hodge_petsc *
-hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol)
+hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol, int *ranks)
 {
 	hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not built in (it "
 	    "needs libpetsc-real-dev; make PETSC=0 was used)");
@@ -353,7 +353,7 @@ hodge_petsc_free(hodge_petsc *p)
 }
 
 hodge_petsc *
-hodge_petsc_setup(hodge_ctx *c, const hodge_csr *L, double tol)
+hodge_petsc_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks)
 {
 	hodge_petsc *p;
 	hodge_csr U;
@@ -439,6 +439,7 @@ hodge_petsc_setup(hodge_ctx *c, const hodge_csr *L, double tol)
 	free(val);
 	free(nnzc);
 	free(nnzd);
+	*ranks = size;
 	return p;
 fail:
 	hodge_csr_free(&U);

@@ -193,6 +193,8 @@ hodge_phase(hodge_ctx *c, const char *name, const struct hodge_solver *what)
 				    i->tol, i->iters);
 			if (i->method == HODGE_SOLVER_UMFPACK)
 				fprintf(c->log, " rcond %.3g", i->rcond);
+			if (i->method == HODGE_SOLVER_PETSC)
+				fprintf(c->log, " ranks %d", i->ranks);
 			fprintf(c->log, " refinement %d residual %.3g",
 			    i->steps, i->resid);
 		}
