@@ -15,6 +15,9 @@
   check_split.py routes STREAM1 STREAM2 [TOL]
       the parts of both (with their stars) agree in S_k: per column and
       part |x - y|_S <= TOL (default 1e-10) |V|_S; prints the largest
+  check_split.py close STREAM1 STREAM2 TOL NAME...
+      the named objects of both streams agree to TOL relative to the
+      largest entry of the first's; prints the largest difference
   check_split.py scipy STREAM FIELD [TOL]
       an independent decomposition of FIELD (an object of STREAM, or a
       .mtx file) with scipy: the singular potential systems bordered by
@@ -135,6 +138,21 @@ def routes(p1, p2, tol="1e-10"):
     print("%.3g" % worst)
 
 
+def close(p1, p2, tol, *names):
+    a, b = hodgeio.load(p1), hodgeio.load(p2)
+    worst = 0
+    for n in names:
+        if n not in a or n not in b:
+            die(n + ": not in both streams")
+        x, y = np.asarray(a[n][1], float), np.asarray(b[n][1], float)
+        if x.shape != y.shape:
+            die(n + ": shapes differ")
+        worst = max(worst, abs(x - y).max() / max(abs(x).max(), 1e-300))
+    if not worst <= float(tol):
+        die("the objects differ by %g (relative)" % worst)
+    print("%.3g" % worst)
+
+
 def bordered(L, b, w, q):
     """The solution of the singular L x = b - W K lambda, K^T W x = 0 (b
     projected off ker L): [L WK; K^T W 0], K from scipy's eigsh, sparse
@@ -237,4 +255,5 @@ cmd = sys.argv[1]
  "table1": lambda: table1(*sys.argv[2:]),
  "slot": lambda: slot(*sys.argv[2:]), "same": lambda: same(*sys.argv[2:]),
  "routes": lambda: routes(*sys.argv[2:]),
+ "close": lambda: close(*sys.argv[2:]),
  "scipy": lambda: scipy_split(*sys.argv[2:])}[cmd]()

@@ -1,0 +1,141 @@
+#!/usr/bin/env bats
+# --solver petsc: CG with BoomerAMG through PETSc, in one process and
+# under mpirun -np 2 (rank 0 reads and writes the stream, rank 1 holds
+# half of each system's rows), against the CHOLMOD path.
+
+load common
+
+splitcheck() { "$PYTHON" "$TESTS/lib/check_split.py" "$@"; }
+galcheck() { "$PYTHON" "$TESTS/lib/check_galerkin.py" "$@"; }
+
+# Open MPI refuses root without these; 2 ranks may be more than cores
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+# a hang (a rank left waiting) fails the test instead of the suite
+mpi2() { timeout 300 mpirun -np 2 --oversubscribe "$@"; }
+
+# skip unless PETSc is built in (and, for mpi2, mpirun is there)
+need_petsc() {
+	if hodge-split -q --solver petsc -N -i /dev/null -F /dev/null 2>&1 |
+	    grep -q 'not built in'; then
+		skip "built without PETSc (make PETSC=0, or no libpetsc-real-dev)"
+	fi
+	# Open MPI and PETSc under ASan: not checked yet
+	[ "${HODGE_SANITIZE-}" != 1 ] ||
+		skip "PETSc and Open MPI are not run under the sanitizers"
+	command -v mpirun > /dev/null || skip "no mpirun (Open MPI)"
+}
+
+# petsc_ok REPORT ERR RANKS: the exactness targets of the report, and
+# every solve of the -v log by PETSc over RANKS ranks
+petsc_ok() {
+	awk '$3 == "max_inner" && $4 > 1e-12 { bad = 1 } END { exit bad }' \
+	    "$1" || fail "max_inner: $(cat "$1")"
+	grep -q 'solve.*; petsc n .* ranks '"$3"' ' "$2" || fail "$(cat "$2")"
+	! grep -q 'solve.*; \(cholmod\|amg\|umfpack\) n' "$2" ||
+		fail "$(cat "$2")"
+	! grep -q 'ranks [^'"$3"']' "$2" || fail "$(cat "$2")"
+}
+
+@test "petsc: hodge-split of 1- and 2-forms (diagonal star) at 1 and 2 ranks gives CHOLMOD's parts" {
+	need_petsc
+	hodge-ops -q -s diagonal "$MESHES/torus-cavity-11k.msh" > "$T/ops"
+	for k in 1 2; do
+		hodge-field -k "$k" 'sin(3*x)*y+z' 'cos(2*y)*x' \
+		    'x*y*z+exp(z)' < "$T/ops" > "$T/in"
+		hodge-split -q --solver cholmod < "$T/in" > "$T/out.c"
+		hodge-split -v --solver petsc -r "$T/rep1" < "$T/in" \
+		    > "$T/out.1" 2> "$T/err1"
+		petsc_ok "$T/rep1" "$T/err1" 1
+		run splitcheck routes "$T/out.1" "$T/out.c" 1e-10
+		[ "$status" -eq 0 ] || fail "$k-form, 1 rank: $output"
+		mpi2 hodge-split -v --solver petsc -r "$T/rep2" < "$T/in" \
+		    > "$T/out.2" 2> "$T/err2"
+		petsc_ok "$T/rep2" "$T/err2" 2
+		run splitcheck routes "$T/out.2" "$T/out.c" 1e-10
+		[ "$status" -eq 0 ] || fail "$k-form, 2 ranks: $output"
+		# rank 1 wrote nothing: the stream is rank 0's alone
+		[ "$(tail -n 1 "$T/out.2")" = "$(tail -n 1 "$T/out.c")" ]
+		[ "$(wc -l < "$T/out.2")" = "$(wc -l < "$T/out.c")" ]
+	done
+}
+
+@test "petsc: the Galerkin 2-form's MINRES takes a PETSc V-cycle as preconditioner, at 1 and 2 ranks" {
+	need_petsc
+	hodge-ops -q "$MESHES/torus-cavity-11k.msh" |
+	    hodge-field -k 2 'sin(3*x)*y+z' 'cos(2*y)*x' 'x*y*z+exp(z)' \
+	    > "$T/in"
+	hodge-split -q --solver cholmod < "$T/in" > "$T/out.c"
+	hodge-split -v --solver petsc -r "$T/rep1" < "$T/in" > "$T/out.1" \
+	    2> "$T/err1"
+	mpi2 hodge-split -v --solver petsc -r "$T/rep2" < "$T/in" \
+	    > "$T/out.2" 2> "$T/err2"
+	for r in 1 2; do
+		grep -q 'MINRES steps.*preconditioner petsc' "$T/err$r" ||
+			fail "$(cat "$T/err$r")"
+		awk '$3 == "max_inner" && $4 > 1e-12 { bad = 1 }
+		    END { exit bad }' "$T/rep$r" || fail "$(cat "$T/rep$r")"
+		run galcheck routes "$T/out.$r" "$T/out.c" 1e-10
+		[ "$status" -eq 0 ] || fail "$r ranks: $output"
+	done
+}
+
+@test "petsc: hodge-solve's potentials at 1 and 2 ranks are CHOLMOD's, and split as they do" {
+	need_petsc
+	hodge-ops -q -s diagonal "$MESHES/torus-cavity.msh" > "$T/ops"
+	for k in 1 2; do
+		if [ "$k" = 1 ]; then pots="alpha alpha_t"; else pots="beta beta_n"; fi
+		hodge-field -k "$k" 'sin(3*x)*y+z' 'cos(2*y)*x' \
+		    'x*y*z+exp(z)' < "$T/ops" > "$T/in"
+		hodge-solve -q --solver cholmod < "$T/in" > "$T/pot.c"
+		hodge-split -q -N -i "$T/pot.c" > "$T/parts.c"
+		hodge-solve -v --solver petsc < "$T/in" > "$T/pot.1" 2> "$T/err1"
+		mpi2 hodge-solve -v --solver petsc < "$T/in" > "$T/pot.2" \
+		    2> "$T/err2"
+		for r in 1 2; do
+			grep -q 'solve.*; petsc n .* ranks '"$r"' ' "$T/err$r" ||
+				fail "$(cat "$T/err$r")"
+			# shellcheck disable=SC2086
+			run splitcheck close "$T/pot.c" "$T/pot.$r" 1e-10 $pots
+			[ "$status" -eq 0 ] || fail "$k-form, $r ranks: $output"
+			hodge-split -q -i "$T/pot.$r" > "$T/parts.$r"
+			run splitcheck routes "$T/parts.$r" "$T/parts.c" 1e-10
+			[ "$status" -eq 0 ] || fail "$k-form, $r ranks: $output"
+		done
+	done
+}
+
+@test "petsc: refused on an indefinite star; a failing stage under mpirun exits with rank 0's status, stdout empty, no rank left waiting" {
+	need_petsc
+	hodge-ops -q -s circumcentric "$MESHES/torus.msh" > "$T/ops"
+	hodge-field -k 1 'y' 'z' 'x' < "$T/ops" > "$T/in"
+	fails_cleanly 3 hodge-split -q --solver petsc -i "$T/in"
+	[[ "$stderr" == "hodge-split: --solver petsc needs a definite system, but the star has negative entries"* ]] ||
+		fail "$stderr"
+	# the same refusal on rank 0 under mpirun: both ranks quit with 3
+	run --separate-stderr mpi2 hodge-split -q --solver petsc -i "$T/in" < /dev/null
+	assert_equal "$status" 3
+	assert_equal "$output" ""
+	[[ "$stderr" == *"hodge-split: --solver petsc needs a definite system"* ]] ||
+		fail "$stderr"
+	# bad input on rank 0's stdin, and a usage error
+	run --separate-stderr mpi2 hodge-split -q --solver petsc < /dev/null
+	assert_equal "$status" 1
+	assert_equal "$output" ""
+	[[ "$stderr" == *"hodge-split: <stdin>: no object named"* ]] ||
+		fail "$stderr"
+	run --separate-stderr mpi2 hodge-solve --solver petsc -k 3 < /dev/null
+	assert_equal "$status" 2
+	assert_equal "$output" ""
+}
+
+@test "petsc: without PETSc built in, --solver petsc is a usage error naming the package" {
+	if ! hodge-split -q --solver petsc -N -i /dev/null -F /dev/null 2>&1 |
+	    grep -q 'not built in'; then
+		skip "PETSc is built in (this checks a make PETSC=0 build)"
+	fi
+	for c in hodge-split hodge-solve hodge-harm; do
+		fails_cleanly 2 "$c" -q --solver petsc -i /dev/null
+		[[ "$stderr" == "$c: --solver petsc: not built in (needs libpetsc-real-dev; make PETSC=0 was used); try '$c -h'" ]] ||
+			fail "$stderr"
+	done
+}
