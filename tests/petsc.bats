@@ -19,9 +19,10 @@ need_petsc() {
 	    grep -q 'not built in'; then
 		skip "built without PETSc (make PETSC=0, or no libpetsc-real-dev)"
 	fi
-	# Open MPI and PETSc under ASan: not checked yet
+	# Open MPI's own leaks are suppressed by name (tests/lsan.supp),
+	# which needs whole stacks
 	[ "${HODGE_SANITIZE-}" != 1 ] ||
-		skip "PETSc and Open MPI are not run under the sanitizers"
+		export ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0"
 	command -v mpirun > /dev/null || skip "no mpirun (Open MPI)"
 }
 
