@@ -47,18 +47,21 @@ endif
 
 # The PETSc solver (--solver petsc: CG with hypre's BoomerAMG through
 # PETSc, distributed under mpirun; Debian libpetsc-real-dev, which
-# scripts/install-deps installs): built in when PETSc's pkg-config file
-# or /usr/lib/petsc is there; make PETSC=0 leaves it out.  With it, a
-# stage started by mpirun initialises MPI at start-up and its ranks
-# above 0 serve rank 0's solves (hodge(7) SOLVERS).
+# scripts/install-deps installs): built when PETSc's pkg-config file or
+# /usr/lib/petsc is there, make PETSC=0 leaves it out.  It is a plugin,
+# lib/hodge-petsc.so, that the commands load only when they need it
+# (solve/plugin.c): linked in, PETSc's hundred libraries cost every
+# start of every command 0.09 s.  It needs hypre's MPI (HYPRE=1).
 ifndef PETSC
 PETSC := $(if $(or $(shell $(PKG_CONFIG) --exists PETSc 2>/dev/null && echo y),$(wildcard /usr/lib/petsc/include/petsc.h)),1,0)
 endif
 ifeq ($(PETSC),1)
-PETSC_CFLAGS := -DHODGE_PETSC $(shell $(PKG_CONFIG) --cflags PETSc 2>/dev/null || echo -I/usr/lib/petsc/include) \
-	$(shell $(PKG_CONFIG) --cflags mpi-c 2>/dev/null)
-PETSC_LIBS := $(shell $(PKG_CONFIG) --libs PETSc 2>/dev/null || echo -L/usr/lib/petsc/lib -lpetsc_real) \
-	$(shell $(PKG_CONFIG) --libs mpi-c 2>/dev/null || echo -lmpi)
+ifneq ($(HYPRE),1)
+$(error PETSC=1 needs HYPRE=1 (hypre brings the MPI both use))
+endif
+PETSC_CFLAGS := -DHODGE_PETSC $(shell $(PKG_CONFIG) --cflags PETSc 2>/dev/null || echo -I/usr/lib/petsc/include)
+PETSC_LIBS := $(shell $(PKG_CONFIG) --libs PETSc 2>/dev/null || echo -L/usr/lib/petsc/lib -lpetsc_real)
+PLUGIN = $(B)lib/hodge-petsc.so
 endif
 
 # SANITIZE=1: every error of ASan/UBSan is fatal, leaks too (tests/run
@@ -71,12 +74,16 @@ B = build/asan/
 endif
 
 ALL_CFLAGS = $(SAN_FLAGS) -std=c11 -D_POSIX_C_SOURCE=200809L -fopenmp $(WARN) -Ilib \
-	$(SS_CFLAGS) $(ARPACK_CFLAGS) $(HYPRE_CFLAGS) $(PETSC_CFLAGS) $(CFLAGS)
+	$(SS_CFLAGS) $(ARPACK_CFLAGS) $(HYPRE_CFLAGS) -DHODGE_LIBDIR='"$(LIBDIR)"' \
+	$(CFLAGS)
 # zlib: the compressed arrays of .vtu files (VTK's default compressor).
-LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(HYPRE_LIBS) $(PETSC_LIBS) $(BLAS_LIBS) -lz -fopenmp -lm $(SAN_FLAGS)
+# -rdynamic: the PETSc plugin calls back into the command.
+LDLIBS = $(SS_LIBS) $(ARPACK_LIBS) $(HYPRE_LIBS) $(BLAS_LIBS) -lz -fopenmp -lm \
+	-ldl -rdynamic $(SAN_FLAGS)
 
 LIBDIRS = util mesh dec solve split field stream stage vtk
-LIBSRC = $(foreach d,$(LIBDIRS),$(wildcard lib/$(d)/*.c))
+# petsc.c is the plugin's only source, not part of libhodge.a
+LIBSRC = $(filter-out lib/solve/petsc.c,$(foreach d,$(LIBDIRS),$(wildcard lib/$(d)/*.c)))
 LIBOBJ = $(addprefix $(B),$(LIBSRC:.c=.o))
 CMDSRC = $(wildcard cmd/*.c)
 CMDS = $(addprefix $(B),$(CMDSRC:.c=))
@@ -87,7 +94,7 @@ SCRIPTCMDS = $(SCRIPTS:%=$(B)cmd/hodge-%)
 MAN1 = $(wildcard man/*.1)
 MAN57 = $(wildcard man/*.5) $(wildcard man/*.7)
 
-all: $(CMDS) $(SCRIPTCMDS)
+all: $(CMDS) $(SCRIPTCMDS) $(PLUGIN)
 
 LIBHDR = lib/hodge.h lib/hodge_stage.h lib/impl.h $(wildcard lib/*/*.h) \
 	$(B)lib/.flags
@@ -103,6 +110,10 @@ endif
 $(B)lib/%.o: lib/%.c $(LIBHDR)
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+$(B)lib/hodge-petsc.so: lib/solve/petsc.c $(LIBHDR)
+	$(CC) $(ALL_CFLAGS) $(PETSC_CFLAGS) -fPIC -shared -o $@ $< \
+		$(PETSC_LIBS) $(SAN_FLAGS)
 
 $(B)lib/libhodge.a: $(LIBOBJ)
 	rm -f $@
@@ -148,13 +159,15 @@ install: all
 		$(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 $(DESTDIR)$(MANDIR)/man7
 	install -m 755 $(CMDS) $(SCRIPTCMDS) $(DESTDIR)$(BINDIR)
 	install -m 644 lib/libhodge.a $(DESTDIR)$(LIBDIR)
+	$(if $(PLUGIN),install -m 755 $(PLUGIN) $(DESTDIR)$(LIBDIR))
 	install -m 644 lib/hodge.h lib/hodge_stage.h $(DESTDIR)$(INCDIR)
 	install -m 644 $(MAN1) $(DESTDIR)$(MANDIR)/man1
 	for f in $(MAN57); do \
 		s=$${f##*.}; install -m 644 $$f $(DESTDIR)$(MANDIR)/man$$s; done
 
 clean:
-	rm -f lib/*.o lib/*/*.o lib/libhodge.a lib/.flags $(CMDSRC:.c=) \
+	rm -f lib/*.o lib/*/*.o lib/libhodge.a lib/hodge-petsc.so lib/.flags \
+		$(CMDSRC:.c=) \
 		$(SCRIPTS:%=cmd/hodge-%) scripts/genmesh
 	rm -rf build tests/tmp fuzz/obj fuzz/bin
 

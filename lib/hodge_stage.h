@@ -423,15 +423,19 @@ int hodge_betti_mixed_add(hodge_ctx *c, const hodge_regions *r,
 /* The allocator's settings (util/tune.c): may start the command again. */
 void hodge_tune(char **argv);
 /*
- * Under mpirun (solve/petsc.c, with PETSC=1): hodge_petsc_start starts
- * MPI; rank 0 goes on (-1) and runs the command, reading stdin and
- * writing stdout as ever, while every other rank serves its solves
- * (--solver petsc) until told to quit and returns rank 0's exit status,
- * having read and written no stream.  hodge_petsc_finish(rc) on rank 0
- * tells them to quit with rc, finalizes PETSc and MPI, and returns rc.
- * Without PETSC=1, or not under a launcher, -1 and rc as they are.
+ * Under mpirun (solve/petsc.c, the plugin built with PETSC=1):
+ * hodge_petsc_start starts MPI; rank 0 goes on (-1) and runs the
+ * command, reading stdin and writing stdout as ever, while every other
+ * rank serves its solves (--solver petsc) until told to quit and
+ * returns rank 0's exit status, having read and written no stream.
+ * hodge_petsc_finish(rc) on rank 0 tells them to quit with rc,
+ * finalizes PETSc and MPI, and returns rc.  Not under a launcher: -1
+ * and rc as they are (the plugin is not loaded); under one with more
+ * than one rank and no plugin: a message naming prog, HODGE_EUSAGE.
  */
-int hodge_petsc_start(void);
+int hodge_petsc_start(const char *prog);
+/* Why --solver petsc is not available (NULL: it is), for messages. */
+const char *hodge_petsc_why(void);
 int hodge_petsc_finish(int rc);
 
 #define HODGE_MAIN(NAME)						\
@@ -442,7 +446,7 @@ main(int argc, char **argv)						\
 	int rc;								\
 									\
 	hodge_tune(argv);						\
-	if ((rc = hodge_petsc_start()) >= 0)				\
+	if ((rc = hodge_petsc_start(prog)) >= 0)				\
 		return rc;						\
 	rc = parse(argc, argv, &o);					\
 	if (rc < 0)							\

@@ -211,11 +211,22 @@ int hodge_mpi_launched(void);
 
 /* CG preconditioned by BoomerAMG (PCGAMG where PETSc has no hypre),
  * through PETSc, the matrix distributed by blocks of rows over the
- * ranks of mpirun (solve/petsc.c; stubs unless built with PETSC=1).
- * Called on rank 0; the other ranks take part from hodge_petsc_serve
+ * ranks of mpirun (solve/petsc.c, built with PETSC=1 as the plugin
+ * hodge-petsc.so, loaded by solve/plugin.c when first needed).  Called
+ * on rank 0; the other ranks take part from hodge_petsc_start
  * (hodge_stage.h).  Same contract as hodge_amg_*; *ranks: the ranks
  * the system is distributed over. */
 typedef struct hodge_petsc hodge_petsc;
+typedef struct hodge_petsc_plugin {
+	hodge_petsc *(*setup)(hodge_ctx *c, const hodge_csr *A, double tol,
+	    int *ranks);
+	int (*solve)(hodge_ctx *c, hodge_petsc *p, double *B, int m,
+	    double tol, long *iters);
+	int (*vcycle)(hodge_ctx *c, hodge_petsc *p, double *B, int m);
+	void (*free)(hodge_petsc *p);
+	int (*start)(void);
+	int (*finish)(int rc);
+} hodge_petsc_plugin;
 int hodge_petsc_available(void);
 hodge_petsc *hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol,
     int *ranks);

@@ -16,7 +16,7 @@ mpi2() { timeout 300 mpirun -np 2 --oversubscribe "$@"; }
 # skip unless PETSc is built in (and, for mpi2, mpirun is there)
 need_petsc() {
 	if hodge-split -q --solver petsc -N -i /dev/null -F /dev/null 2>&1 |
-	    grep -q 'not built in'; then
+	    grep -q 'not available'; then
 		skip "built without PETSc (make PETSC=0, or no libpetsc-real-dev)"
 	fi
 	# Open MPI's own leaks are suppressed by name (tests/lsan.supp),
@@ -127,16 +127,35 @@ petsc_ok() {
 	run --separate-stderr mpi2 hodge-solve --solver petsc -k 3 < /dev/null
 	assert_equal "$status" 2
 	assert_equal "$output" ""
+	# CG cut short (2 Jacobi-CG steps a refinement step): refused with
+	# its residual, not passed on with a report that shows it
+	hodge-ops -q "$MESHES/torus.msh" | hodge-field 'y' 'z' 'x' > "$T/in2"
+	export PETSC_OPTIONS="-pc_type jacobi -ksp_max_it 2"
+	fails_cleanly 3 hodge-split -q --solver petsc -i "$T/in2"
+	unset PETSC_OPTIONS
+	[[ "$stderr" == "hodge-split: the petsc CG solve of the "*" system of "*" did not converge: refinement stopped at a relative residual of "* ]] ||
+		fail "$stderr"
 }
 
-@test "petsc: without PETSc built in, --solver petsc is a usage error naming the package" {
-	if ! hodge-split -q --solver petsc -N -i /dev/null -F /dev/null 2>&1 |
-	    grep -q 'not built in'; then
-		skip "PETSc is built in (this checks a make PETSC=0 build)"
-	fi
+@test "petsc: without the plugin, --solver petsc is a usage error saying where it was looked for, and mpirun with 2 ranks is refused on both" {
+	# HODGE_PLUGIN_DIR names where hodge-petsc.so is looked for: an
+	# empty directory is a build without it (make PETSC=0)
+	mkdir "$T/none"
+	export HODGE_PLUGIN_DIR="$T/none"
 	for c in hodge-split hodge-solve hodge-harm; do
 		fails_cleanly 2 "$c" -q --solver petsc -i /dev/null
-		[[ "$stderr" == "$c: --solver petsc: not built in (needs libpetsc-real-dev; make PETSC=0 was used); try '$c -h'" ]] ||
+		[[ "$stderr" == "$c: --solver petsc: not available (no hodge-petsc.so in HODGE_PLUGIN_DIR ($T/none)); try '$c -h'" ]] ||
 			fail "$stderr"
 	done
+	# the default solvers need no plugin
+	hodge-ops -q "$MESHES/torus.msh" | hodge-field 'y' 'z' 'x' |
+	    hodge-split -q > "$T/parts"
+	[ -s "$T/parts" ]
+	command -v mpirun > /dev/null || skip "no mpirun (Open MPI)"
+	run --separate-stderr timeout 300 mpirun -np 2 --oversubscribe \
+	    -x HODGE_PLUGIN_DIR hodge-split -q < /dev/null
+	assert_equal "$status" 2
+	assert_equal "$output" ""
+	[[ "$stderr" == *"hodge-split: started by mpirun on 2 ranks, but the PETSc solver that shares the work among them is not available: no hodge-petsc.so in HODGE_PLUGIN_DIR ($T/none)"* ]] ||
+		fail "$stderr"
 }

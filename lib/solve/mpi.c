@@ -1,8 +1,8 @@
 /*
  * mpi.c - MPI, initialised once per process for hypre (amg.c) and PETSc
- * (petsc.c), whichever needs it first, and finalized at exit.  Built
- * with HYPRE=1 or PETSC=1; without either there is no MPI and the
- * stubs say so.
+ * (the plugin petsc.c), whichever needs it first, and finalized at
+ * exit.  Built with HYPRE=1 (PETSC=1 needs it); without it there is no
+ * MPI and the stub says so.
  */
 #include <stdlib.h>
 
@@ -23,7 +23,7 @@ hodge_mpi_launched(void)
 	return 0;
 }
 
-#if !defined(HODGE_HYPRE) && !defined(HODGE_PETSC)
+#ifndef HODGE_HYPRE
 
 int
 hodge_mpi_once(hodge_ctx *c)

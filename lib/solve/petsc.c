@@ -2,9 +2,10 @@
  * petsc.c - CG preconditioned by hypre's BoomerAMG through PETSc
  * (PCGAMG where the PETSc build has no hypre), the matrix distributed
  * by rows over the ranks of mpirun, behind hodge_petsc so no other file
- * sees PETSc.  Built only with PETSC=1 (the default when Debian's
- * libpetsc-real-dev is installed); without it hodge_petsc_available()
- * is 0, the rest are stubs and mpirun changes nothing.
+ * sees PETSc.  Built with PETSC=1 (the default when Debian's
+ * libpetsc-real-dev is installed) into the plugin hodge-petsc.so, not
+ * into libhodge.a: solve/plugin.c loads it when a command needs it and
+ * reaches it through hodge_petsc_plugin_v1 alone.
  *
  * Under mpirun rank 0 runs the stage, reads the stream and writes it;
  * it alone assembles the systems.  The other ranks never touch a
@@ -28,53 +29,6 @@
 #include "impl.h"
 #include "hodge_stage.h"
 
-#ifndef HODGE_PETSC
-
-int
-hodge_petsc_available(void)
-{
-	return 0;
-}
-
-hodge_petsc *
-hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol, int *ranks)
-{
-	hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not built in (it "
-	    "needs libpetsc-real-dev; make PETSC=0 was used)");
-	return NULL;
-}
-
-int
-hodge_petsc_solve(hodge_ctx *c, hodge_petsc *p, double *B, int m,
-    double tol, long *iters)
-{
-	return hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not built in");
-}
-
-int
-hodge_petsc_vcycle(hodge_ctx *c, hodge_petsc *p, double *B, int m)
-{
-	return hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not built in");
-}
-
-void
-hodge_petsc_free(hodge_petsc *p)
-{
-}
-
-int
-hodge_petsc_start(void)
-{
-	return -1;
-}
-
-int
-hodge_petsc_finish(int rc)
-{
-	return rc;
-}
-
-#else
 
 #include <mpi.h>
 #include <petscksp.h>
@@ -326,14 +280,8 @@ column(hodge_petsc *p, double *full, double tol, long *iters)
 	return bad ? -1 : 0;
 }
 
-int
-hodge_petsc_available(void)
-{
-	return 1;
-}
-
-void
-hodge_petsc_free(hodge_petsc *p)
+static void
+p_free(hodge_petsc *p)
 {
 	cmd k = {CMD_FREE, 0, 0, 0, 0};
 
@@ -352,8 +300,8 @@ hodge_petsc_free(hodge_petsc *p)
 	free(p);
 }
 
-hodge_petsc *
-hodge_petsc_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks)
+static hodge_petsc *
+p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks)
 {
 	hodge_petsc *p;
 	hodge_csr U;
@@ -448,7 +396,7 @@ fail:
 	free(val);
 	free(nnzc);
 	free(nnzd);
-	hodge_petsc_free(p);
+	p_free(p);
 	return NULL;
 }
 
@@ -489,15 +437,15 @@ run(hodge_ctx *c, hodge_petsc *p, double *B, int m, double tol, long *iters)
 	return 0;
 }
 
-int
-hodge_petsc_solve(hodge_ctx *c, hodge_petsc *p, double *B, int m,
+static int
+p_solve(hodge_ctx *c, hodge_petsc *p, double *B, int m,
     double tol, long *iters)
 {
 	return run(c, p, B, m, tol, iters);
 }
 
-int
-hodge_petsc_vcycle(hodge_ctx *c, hodge_petsc *p, double *B, int m)
+static int
+p_vcycle(hodge_ctx *c, hodge_petsc *p, double *B, int m)
 {
 	return run(c, p, B, m, 0, NULL);
 }
@@ -606,8 +554,8 @@ serve(void)
 	}
 }
 
-int
-hodge_petsc_start(void)
+static int
+p_start(void)
 {
 	if (!hodge_mpi_launched())
 		return -1;
@@ -621,8 +569,8 @@ hodge_petsc_start(void)
 	return rank == 0 ? -1 : serve();
 }
 
-int
-hodge_petsc_finish(int rc)
+static int
+p_finish(int rc)
 {
 	int on = 0, off = 0;
 	cmd k = {CMD_QUIT, 0, 0, 0, 0};
@@ -643,4 +591,7 @@ hodge_petsc_finish(int rc)
 	return rc;
 }
 
-#endif
+/* What solve/plugin.c looks up. */
+const hodge_petsc_plugin hodge_petsc_plugin_v1 = {
+	p_setup, p_solve, p_vcycle, p_free, p_start, p_finish
+};

@@ -53,6 +53,10 @@ const char *const hodge_solver_name[HODGE_NSOLVERS] = {
  * steps, and the parts' orthogonality target is 1e-12. */
 #define HODGE_LU_RESID 1e-10
 
+/* The worst relative residual a CG backend (AMG, PETSc) may end with:
+ * refined, healthy solves end below 1e-13 (HODGE_RESID_FLOOR). */
+#define HODGE_CG_RESID 1e-8
+
 /* Relative residual asked of one AMG-CG solve; refinement does the rest. */
 #define HODGE_AMG_TOL 1e-10
 
@@ -545,6 +549,19 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 		    "residual of %.3g (UMFPACK rcond %.3g): it is nearly "
 		    "singular", n, n, c->pstep[0] ? " of " : "", c->pstep,
 		    s->info.resid, s->info.rcond);
+		goto out;
+	}
+	/* CG that stalled (a broken preconditioner, a system it does not
+	 * suit, PETSC_OPTIONS that cut it short) ends far above the floor
+	 * its refinement aims at: refused, not passed on with a report
+	 * line saying so */
+	if ((s->A || s->P) && s->info.resid > HODGE_CG_RESID) {
+		hodge_fail(c, HODGE_ENUM, "the %s CG solve of the %d x %d "
+		    "system%s%s did not converge: refinement stopped at a "
+		    "relative residual of %.3g after %ld iterations",
+		    hodge_solver_name[s->info.method], n, n,
+		    c->pstep[0] ? " of " : "", c->pstep, s->info.resid,
+		    s->info.iters);
 		goto out;
 	}
 	rc = 0;

@@ -256,12 +256,17 @@ hodge_cli_next(hodge_cli *cl, int argc, char **argv, const char **arg)
 				cl->status = HODGE_EUSAGE;
 				return -1;
 			}
-			if (!hodge_solver_available((hodge_solver_method)i)) {
-				int petsc = i == HODGE_SOLVER_PETSC;
+			if (i == HODGE_SOLVER_PETSC && !hodge_solver_available(
+			    HODGE_SOLVER_PETSC)) {
 				cl->status = hodge_cli_usage(cl, "--solver %s: "
-				    "not built in (needs %s; make %s=0 was used)",
-				    optarg, petsc ? "libpetsc-real-dev" :
-				    "libhypre-dev", petsc ? "PETSC" : "HYPRE");
+				    "not available (%s)", optarg,
+				    hodge_petsc_why());
+				return -1;
+			}
+			if (!hodge_solver_available((hodge_solver_method)i)) {
+				cl->status = hodge_cli_usage(cl, "--solver %s: "
+				    "not built in (needs libhypre-dev; make "
+				    "HYPRE=0 was used)", optarg);
 				return -1;
 			}
 			cl->solver = i;
