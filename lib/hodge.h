@@ -405,6 +405,9 @@ typedef struct hodge_solver_info {
 	                   * pinned system (0: another backend) */
 	int ranks;        /* petsc: the MPI ranks the system is
 	                   * distributed over (0: another backend) */
+	long halo[2];     /* petsc, ranks > 1: the ghost unknowns of all
+	                   * ranks (values one product sends), rows in
+	                   * contiguous blocks and as partitioned */
 } hodge_solver_info;
 
 int hodge_solver_available(hodge_solver_method m);

@@ -215,11 +215,12 @@ int hodge_mpi_launched(void);
  * hodge-petsc.so, loaded by solve/plugin.c when first needed).  Called
  * on rank 0; the other ranks take part from hodge_petsc_start
  * (hodge_stage.h).  Same contract as hodge_amg_*; *ranks: the ranks
- * the system is distributed over. */
+ * the system is distributed over; halo[2]: the ghost unknowns of all
+ * ranks, with rows in rank 0's contiguous blocks and as partitioned. */
 typedef struct hodge_petsc hodge_petsc;
 typedef struct hodge_petsc_plugin {
 	hodge_petsc *(*setup)(hodge_ctx *c, const hodge_csr *A, double tol,
-	    int *ranks);
+	    int *ranks, long *halo);
 	int (*solve)(hodge_ctx *c, hodge_petsc *p, double *B, int m,
 	    double tol, long *iters);
 	int (*vcycle)(hodge_ctx *c, hodge_petsc *p, double *B, int m);
@@ -229,7 +230,7 @@ typedef struct hodge_petsc_plugin {
 } hodge_petsc_plugin;
 int hodge_petsc_available(void);
 hodge_petsc *hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol,
-    int *ranks);
+    int *ranks, long *halo);
 int hodge_petsc_solve(hodge_ctx *c, hodge_petsc *p, double *B, int m,
     double tol, long *iters);
 int hodge_petsc_vcycle(hodge_ctx *c, hodge_petsc *p, double *B, int m);

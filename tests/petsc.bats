@@ -54,6 +54,15 @@ petsc_ok() {
 		petsc_ok "$T/rep2" "$T/err2" 2
 		run splitcheck routes "$T/out.2" "$T/out.c" 1e-10
 		[ "$status" -eq 0 ] || fail "$k-form, 2 ranks: $output"
+		# the rows as PT-Scotch partitions them: every system's halo
+		# at most that of contiguous blocks of the mesh's numbering,
+		# and under half of it for one at least (Gmsh's numbering)
+		awk 'match($0, /halo [0-9]+ \(blocks [0-9]+\)/) {
+			split(substr($0, RSTART, RLENGTH), a, /[ ()]+/)
+			n++; if (a[2] + 0 > a[4] + 0) bad = 1
+			if (2 * a[2] < a[4] + 0) half = 1 }
+		    END { exit !(n > 0 && !bad && half) }' "$T/err2" ||
+			fail "$(cat "$T/err2")"
 		# rank 1 wrote nothing: the stream is rank 0's alone
 		[ "$(tail -n 1 "$T/out.2")" = "$(tail -n 1 "$T/out.c")" ]
 		[ "$(wc -l < "$T/out.2")" = "$(wc -l < "$T/out.c")" ]

@@ -46,8 +46,14 @@ struct hodge_petsc {
 	double tol;
 	signed char *sign;    /* rank 0: E of hodge_amg_balance_signs */
 	int *rows, *first;    /* rank 0: each rank's row count, first row */
-	Mat A;
+	Mat A;                /* the rows as sent: contiguous blocks */
 	Vec b, x;
+	/* the rows as partitioned (size > 1): P A P^T, its vectors, and
+	 * the scatter from b's layout to theirs */
+	Mat B;
+	Vec pb, px;
+	VecScatter sc;
+	long halo[2];         /* ghost unknowns, all ranks: blocks, parts */
 	KSP ksp;
 	PC pc;
 	hodge_petsc *next;    /* a serving rank's systems */
@@ -72,6 +78,9 @@ static const char *const amg_opts[][2] = {
 	/* and on the coarsest level too, not PETSc's Gaussian elimination:
 	 * the singular systems are not pinned (solver.c) */
 	{"-pc_hypre_boomeramg_relax_type_coarse", "l1scaled-SOR/Jacobi"},
+	/* the rows of each system partitioned by PT-Scotch (Debian's
+	 * PETSc has no ParMETIS); "current" keeps rank 0's blocks */
+	{"-mat_partitioning_type", "ptscotch"},
 };
 
 /* The rows of rank r in a system of n: PETSC_DECIDE's split. */
@@ -190,9 +199,68 @@ static PetscErrorCode
 destroy(hodge_petsc *p)
 {
 	PetscCall(KSPDestroy(&p->ksp));
+	PetscCall(VecScatterDestroy(&p->sc));
+	PetscCall(MatDestroy(&p->B));
+	PetscCall(VecDestroy(&p->pb));
+	PetscCall(VecDestroy(&p->px));
 	PetscCall(MatDestroy(&p->A));
 	PetscCall(VecDestroy(&p->b));
 	PetscCall(VecDestroy(&p->x));
+	return 0;
+}
+
+/* Every rank: the ghost unknowns that M's products bring in, summed
+ * over the ranks (what one product sends, in values). */
+static PetscErrorCode
+halo(Mat M, long *all)
+{
+	Mat Ad, Ao;
+	const PetscInt *colmap;
+	PetscInt no;
+	long mine;
+
+	PetscCall(MatMPIAIJGetSeqAIJ(M, &Ad, &Ao, &colmap));
+	PetscCall(MatGetSize(Ao, NULL, &no));
+	mine = no;
+	PetscCallMPI(MPI_Allreduce(&mine, all, 1, MPI_LONG, MPI_SUM,
+	    PETSC_COMM_WORLD));
+	return 0;
+}
+
+/*
+ * Every rank: the rows of A moved to the ranks a partition of its graph
+ * gives them (PETSc's MatPartitioning, PT-Scotch by default), as B =
+ * P A P^T with vectors pb, px and the scatter from b to pb.  Contiguous
+ * blocks of rank 0's numbering cut the mesh where that numbering goes,
+ * which a mesher's order does not keep compact: the partition is what
+ * bounds the halo, hence the communication, at many ranks.
+ */
+static PetscErrorCode
+partition(hodge_petsc *p)
+{
+	MatPartitioning mp;
+	IS own, num, inv;
+	PetscInt *cnt;
+
+	PetscCall(MatPartitioningCreate(PETSC_COMM_WORLD, &mp));
+	PetscCall(MatPartitioningSetAdjacency(mp, p->A));
+	PetscCall(MatPartitioningSetFromOptions(mp));
+	PetscCall(MatPartitioningApply(mp, &own));
+	PetscCall(MatPartitioningDestroy(&mp));
+	/* the new number of each row, then the old row of each new one */
+	PetscCall(ISPartitioningToNumbering(own, &num));
+	PetscCall(PetscMalloc1(size, &cnt));
+	PetscCall(ISPartitioningCount(own, size, cnt));
+	PetscCall(ISDestroy(&own));
+	PetscCall(ISInvertPermutation(num, cnt[rank], &inv));
+	PetscCall(PetscFree(cnt));
+	PetscCall(ISDestroy(&num));
+	PetscCall(MatCreateSubMatrix(p->A, inv, inv, MAT_INITIAL_MATRIX,
+	    &p->B));
+	PetscCall(MatSetOption(p->B, MAT_SYMMETRIC, PETSC_TRUE));
+	PetscCall(MatCreateVecs(p->B, &p->px, &p->pb));
+	PetscCall(VecScatterCreate(p->b, inv, p->pb, NULL, &p->sc));
+	PetscCall(ISDestroy(&inv));
 	return 0;
 }
 
@@ -218,8 +286,14 @@ assemble(hodge_petsc *p, const PetscInt *cnt, const PetscInt *cols,
 	PetscCall(e);
 	PetscCall(MatSetOption(p->A, MAT_SYMMETRIC, PETSC_TRUE));
 	PetscCall(MatCreateVecs(p->A, &p->x, &p->b));
+	if (size > 1) {
+		PetscCall(halo(p->A, &p->halo[0]));
+		PetscCall(partition(p));
+		PetscCall(halo(p->B, &p->halo[1]));
+	}
 	PetscCall(KSPCreate(PETSC_COMM_WORLD, &p->ksp));
-	PetscCall(KSPSetOperators(p->ksp, p->A, p->A));
+	PetscCall(KSPSetOperators(p->ksp, p->B ? p->B : p->A,
+	    p->B ? p->B : p->A));
 	PetscCall(KSPSetType(p->ksp, KSPCG));
 	/* relative to |b| in the 2-norm, as amg.c's PCG */
 	PetscCall(KSPSetNormType(p->ksp, KSP_NORM_UNPRECONDITIONED));
@@ -262,13 +336,27 @@ column(hodge_petsc *p, double *full, double tol, long *iters)
 	else
 		memcpy(xb, full, (size_t)p->nloc * sizeof *xb);
 	bad |= VecRestoreArray(p->b, &xb) != 0;
+	if (p->B) {
+		bad |= VecScatterBegin(p->sc, p->b, p->pb, INSERT_VALUES,
+		    SCATTER_FORWARD) != 0;
+		bad |= VecScatterEnd(p->sc, p->b, p->pb, INSERT_VALUES,
+		    SCATTER_FORWARD) != 0;
+	}
 	if (iters) {
 		/* not converged is no error: refinement decides */
-		bad |= KSPSolve(p->ksp, p->b, p->x) != 0;
+		bad |= KSPSolve(p->ksp, p->B ? p->pb : p->b,
+		    p->B ? p->px : p->x) != 0;
 		bad |= KSPGetIterationNumber(p->ksp, &it) != 0;
 		*iters = it;
 	} else
-		bad |= PCApply(p->pc, p->b, p->x) != 0;
+		bad |= PCApply(p->pc, p->B ? p->pb : p->b,
+		    p->B ? p->px : p->x) != 0;
+	if (p->B) {
+		bad |= VecScatterBegin(p->sc, p->px, p->x, INSERT_VALUES,
+		    SCATTER_REVERSE) != 0;
+		bad |= VecScatterEnd(p->sc, p->px, p->x, INSERT_VALUES,
+		    SCATTER_REVERSE) != 0;
+	}
 	if (VecGetArrayRead(p->x, &xa) != 0)
 		return -1;
 	if (served)
@@ -301,7 +389,8 @@ p_free(hodge_petsc *p)
 }
 
 static hodge_petsc *
-p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks)
+p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks,
+    long *halo_out)
 {
 	hodge_petsc *p;
 	hodge_csr U;
@@ -388,6 +477,8 @@ p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks)
 	free(nnzc);
 	free(nnzd);
 	*ranks = size;
+	halo_out[0] = p->halo[0];
+	halo_out[1] = p->halo[1];
 	return p;
 fail:
 	hodge_csr_free(&U);

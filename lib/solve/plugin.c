@@ -105,14 +105,15 @@ hodge_petsc_available(void)
 }
 
 hodge_petsc *
-hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol, int *ranks)
+hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol, int *ranks,
+    long *halo)
 {
 	if (!load()) {
 		hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not "
 		    "available: %s", why);
 		return NULL;
 	}
-	return pl->setup(c, A, tol, ranks);
+	return pl->setup(c, A, tol, ranks, halo);
 }
 
 int

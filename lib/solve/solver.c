@@ -315,7 +315,7 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 		goto fail;
 	if (s->nr > 0 && m == HODGE_SOLVER_PETSC &&
 	    !(s->P = hodge_petsc_setup(c, &s->Lr, HODGE_AMG_TOL,
-	    &s->info.ranks)))
+	    &s->info.ranks, s->info.halo)))
 		goto fail;
 	/* the pinned system is non-singular exactly when ker L has the q
 	 * dimensions of K: a singular LU is a kernel the Betti numbers do
