@@ -114,6 +114,21 @@ petsc_ok() {
 	done
 }
 
+@test "petsc: hodge-harm's eigen-free bases with PETSc's solves at 1 and 2 ranks span CHOLMOD's" {
+	need_petsc
+	hodge-ops -q -s diagonal "$MESHES/torus-cavity-11k.msh" > "$T/ops"
+	hodge-harm -q -a free --solver cholmod < "$T/ops" > "$T/h.c"
+	hodge-harm -v -a free --solver petsc < "$T/ops" > "$T/h.1" 2> "$T/err1"
+	mpi2 hodge-harm -v -a free --solver petsc < "$T/ops" > "$T/h.2" \
+	    2> "$T/err2"
+	for r in 1 2; do
+		grep -q 'solve.*; petsc n .* ranks '"$r"' ' "$T/err$r" ||
+			fail "$(cat "$T/err$r")"
+		run "$PYTHON" "$TESTS/lib/check_harm.py" "$T/h.$r" "$T/h.c"
+		[ "$status" -eq 0 ] || fail "$r ranks: $output"
+	done
+}
+
 @test "petsc: refused on an indefinite star; a failing stage under mpirun exits with rank 0's status, stdout empty, no rank left waiting" {
 	need_petsc
 	hodge-ops -q -s circumcentric "$MESHES/torus.msh" > "$T/ops"

@@ -233,6 +233,12 @@ hodge_amg_setup(hodge_ctx *c, const hodge_csr *L, double tol)
 	HYPRE_BoomerAMGSetStrongThreshold(a->amg, 0.25);
 	HYPRE_BoomerAMGSetRelaxType(a->amg, 8);	/* symmetric l1-GS */
 	HYPRE_BoomerAMGSetNumSweeps(a->amg, 1);
+	/* the coarsest level relaxed too, not solved by hypre's Gaussian
+	 * elimination: the singular systems are not pinned, and a coarse
+	 * matrix with a kernel eliminated took the Galerkin Neumann vertex
+	 * Laplacian at 954K tets from 27 to 46 CG iterations (PETSc's
+	 * BoomerAMG, set up so, showed it) */
+	HYPRE_BoomerAMGSetCycleRelaxType(a->amg, 8, 3);
 	HYPRE_BoomerAMGSetTol(a->amg, 0.0);
 	HYPRE_BoomerAMGSetMaxIter(a->amg, 1);
 	HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, &a->pcg);

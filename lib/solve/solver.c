@@ -25,14 +25,20 @@ const char *const hodge_solver_name[HODGE_NSOLVERS] = {
 };
 
 /* Unknowns from which the automatic choice takes AMG, when built in.
- * Measured at 954K tets (scripts/bench, issue 7): the vertex Laplacians
- * (170K unknowns) 8 s of CPU with AMG against 19 s with CHOLMOD; the
- * tet-graph ones the same CPU, 2 GiB against 6.8 GiB. */
+ * Measured (Galerkin star, one field, factor + solve phases, 2026-12-22,
+ * after the coarsest level was relaxed instead of eliminated): the
+ * 1-form's vertex Laplacians at 23K tets (4.5K unknowns) 0.08 s with
+ * AMG against 0.10 s with CHOLMOD, 100K (17K) 0.29 against 0.60, 290K
+ * (50K) 0.39 against 2.17; the diagonal star's tet-graph ones at 23K
+ * 0.24 against 0.37, 100K 1.13 against 3.11; at 954K tets those took
+ * 2 GiB with AMG against 6.8 GiB.  Below some thousands CHOLMOD is as
+ * fast and needs no MPI. */
 #ifndef HODGE_AMG_FROM
-#define HODGE_AMG_FROM 100000
+#define HODGE_AMG_FROM 10000
 #endif
-/* ... and up to this many columns: at 954K tets a CHOLMOD factorization
- * costs what 4 AMG-CG solves of all columns cost. */
+/* ... and up to this many columns: 16 columns of the vertex Laplacians
+ * took 2.7 s with CHOLMOD against 3.9 s with AMG at 290K tets, 14.7
+ * against 12.5 s at 954K (2026-12-22). */
 #ifndef HODGE_AMG_MAXCOLS
 #define HODGE_AMG_MAXCOLS 4
 #endif

@@ -23,7 +23,7 @@ static const hodge_opt common[] = {
 	{'v', "verbose", NULL, "a line per phase on stderr: wall time and "
 	    "peak memory, and what each solver did"},
 	{HODGE_OPT_SOLVER_KEY, "solver", "name", "the scalar solves: auto "
-	    "(default: umfpack for an indefinite star, else amg from 100000 "
+	    "(default: umfpack for an indefinite star, else amg from 10000 "
 	    "unknowns and up to 4 columns), cholmod, amg, umfpack, petsc "
 	    "(distributed under mpirun)"},
 	{HODGE_OPT_BINARY_KEY, "binary", NULL, "write the stream's objects "
