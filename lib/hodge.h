@@ -380,14 +380,16 @@ void hodge_lu_free(hodge_lu *f);
  * c->indefinite is set); PETSC (CG with BoomerAMG through PETSc, built
  * in unless make PETSC=0; distributed over the ranks under mpirun,
  * hodge_petsc_start), which auto never takes and which is set up as AMG
- * is.  Refinement on the residual of the singular
+ * is; MUMPS (the distributed sparse Cholesky of MUMPS through PETSc, in
+ * the same plugin), set up on the pinned system as CHOLMOD is.  Refinement on the residual of the singular
  * system (long double) brings any of them to working precision.  The
  * weights w only choose the canonical solution: their magnitudes are
  * used, so an indefinite star's diagonal may be passed as it is.
  */
 typedef enum {
 	HODGE_SOLVER_AUTO = 0, HODGE_SOLVER_CHOLMOD, HODGE_SOLVER_AMG,
-	HODGE_SOLVER_UMFPACK, HODGE_SOLVER_PETSC, HODGE_NSOLVERS
+	HODGE_SOLVER_UMFPACK, HODGE_SOLVER_PETSC, HODGE_SOLVER_MUMPS,
+	HODGE_NSOLVERS
 } hodge_solver_method;
 extern const char *const hodge_solver_name[HODGE_NSOLVERS];
 typedef struct hodge_solver hodge_solver;

@@ -26,12 +26,14 @@ need_petsc() {
 	command -v mpirun > /dev/null || skip "no mpirun (Open MPI)"
 }
 
-# petsc_ok REPORT ERR RANKS: the exactness targets of the report, and
-# every solve of the -v log by PETSc over RANKS ranks
+# petsc_ok REPORT ERR RANKS [SOLVER]: the exactness targets of the
+# report, and every solve of the -v log by SOLVER (petsc) over RANKS
+# ranks
 petsc_ok() {
+	local sv=${4-petsc}
 	awk '$3 == "max_inner" && $4 > 1e-12 { bad = 1 } END { exit bad }' \
 	    "$1" || fail "max_inner: $(cat "$1")"
-	grep -q 'solve.*; petsc n .* ranks '"$3"' ' "$2" || fail "$(cat "$2")"
+	grep -q 'solve.*; '"$sv"' n .* ranks '"$3"' ' "$2" || fail "$(cat "$2")"
 	! grep -q 'solve.*; \(cholmod\|amg\|umfpack\) n' "$2" ||
 		fail "$(cat "$2")"
 	! grep -q 'ranks [^'"$3"']' "$2" || fail "$(cat "$2")"
@@ -66,6 +68,26 @@ petsc_ok() {
 		# rank 1 wrote nothing: the stream is rank 0's alone
 		[ "$(tail -n 1 "$T/out.2")" = "$(tail -n 1 "$T/out.c")" ]
 		[ "$(wc -l < "$T/out.2")" = "$(wc -l < "$T/out.c")" ]
+	done
+}
+
+@test "petsc: --solver mumps (MUMPS's Cholesky through PETSc) at 1 and 2 ranks gives CHOLMOD's parts, 1- and 2-forms" {
+	need_petsc
+	hodge-ops -q -s diagonal "$MESHES/torus-cavity-11k.msh" > "$T/ops"
+	for k in 1 2; do
+		hodge-field -k "$k" 'sin(3*x)*y+z' 'cos(2*y)*x' \
+		    'x*y*z+exp(z)' < "$T/ops" > "$T/in"
+		hodge-split -q --solver cholmod < "$T/in" > "$T/out.c"
+		hodge-split -v --solver mumps -r "$T/rep1" -i "$T/in" \
+		    > "$T/out.1" 2> "$T/err1"
+		petsc_ok "$T/rep1" "$T/err1" 1 mumps
+		mpi2 hodge-split -v --solver mumps -r "$T/rep2" -i "$T/in" \
+		    > "$T/out.2" 2> "$T/err2"
+		petsc_ok "$T/rep2" "$T/err2" 2 mumps
+		for r in 1 2; do
+			run splitcheck routes "$T/out.$r" "$T/out.c" 1e-10
+			[ "$status" -eq 0 ] || fail "$k-form, $r ranks: $output"
+		done
 	done
 }
 

@@ -42,6 +42,7 @@ typedef struct cmd {
 
 struct hodge_petsc {
 	int id, n, nloc;
+	int direct;           /* MUMPS's Cholesky (tol 0 at setup), not CG */
 	int announced;        /* rank 0: the others set it up too */
 	double tol;
 	signed char *sign;    /* rank 0: E of hodge_amg_balance_signs */
@@ -294,6 +295,17 @@ assemble(hodge_petsc *p, const PetscInt *cnt, const PetscInt *cols,
 	PetscCall(KSPCreate(PETSC_COMM_WORLD, &p->ksp));
 	PetscCall(KSPSetOperators(p->ksp, p->B ? p->B : p->A,
 	    p->B ? p->B : p->A));
+	if (p->direct) {
+		/* --solver mumps: MUMPS's distributed Cholesky of the
+		 * pinned system, one application a solve */
+		PetscCall(KSPSetType(p->ksp, KSPPREONLY));
+		PetscCall(KSPGetPC(p->ksp, &p->pc));
+		PetscCall(PCSetType(p->pc, PCCHOLESKY));
+		PetscCall(PCFactorSetMatSolverType(p->pc, MATSOLVERMUMPS));
+		PetscCall(KSPSetFromOptions(p->ksp));
+		PetscCall(KSPSetUp(p->ksp));
+		return 0;
+	}
 	PetscCall(KSPSetType(p->ksp, KSPCG));
 	/* relative to |b| in the 2-norm, as amg.c's PCG */
 	PetscCall(KSPSetNormType(p->ksp, KSP_NORM_UNPRECONDITIONED));
@@ -323,7 +335,7 @@ column(hodge_petsc *p, double *full, double tol, long *iters)
 	PetscInt it = 0;
 	int bad = 0;
 
-	if (tol > 0 && tol != p->tol) {
+	if (!p->direct && tol > 0 && tol != p->tol) {
 		bad |= KSPSetTolerances(p->ksp, tol, PETSC_DEFAULT,
 		    PETSC_DEFAULT, 500) != 0;
 		p->tol = tol;
@@ -413,6 +425,7 @@ p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks,
 	p->id = ++lastid;
 	p->n = n;
 	p->tol = tol;
+	p->direct = tol == 0;
 	p->nloc = share(n, 0);
 	if (hodge_csr_transpose(c, L, &U) < 0)
 		goto fail;
@@ -467,8 +480,9 @@ p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks,
 			MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
 	}
 	if (agree(assemble(p, cnt, cols, val) != 0)) {
-		hodge_fail(c, HODGE_ENUM, "PETSc: the setup of CG with "
-		    "BoomerAMG on the %d x %d system failed", n, n);
+		hodge_fail(c, HODGE_ENUM, "PETSc: the setup of %s on the "
+		    "%d x %d system failed", p->direct ? "MUMPS's Cholesky "
+		    "factorization" : "CG with BoomerAMG", n, n);
 		goto fail;
 	}
 	free(cnt);
@@ -517,8 +531,8 @@ run(hodge_ctx *c, hodge_petsc *p, double *B, int m, double tol, long *iters)
 			say(&k);
 		if (agree(column(p, bj, tol, iters ? &it : NULL) < 0))
 			return hodge_fail(c, HODGE_ENUM, "PETSc: the %s of "
-			    "the %d x %d system failed", iters ? "CG solve" :
-			    "V-cycle", n, n);
+			    "the %d x %d system failed", p->direct ? "MUMPS "
+			    "solve" : iters ? "CG solve" : "V-cycle", n, n);
 		if (iters)
 			*iters += it;
 		if (p->sign)
@@ -567,6 +581,7 @@ serve_setup(const cmd *k)
 	p->id = k->id;
 	p->n = k->n;
 	p->tol = k->tol;
+	p->direct = k->tol == 0;
 	p->nloc = share(k->n, rank);
 	p->next = systems;
 	systems = p;

@@ -21,7 +21,7 @@
 #include "impl.h"
 
 const char *const hodge_solver_name[HODGE_NSOLVERS] = {
-	"auto", "cholmod", "amg", "umfpack", "petsc"
+	"auto", "cholmod", "amg", "umfpack", "petsc", "mumps"
 };
 
 /* Unknowns from which the automatic choice takes AMG, when built in.
@@ -87,7 +87,7 @@ struct hodge_solver {
 int
 hodge_solver_available(hodge_solver_method m)
 {
-	if (m == HODGE_SOLVER_PETSC)
+	if (m == HODGE_SOLVER_PETSC || m == HODGE_SOLVER_MUMPS)
 		return hodge_petsc_available();
 	return m != HODGE_SOLVER_AMG || hodge_amg_available();
 }
@@ -257,12 +257,14 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 		    "(it needs libhypre-dev; make HYPRE=0 was used)");
 		return NULL;
 	}
-	if (m == HODGE_SOLVER_PETSC && !hodge_petsc_available()) {
+	if ((m == HODGE_SOLVER_PETSC || m == HODGE_SOLVER_MUMPS) &&
+	    !hodge_petsc_available()) {
 		hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not built in "
 		    "(it needs libpetsc-real-dev; make PETSC=0 was used)");
 		return NULL;
 	}
-	if (c->indefinite && (cg || m == HODGE_SOLVER_CHOLMOD)) {
+	if (c->indefinite && (cg || m == HODGE_SOLVER_CHOLMOD ||
+	    m == HODGE_SOLVER_MUMPS)) {
 		/* CG on an indefinite matrix may break down or stall, and
 		 * Cholesky has no pivot for a negative one: say so now */
 		hodge_fail(c, HODGE_ENUM, "--solver %s needs a definite "
@@ -319,8 +321,8 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	if (s->nr > 0 && m == HODGE_SOLVER_AMG &&
 	    !(s->A = hodge_amg_setup(c, &s->Lr, HODGE_AMG_TOL)))
 		goto fail;
-	if (s->nr > 0 && m == HODGE_SOLVER_PETSC &&
-	    !(s->P = hodge_petsc_setup(c, &s->Lr, HODGE_AMG_TOL,
+	if (s->nr > 0 && (m == HODGE_SOLVER_PETSC || m == HODGE_SOLVER_MUMPS) &&
+	    !(s->P = hodge_petsc_setup(c, &s->Lr, cg ? HODGE_AMG_TOL : 0,
 	    &s->info.ranks, s->info.halo)))
 		goto fail;
 	/* the pinned system is non-singular exactly when ker L has the q
@@ -393,8 +395,9 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
     double *resid, int *steps)
 {
 	int n = s->n, nr = s->nr, q = s->q, i, j, rc = -1, it, more;
-	int maxsteps = s->A || s->P ? 30 : 10;
-	double floor = s->A || s->P ? HODGE_RESID_FLOOR : 0;
+	int cg = s->info.tol > 0;  /* AMG or PETSc's CG */
+	int maxsteps = cg ? 30 : 10;
+	double floor = cg ? HODGE_RESID_FLOOR : 0;
 	const int *map = s->map;
 	double *Br = NULL, *B0 = NULL, *X = NULL, *R = NULL;
 	double *nb = NULL, *best = NULL, *last = NULL;
@@ -561,7 +564,7 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 	 * suit, PETSC_OPTIONS that cut it short) ends far above the floor
 	 * its refinement aims at: refused, not passed on with a report
 	 * line saying so */
-	if ((s->A || s->P) && s->info.resid > HODGE_CG_RESID) {
+	if (cg && s->info.resid > HODGE_CG_RESID) {
 		hodge_fail(c, HODGE_ENUM, "the %s CG solve of the %d x %d "
 		    "system%s%s did not converge: refinement stopped at a "
 		    "relative residual of %.3g after %ld iterations",

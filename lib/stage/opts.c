@@ -24,8 +24,8 @@ static const hodge_opt common[] = {
 	    "peak memory, and what each solver did"},
 	{HODGE_OPT_SOLVER_KEY, "solver", "name", "the scalar solves: auto "
 	    "(default: umfpack for an indefinite star, else amg from 10000 "
-	    "unknowns and up to 4 columns), cholmod, amg, umfpack, petsc "
-	    "(distributed under mpirun)"},
+	    "unknowns and up to 4 columns), cholmod, amg, umfpack, petsc, "
+	    "mumps (the last two distributed under mpirun)"},
 	{HODGE_OPT_BINARY_KEY, "binary", NULL, "write the stream's objects "
 	    "in binary (hodge.5; default: binary if the input was)"},
 	{HODGE_OPT_TEXT_KEY, "text", NULL, "write them as text (Matrix "
@@ -256,8 +256,9 @@ hodge_cli_next(hodge_cli *cl, int argc, char **argv, const char **arg)
 				cl->status = HODGE_EUSAGE;
 				return -1;
 			}
-			if (i == HODGE_SOLVER_PETSC && !hodge_solver_available(
-			    HODGE_SOLVER_PETSC)) {
+			if ((i == HODGE_SOLVER_PETSC ||
+			    i == HODGE_SOLVER_MUMPS) &&
+			    !hodge_solver_available((hodge_solver_method)i)) {
 				cl->status = hodge_cli_usage(cl, "--solver %s: "
 				    "not available (%s)", optarg,
 				    hodge_petsc_why());

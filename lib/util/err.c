@@ -193,9 +193,10 @@ hodge_phase(hodge_ctx *c, const char *name, const struct hodge_solver *what)
 				    i->tol, i->iters);
 			if (i->method == HODGE_SOLVER_UMFPACK)
 				fprintf(c->log, " rcond %.3g", i->rcond);
-			if (i->method == HODGE_SOLVER_PETSC)
+			if (i->method == HODGE_SOLVER_PETSC ||
+			    i->method == HODGE_SOLVER_MUMPS)
 				fprintf(c->log, " ranks %d", i->ranks);
-			if (i->method == HODGE_SOLVER_PETSC && i->ranks > 1)
+			if (i->ranks > 1)
 				fprintf(c->log, " halo %ld (blocks %ld)",
 				    i->halo[1], i->halo[0]);
 			fprintf(c->log, " refinement %d residual %.3g",
