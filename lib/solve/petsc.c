@@ -267,8 +267,9 @@ partition(hodge_petsc *p)
 
 /*
  * Every rank: its nloc rows (cnt entries each, global columns cols,
- * values val) as one distributed matrix, and CG with BoomerAMG on it,
- * set up.  The rows are copied: the arrays may go.
+ * values val) as one distributed matrix, partitioned when size > 1,
+ * and CG with BoomerAMG on it (MUMPS's Cholesky if p->direct), set up.
+ * The rows are copied: the arrays may go.
  */
 static PetscErrorCode
 assemble(hodge_petsc *p, const PetscInt *cnt, const PetscInt *cols,
