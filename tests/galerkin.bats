@@ -306,10 +306,6 @@ wpot_all() {
 }
 
 @test "galerkin: the 2-form tet-graph MINRES with one AMG V-cycle as preconditioner (--solver amg), refined, gives scipy's parts" {
-	# Open MPI's own leaks are suppressed by name (tests/lsan.supp),
-	# which needs whole stacks
-	[ "${HODGE_SANITIZE-}" != 1 ] ||
-		export ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0"
 	galstream torus-cavity.msh "$T/s"
 	if ! hodge-split -v --solver amg -f W -i "$T/s" 2> "$T/err" > "$T/p" &&
 	    grep -q 'not built in' "$T/err"; then

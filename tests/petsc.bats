@@ -19,10 +19,6 @@ need_petsc() {
 	    grep -q 'not available'; then
 		skip "built without PETSc (make PETSC=0, or no libpetsc-real-dev)"
 	fi
-	# Open MPI's own leaks are suppressed by name (tests/lsan.supp),
-	# which needs whole stacks
-	[ "${HODGE_SANITIZE-}" != 1 ] ||
-		export ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0"
 	command -v mpirun > /dev/null || skip "no mpirun (Open MPI)"
 }
 

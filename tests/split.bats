@@ -353,10 +353,6 @@ scipy.io.mmwrite('$T/V.mtx', V)"
 }
 
 @test "hodge-split --solver amg: the parts of CHOLMOD, few iterations on the tet graph (11K tets)" {
-	# Open MPI's own leaks are suppressed by name (tests/lsan.supp),
-	# which needs whole stacks
-	[ "${HODGE_SANITIZE-}" != 1 ] ||
-		export ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0"
 	hodge-ops -q -s diagonal "$MESHES/torus-cavity-11k.msh" > "$T/ops"
 	if hodge-split -q --solver amg -N -i "$T/ops" -F /dev/null 2>&1 |
 	    grep -q 'not built in'; then

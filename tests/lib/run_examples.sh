@@ -35,13 +35,9 @@ hodge-get.1)
 	cp "$MESHES/torus.msh" . ;;
 hodge-split.1)
 	# its mpirun example: Open MPI refuses root without these, and
-	# 2 ranks may be more than the machine's cores; under the
-	# sanitizers Open MPI's own leaks are suppressed by name
-	# (tests/lsan.supp), which needs whole stacks
+	# 2 ranks may be more than the machine's cores
 	export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
-	export OMPI_MCA_rmaps_base_oversubscribe=1
-	[ "${HODGE_SANITIZE-}" != 1 ] ||
-		export ASAN_OPTIONS="${ASAN_OPTIONS-}:fast_unwind_on_malloc=0" ;;
+	export OMPI_MCA_rmaps_base_oversubscribe=1 ;;
 hodge.5)
 	cp "$MESHES/torus.msh" .
 	"$PYTHON" -c 'import numpy, scipy.io
