@@ -177,6 +177,16 @@ petsc_ok() {
 	unset PETSC_OPTIONS
 	[[ "$stderr" == "hodge-split: the petsc CG solve of the "*" system of "*" did not converge: refinement stopped at a relative residual of "* ]] ||
 		fail "$stderr"
+	# a MUMPS factorization that fails (1 MB of working memory, too
+	# little at 11K tets): PETSc flags it instead of returning an error;
+	# refused with its reason
+	hodge-ops -q "$MESHES/torus-cavity-11k.msh" |
+	    hodge-field 'y' 'z' 'x' > "$T/in3"
+	export PETSC_OPTIONS="-mat_mumps_icntl_23 1"
+	fails_cleanly 3 hodge-split -q --solver mumps -i "$T/in3"
+	unset PETSC_OPTIONS
+	[[ "$stderr" == "hodge-split: PETSc: the setup of MUMPS's Cholesky factorization on the "*" system failed (FACTOR_OTHER)"* ]] ||
+		fail "$stderr"
 }
 
 @test "petsc: without the plugin, --solver petsc is a usage error saying where it was looked for, and mpirun with 2 ranks is refused on both" {

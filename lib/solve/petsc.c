@@ -61,6 +61,7 @@ struct hodge_petsc {
 };
 
 static int rank, size = 1;
+static const char *failure;   /* what PETSc said went wrong, this rank */
 static int served;            /* started by hodge_petsc_start, size > 1 */
 static int lastid;
 static hodge_petsc *systems;  /* on a serving rank */
@@ -265,6 +266,19 @@ partition(hodge_petsc *p)
 	return 0;
 }
 
+/* Whether pc failed (its set-up, a factorization, an application),
+ * which PETSc flags rather than returns; failure says how. */
+static int
+pc_failed(PC pc)
+{
+	PCFailedReason r = PC_NOERROR;
+
+	if (PCGetFailedReason(pc, &r) != 0 || r == PC_NOERROR)
+		return 0;
+	failure = PCFailedReasons[r];
+	return 1;
+}
+
 /*
  * Every rank: its nloc rows (cnt entries each, global columns cols,
  * values val) as one distributed matrix, partitioned when size > 1,
@@ -305,7 +319,8 @@ assemble(hodge_petsc *p, const PetscInt *cnt, const PetscInt *cols,
 		PetscCall(PCFactorSetMatSolverType(p->pc, MATSOLVERMUMPS));
 		PetscCall(KSPSetFromOptions(p->ksp));
 		PetscCall(KSPSetUp(p->ksp));
-		return 0;
+		/* a failed factorization is a flag, not an error code */
+		return pc_failed(p->pc) ? PETSC_ERR_LIB : 0;
 	}
 	PetscCall(KSPSetType(p->ksp, KSPCG));
 	/* relative to |b| in the 2-norm, as amg.c's PCG */
@@ -356,14 +371,28 @@ column(hodge_petsc *p, double *full, double tol, long *iters)
 		    SCATTER_FORWARD) != 0;
 	}
 	if (iters) {
-		/* not converged is no error: refinement decides */
+		KSPConvergedReason r = KSP_CONVERGED_ITERATING;
+
+		/* CG not converged is no error, refinement decides; a
+		 * preconditioner or factor that failed, or a direct solve
+		 * that did not finish, is (PETSc flags those, at 954K tets
+		 * once for MUMPS on 2 ranks: the solution came back 0) */
 		bad |= KSPSolve(p->ksp, p->B ? p->pb : p->b,
 		    p->B ? p->px : p->x) != 0;
 		bad |= KSPGetIterationNumber(p->ksp, &it) != 0;
+		bad |= KSPGetConvergedReason(p->ksp, &r) != 0;
+		if (r == KSP_DIVERGED_PC_FAILED || r == KSP_DIVERGED_NANORINF ||
+		    (p->direct && r < 0)) {
+			bad = 1;
+			if (!pc_failed(p->pc))
+				failure = KSPConvergedReasons[r];
+		}
 		*iters = it;
-	} else
+	} else {
 		bad |= PCApply(p->pc, p->B ? p->pb : p->b,
 		    p->B ? p->px : p->x) != 0;
+		bad |= pc_failed(p->pc);
+	}
 	if (p->B) {
 		bad |= VecScatterBegin(p->sc, p->px, p->x, INSERT_VALUES,
 		    SCATTER_REVERSE) != 0;
@@ -482,8 +511,9 @@ p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks,
 	}
 	if (agree(assemble(p, cnt, cols, val) != 0)) {
 		hodge_fail(c, HODGE_ENUM, "PETSc: the setup of %s on the "
-		    "%d x %d system failed", p->direct ? "MUMPS's Cholesky "
-		    "factorization" : "CG with BoomerAMG", n, n);
+		    "%d x %d system failed (%s)", p->direct ? "MUMPS's "
+		    "Cholesky factorization" : "CG with BoomerAMG", n, n,
+		    failure ? failure : "on another rank");
 		goto fail;
 	}
 	free(cnt);
@@ -532,8 +562,9 @@ run(hodge_ctx *c, hodge_petsc *p, double *B, int m, double tol, long *iters)
 			say(&k);
 		if (agree(column(p, bj, tol, iters ? &it : NULL) < 0))
 			return hodge_fail(c, HODGE_ENUM, "PETSc: the %s of "
-			    "the %d x %d system failed", p->direct ? "MUMPS "
-			    "solve" : iters ? "CG solve" : "V-cycle", n, n);
+			    "the %d x %d system failed (%s)", p->direct ?
+			    "MUMPS solve" : iters ? "CG solve" : "V-cycle", n,
+			    n, failure ? failure : "on another rank");
 		if (iters)
 			*iters += it;
 		if (p->sign)

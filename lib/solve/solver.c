@@ -396,6 +396,8 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 {
 	int n = s->n, nr = s->nr, q = s->q, i, j, rc = -1, it, more;
 	int cg = s->info.tol > 0;  /* AMG or PETSc's CG */
+	/* the backends whose failures can come back as a wrong answer */
+	int checked = cg || s->info.method == HODGE_SOLVER_MUMPS;
 	int maxsteps = cg ? 30 : 10;
 	double floor = cg ? HODGE_RESID_FLOOR : 0;
 	const int *map = s->map;
@@ -561,16 +563,16 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 		goto out;
 	}
 	/* CG that stalled (a broken preconditioner, a system it does not
-	 * suit, PETSC_OPTIONS that cut it short) ends far above the floor
-	 * its refinement aims at: refused, not passed on with a report
-	 * line saying so */
-	if (cg && s->info.resid > HODGE_CG_RESID) {
-		hodge_fail(c, HODGE_ENUM, "the %s CG solve of the %d x %d "
-		    "system%s%s did not converge: refinement stopped at a "
-		    "relative residual of %.3g after %ld iterations",
-		    hodge_solver_name[s->info.method], n, n,
-		    c->pstep[0] ? " of " : "", c->pstep, s->info.resid,
-		    s->info.iters);
+	 * suit, PETSC_OPTIONS that cut it short), or a MUMPS solve gone
+	 * wrong, ends far above the floor refinement aims at: refused, not
+	 * passed on with a report line saying so */
+	if (checked && s->info.resid > HODGE_CG_RESID) {
+		hodge_fail(c, HODGE_ENUM, "the %s %s of the %d x %d system%s%s "
+		    "did not converge: refinement stopped at a relative "
+		    "residual of %.3g after %ld iterations",
+		    hodge_solver_name[s->info.method], cg ? "CG solve" :
+		    "solve", n, n, c->pstep[0] ? " of " : "", c->pstep,
+		    s->info.resid, s->info.iters);
 		goto out;
 	}
 	rc = 0;
