@@ -80,7 +80,8 @@ struct hodge_solver {
 	hodge_amg *A;
 	double *d;            /* AMG solves D L D (NULL: L itself) */
 	hodge_lu *U;
-	hodge_petsc *P;       /* PETSc's CG, set up as AMG's (d, no pins) */
+	hodge_petsc *P;       /* PETSc's CG, set up as AMG's (d, no pins),
+	                       * or MUMPS on the pinned system */
 	hodge_solver_info info;
 };
 
@@ -255,12 +256,6 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	if (m == HODGE_SOLVER_AMG && !hodge_amg_available()) {
 		hodge_fail(c, HODGE_EUSAGE, "the AMG solver is not built in "
 		    "(it needs libhypre-dev; make HYPRE=0 was used)");
-		return NULL;
-	}
-	if ((m == HODGE_SOLVER_PETSC || m == HODGE_SOLVER_MUMPS) &&
-	    !hodge_petsc_available()) {
-		hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not built in "
-		    "(it needs libpetsc-real-dev; make PETSC=0 was used)");
 		return NULL;
 	}
 	if (c->indefinite && (cg || m == HODGE_SOLVER_CHOLMOD ||
@@ -567,12 +562,15 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 	 * wrong, ends far above the floor refinement aims at: refused, not
 	 * passed on with a report line saying so */
 	if (checked && s->info.resid > HODGE_CG_RESID) {
+		char its[48] = "";
+		if (cg)
+			snprintf(its, sizeof its, " after %ld iterations",
+			    s->info.iters);
 		hodge_fail(c, HODGE_ENUM, "the %s %s of the %d x %d system%s%s "
 		    "did not converge: refinement stopped at a relative "
-		    "residual of %.3g after %ld iterations",
-		    hodge_solver_name[s->info.method], cg ? "CG solve" :
-		    "solve", n, n, c->pstep[0] ? " of " : "", c->pstep,
-		    s->info.resid, s->info.iters);
+		    "residual of %.3g%s", hodge_solver_name[s->info.method],
+		    cg ? "CG solve" : "solve", n, n, c->pstep[0] ? " of " : "",
+		    c->pstep, s->info.resid, its);
 		goto out;
 	}
 	rc = 0;
