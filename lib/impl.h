@@ -202,6 +202,11 @@ void hodge_amg_free(hodge_amg *a);
  * (*balanced 1) or none exists (*balanced 0). */
 signed char *hodge_amg_balance_signs(hodge_ctx *c, const hodge_csr *L,
     const hodge_csr *U, int *balanced);
+/* The whole rows of E L E from L's lower triangle, E those signs
+ * (*sign, NULL if none): cnt[i] entries in row i, cols and val row by
+ * row (solve/amg.c, for hypre's IJ and PETSc's AIJ matrices). */
+int hodge_amg_rows(hodge_ctx *c, const hodge_csr *L, signed char **sign,
+    int *balanced, int **cnt, int **cols, double **val);
 
 /* MPI for hypre and PETSc (solve/mpi.c): initialised once, as an
  * isolated singleton unless a launcher (mpirun) started the process,

@@ -35,23 +35,32 @@ petsc_ok() {
 	! grep -q 'ranks [^'"$3"']' "$2" || fail "$(cat "$2")"
 }
 
+# split12 SOLVER K [INPUT...]: a K-form on $T/ops as $T/in, split by
+# CHOLMOD ($T/out.c) and by SOLVER in one process and on 2 ranks ($T/out.R,
+# -v log $T/errR, report $T/repR), from stdin or from INPUT (-i FILE);
+# each run checked by petsc_ok and its parts equal to CHOLMOD's to 1e-10
+split12() {
+	local sv=$1 k=$2 r
+	shift 2
+	hodge-field -k "$k" 'sin(3*x)*y+z' 'cos(2*y)*x' 'x*y*z+exp(z)' \
+	    < "$T/ops" > "$T/in"
+	hodge-split -q --solver cholmod < "$T/in" > "$T/out.c"
+	hodge-split -v --solver "$sv" -r "$T/rep1" "$@" < "$T/in" \
+	    > "$T/out.1" 2> "$T/err1"
+	mpi2 hodge-split -v --solver "$sv" -r "$T/rep2" "$@" < "$T/in" \
+	    > "$T/out.2" 2> "$T/err2"
+	for r in 1 2; do
+		petsc_ok "$T/rep$r" "$T/err$r" "$r" "$sv"
+		run splitcheck routes "$T/out.$r" "$T/out.c" 1e-10
+		[ "$status" -eq 0 ] || fail "$sv, $k-form, $r ranks: $output"
+	done
+}
+
 @test "petsc: hodge-split of 1- and 2-forms (diagonal star) at 1 and 2 ranks gives CHOLMOD's parts" {
 	need_petsc
 	hodge-ops -q -s diagonal "$MESHES/torus-cavity-11k.msh" > "$T/ops"
 	for k in 1 2; do
-		hodge-field -k "$k" 'sin(3*x)*y+z' 'cos(2*y)*x' \
-		    'x*y*z+exp(z)' < "$T/ops" > "$T/in"
-		hodge-split -q --solver cholmod < "$T/in" > "$T/out.c"
-		hodge-split -v --solver petsc -r "$T/rep1" < "$T/in" \
-		    > "$T/out.1" 2> "$T/err1"
-		petsc_ok "$T/rep1" "$T/err1" 1
-		run splitcheck routes "$T/out.1" "$T/out.c" 1e-10
-		[ "$status" -eq 0 ] || fail "$k-form, 1 rank: $output"
-		mpi2 hodge-split -v --solver petsc -r "$T/rep2" < "$T/in" \
-		    > "$T/out.2" 2> "$T/err2"
-		petsc_ok "$T/rep2" "$T/err2" 2
-		run splitcheck routes "$T/out.2" "$T/out.c" 1e-10
-		[ "$status" -eq 0 ] || fail "$k-form, 2 ranks: $output"
+		split12 petsc "$k"
 		# the rows as PT-Scotch partitions them: every system's halo
 		# at most that of contiguous blocks of the mesh's numbering,
 		# and under half of it for one at least (Gmsh's numbering)
@@ -71,19 +80,7 @@ petsc_ok() {
 	need_petsc
 	hodge-ops -q -s diagonal "$MESHES/torus-cavity-11k.msh" > "$T/ops"
 	for k in 1 2; do
-		hodge-field -k "$k" 'sin(3*x)*y+z' 'cos(2*y)*x' \
-		    'x*y*z+exp(z)' < "$T/ops" > "$T/in"
-		hodge-split -q --solver cholmod < "$T/in" > "$T/out.c"
-		hodge-split -v --solver mumps -r "$T/rep1" -i "$T/in" \
-		    > "$T/out.1" 2> "$T/err1"
-		petsc_ok "$T/rep1" "$T/err1" 1 mumps
-		mpi2 hodge-split -v --solver mumps -r "$T/rep2" -i "$T/in" \
-		    > "$T/out.2" 2> "$T/err2"
-		petsc_ok "$T/rep2" "$T/err2" 2 mumps
-		for r in 1 2; do
-			run splitcheck routes "$T/out.$r" "$T/out.c" 1e-10
-			[ "$status" -eq 0 ] || fail "$k-form, $r ranks: $output"
-		done
+		split12 mumps "$k" -i "$T/in"
 	done
 }
 

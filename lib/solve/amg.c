@@ -79,6 +79,62 @@ hodge_amg_balance_signs(hodge_ctx *c, const hodge_csr *L, const hodge_csr *U,
 	return e;
 }
 
+/*
+ * The whole rows of E L E, E = *sign of hodge_amg_balance_signs (NULL:
+ * none needed or none exists, *balanced says which), from L's lower
+ * triangle: L + L^T - diag, row by row, cnt[i] entries in row i, for
+ * the backends that take whole rows (hypre's IJ matrices, PETSc's AIJ).
+ */
+int
+hodge_amg_rows(hodge_ctx *c, const hodge_csr *L, signed char **sign,
+    int *balanced, int **cnt, int **cols, double **val)
+{
+	hodge_csr U;
+	const signed char *e;
+	int n = L->nrows, i;
+	long t, nnz = 2 * L->p[n];
+
+	*cnt = *cols = NULL;
+	*val = NULL;
+	if (hodge_csr_transpose(c, L, &U) < 0)
+		return -1;
+	e = *sign = hodge_amg_balance_signs(c, L, &U, balanced);
+	if (!*sign && c->status != HODGE_OK)
+		goto fail;
+	*cnt = hodge_malloc(c, n + 1, sizeof **cnt);
+	*cols = hodge_malloc(c, nnz + 1, sizeof **cols);
+	*val = hodge_malloc(c, nnz + 1, sizeof **val);
+	if (!*cnt || !*cols || !*val)
+		goto fail;
+	for (nnz = 0, i = 0; i < n; i++) {
+		long k0 = nnz;
+		for (t = L->p[i]; t < L->p[i + 1]; t++) {
+			(*cols)[nnz] = L->j[t];
+			(*val)[nnz++] = e ? L->x[t] * e[i] * e[L->j[t]] :
+			    L->x[t];
+		}
+		for (t = U.p[i]; t < U.p[i + 1]; t++)
+			if (U.j[t] != i) {
+				(*cols)[nnz] = U.j[t];
+				(*val)[nnz++] = e ? U.x[t] * e[i] * e[U.j[t]] :
+				    U.x[t];
+			}
+		(*cnt)[i] = (int)(nnz - k0);
+	}
+	hodge_csr_free(&U);
+	return 0;
+fail:
+	hodge_csr_free(&U);
+	free(*sign);
+	free(*cnt);
+	free(*cols);
+	free(*val);
+	*sign = NULL;
+	*cnt = *cols = NULL;
+	*val = NULL;
+	return -1;
+}
+
 #ifndef HODGE_HYPRE
 
 int
@@ -161,50 +217,22 @@ hodge_amg *
 hodge_amg_setup(hodge_ctx *c, const hodge_csr *L, double tol)
 {
 	hodge_amg *a;
-	hodge_csr U;
 	int n = L->nrows, i, *cnt = NULL, *rows = NULL, *cols = NULL;
+	int balanced;
 	double *val = NULL;
-	long t, nnz;
 
 	if (hodge_mpi_once(c) < 0 || !(a = hodge_calloc(c, 1, sizeof *a)))
 		return NULL;
 	a->n = n;
 	a->tol = tol;
-	/* the full matrix from its lower triangle: L + L^T - diag */
-	if (hodge_csr_transpose(c, L, &U) < 0) {
-		free(a);
-		return NULL;
-	}
-	{
-		int balanced;
-		a->sign = hodge_amg_balance_signs(c, L, &U, &balanced);
-		if (!a->sign && c->status != HODGE_OK)
-			goto fail;
-		a->balanced = balanced;
-	}
-	nnz = 2 * L->p[n];
-	cnt = hodge_malloc(c, n + 1, sizeof *cnt);
-	rows = hodge_malloc(c, n + 1, sizeof *rows);
-	cols = hodge_malloc(c, nnz + 1, sizeof *cols);
-	val = hodge_malloc(c, nnz + 1, sizeof *val);
-	if (!cnt || !rows || !cols || !val)
+	if (hodge_amg_rows(c, L, &a->sign, &balanced, &cnt, &cols,
+	    &val) < 0)
 		goto fail;
-	for (nnz = 0, i = 0; i < n; i++) {
-		long k0 = nnz;
+	a->balanced = balanced;
+	if (!(rows = hodge_malloc(c, n + 1, sizeof *rows)))
+		goto fail;
+	for (i = 0; i < n; i++)
 		rows[i] = i;
-		for (t = L->p[i]; t < L->p[i + 1]; t++) {
-			cols[nnz] = L->j[t];
-			val[nnz++] = a->sign ? L->x[t] * a->sign[i] *
-			    a->sign[L->j[t]] : L->x[t];
-		}
-		for (t = U.p[i]; t < U.p[i + 1]; t++)
-			if (U.j[t] != i) {
-				cols[nnz] = U.j[t];
-				val[nnz++] = a->sign ? U.x[t] * a->sign[i] *
-				    a->sign[U.j[t]] : U.x[t];
-			}
-		cnt[i] = (int)(nnz - k0);
-	}
 	HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, n - 1, 0, n - 1, &a->ij);
 	HYPRE_IJMatrixSetObjectType(a->ij, HYPRE_PARCSR);
 	HYPRE_IJMatrixInitialize(a->ij);
@@ -258,14 +286,12 @@ hodge_amg_setup(hodge_ctx *c, const hodge_csr *L, double tol)
 	free(rows);
 	free(cols);
 	free(val);
-	hodge_csr_free(&U);
 	return a;
 fail:
 	free(cnt);
 	free(rows);
 	free(cols);
 	free(val);
-	hodge_csr_free(&U);
 	hodge_amg_free(a);
 	return NULL;
 }

@@ -33,6 +33,13 @@
 #include <mpi.h>
 #include <petscksp.h>
 
+/* hodge_amg_rows gives int indices and double values, which PETSc takes
+ * as they are only in a build with 32-bit indices and real scalars (as
+ * Debian's libpetsc-real-dev is) */
+#if defined(PETSC_USE_64BIT_INDICES) || defined(PETSC_USE_COMPLEX)
+#error "the PETSc backend needs 32-bit PetscInt and real PetscScalar"
+#endif
+
 /* The commands of rank 0 to the others, broadcast. */
 enum { CMD_INIT = 1, CMD_SETUP, CMD_SOLVE, CMD_APPLY, CMD_FREE, CMD_QUIT };
 typedef struct cmd {
@@ -435,14 +442,12 @@ p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks,
     long *halo_out)
 {
 	hodge_petsc *p;
-	hodge_csr U;
 	int n = L->nrows, i, r, balanced, *nnzc = NULL, *nnzd = NULL;
 	PetscInt *cnt = NULL, *cols = NULL;
 	PetscScalar *val = NULL;
-	long t, nnz = 2 * (long)L->p[n];
+	long nnz = 2 * (long)L->p[n];
 	cmd k = {CMD_SETUP, 0, n, 0, tol};
 
-	memset(&U, 0, sizeof U);
 	if (begin(c) < 0)
 		return NULL;
 	if (nnz > INT_MAX) {
@@ -457,37 +462,14 @@ p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks,
 	p->tol = tol;
 	p->direct = tol == 0;
 	p->nloc = share(n, 0);
-	if (hodge_csr_transpose(c, L, &U) < 0)
+	if (hodge_amg_rows(c, L, &p->sign, &balanced, &cnt, &cols, &val) < 0)
 		goto fail;
-	p->sign = hodge_amg_balance_signs(c, L, &U, &balanced);
-	if (!p->sign && c->status != HODGE_OK)
-		goto fail;
-	cnt = hodge_malloc(c, n + 1, sizeof *cnt);
-	cols = hodge_malloc(c, nnz + 1, sizeof *cols);
-	val = hodge_malloc(c, nnz + 1, sizeof *val);
 	p->rows = hodge_malloc(c, size, sizeof *p->rows);
 	p->first = hodge_malloc(c, size, sizeof *p->first);
 	nnzc = hodge_malloc(c, size, sizeof *nnzc);
 	nnzd = hodge_malloc(c, size, sizeof *nnzd);
-	if (!cnt || !cols || !val || !p->rows || !p->first || !nnzc || !nnzd)
+	if (!p->rows || !p->first || !nnzc || !nnzd)
 		goto fail;
-	/* the full rows from the lower triangle, L + L^T - diag, E L E */
-	for (nnz = 0, i = 0; i < n; i++) {
-		long k0 = nnz;
-		for (t = L->p[i]; t < L->p[i + 1]; t++) {
-			cols[nnz] = L->j[t];
-			val[nnz++] = p->sign ? L->x[t] * p->sign[i] *
-			    p->sign[L->j[t]] : L->x[t];
-		}
-		for (t = U.p[i]; t < U.p[i + 1]; t++)
-			if (U.j[t] != i) {
-				cols[nnz] = U.j[t];
-				val[nnz++] = p->sign ? U.x[t] * p->sign[i] *
-				    p->sign[U.j[t]] : U.x[t];
-			}
-		cnt[i] = (PetscInt)(nnz - k0);
-	}
-	hodge_csr_free(&U);
 	for (r = 0; r < size; r++) {
 		p->rows[r] = share(n, r);
 		p->first[r] = first_row(n, r);
@@ -526,7 +508,6 @@ p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks,
 	halo_out[1] = p->halo[1];
 	return p;
 fail:
-	hodge_csr_free(&U);
 	free(cnt);
 	free(cols);
 	free(val);
