@@ -23,6 +23,7 @@ static const hodge_opt table[] = {
 	    "data)"},
 	HODGE_OPT_INPUT,
 	HODGE_OPT_NEW,
+	HODGE_OPT_OUTPUT,
 	{0}
 };
 
@@ -59,9 +60,10 @@ static int
 parse(int argc, char **argv, hodge_field_args *o)
 {
 	/* options first: "y -x 0" are three expressions, not an option */
-	hodge_cli cl = {prog, "[-Nq] [-k 1|2] [-n name] [-i file] vx vy vz "
-	    "[vx vy vz ...]\n       hodge-field [-Nq] [-k 0..3] [-n name] "
-	    "[-i file] -P file | -C file", "  vx vy vz  one vector field: three "
+	hodge_cli cl = {prog, "[-Nq] [-k 1|2] [-n name] [-i file] [-o file] "
+	    "vx vy vz\n       [vx vy vz ...]\n       hodge-field [-Nq] [-k 0..3] "
+	    "[-n name] [-i file] [-o file]\n       -P file | -C file",
+	    "  vx vy vz  one vector field: three "
 	    "expressions in x, y, z with numbers,\n            pi, + - * / ^ "
 	    "( ), sin cos tan exp log sqrt abs; put -- before\n            a "
 	    "first expression that starts with -\n", table, 0, -1, NULL, 1};
@@ -108,6 +110,7 @@ parse(int argc, char **argv, hodge_field_args *o)
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
 	o->binary = cl.binary;
+	o->output = cl.output;
 	memcpy(o->expr, cl.operand, sizeof o->expr);
 	o->nexpr = cl.noperand;
 	if (o->data && o->nexpr)

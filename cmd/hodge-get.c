@@ -14,14 +14,15 @@ static const hodge_opt table[] = {
 	{'d', "dir", "dir", "write each object (or each named one) to "
 	    "dir/NAME.mtx"},
 	HODGE_OPT_INPUT,
+	HODGE_OPT_OUTPUT,
 	{0}
 };
 
 static int
 parse(int argc, char **argv, hodge_get_args *op)
 {
-	hodge_cli cl = {prog, "[-i file] name ... | -l [-i file] | -d dir "
-	    "[-i file] [name ...]", NULL, table, 0, -1, NULL, 0};
+	hodge_cli cl = {prog, "[-i file] [-o file] name ... | -l [-i file] [-o file]\n"
+	    "       | -d dir [-i file] [name ...]", NULL, table, 0, -1, NULL, 0};
 	const char *arg;
 	int ch, k;
 
@@ -44,6 +45,7 @@ parse(int argc, char **argv, hodge_get_args *op)
 	op->verbose = cl.verbose;
 	op->solver = cl.solver;
 	op->binary = cl.binary;
+	op->output = cl.output;
 	memcpy(op->names, cl.operand, sizeof op->names);
 	op->nnames = cl.noperand;
 	if (op->list && op->dir)

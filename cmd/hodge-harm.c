@@ -15,6 +15,7 @@ static const char *prog = "hodge-harm";
 static const hodge_opt table[] = {
 	HODGE_OPT_INPUT,
 	HODGE_OPT_NEW,
+	HODGE_OPT_OUTPUT,
 	{'a', "route", "route", "eigen (ARPACK, default) or free (no "
 	    "eigensolve)"},
 	{'S', "spectrum", "N", "write the N lowest eigenpairs of each L_kX "
@@ -36,7 +37,7 @@ parse(int argc, char **argv, hodge_harm_args *o)
 {
 	static const char *const routes[] = {"eigen", "free"};
 	hodge_cli cl = {prog, "[-Nq] [-a eigen|free] [-S N] "
-	    "[-b X=tags ... | -B object]\n       [-i file] [spec ...]",
+	    "[-b X=tags ... | -B object]\n       [-i file] [-o file] [spec ...]",
 	    "  spec  kX, k = 0..3, X = t or n; default: 1t 1n 2t 2n; with "
 	    "-b or -B, k = 1, 2\n        and kt is ker L_{k,N} (h_t), kn "
 	    "ker L_{k,N+U} (h_n)\n", table, 0, -1, NULL, 0};
@@ -75,6 +76,7 @@ parse(int argc, char **argv, hodge_harm_args *o)
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
 	o->binary = cl.binary;
+	o->output = cl.output;
 	for (i = 0; i < cl.noperand; i++) {
 		if ((x = hodge_cli_laplacian(&cl, cl.operand[i], "tn", &k)) < 0)
 			return HODGE_EUSAGE;

@@ -12,6 +12,7 @@ static const char *prog = "hodge-lap";
 static const hodge_opt table[] = {
 	HODGE_OPT_INPUT,
 	HODGE_OPT_NEW,
+	HODGE_OPT_OUTPUT,
 	{'b', "boundary", "n=tags", "region A of the A Laplacians: the "
 	    "boundary faces with these tags (face_tag); the others are T "
 	    "(-b t=tags may name them)"},
@@ -29,7 +30,7 @@ parse(int argc, char **argv, hodge_lap_args *o)
 	static const hodge_bc bcs[3] = {HODGE_BC_TANGENTIAL, HODGE_BC_NORMAL,
 	    HODGE_BC_REGION};
 	hodge_cli cl = {prog, "[-Nq] [-b n=tags | -B object] [-i file] "
-	    "spec ...", "  spec  kX, k = 0..3, X = t (tangential), n (normal) "
+	    "[-o file] spec ...", "  spec  kX, k = 0..3, X = t (tangential), n (normal) "
 	    "or A (normal on\n        region A, tangential elsewhere); or "
 	    "'all' (every kt and kn)\n", table, 1, -1,
 	    "no Laplacian asked for", 0};
@@ -72,6 +73,7 @@ parse(int argc, char **argv, hodge_lap_args *o)
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
 	o->binary = cl.binary;
+	o->output = cl.output;
 	for (i = 0; i < cl.noperand; i++) {
 		if (strcmp(cl.operand[i], "all") == 0) {
 			for (k = 0; k < 4; k++)

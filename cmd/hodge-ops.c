@@ -18,13 +18,14 @@ static const hodge_opt table[] = {
 	    "entries"},
 	{'F', NULL, "format", "", "the mesh format is -M now (-F is a field "
 	    "file everywhere)"},
+	HODGE_OPT_OUTPUT,
 	{0}
 };
 
 static int
 parse(int argc, char **argv, hodge_ops_args *o)
 {
-	hodge_cli cl = {prog, "[-Iq] [-M format] [-s star] [mesh]", NULL, table,
+	hodge_cli cl = {prog, "[-Iq] [-M format] [-s star] [-o file] [mesh]", NULL, table,
 	    0, 1, NULL, 0};
 	const char *arg;
 	int ch;
@@ -58,6 +59,7 @@ parse(int argc, char **argv, hodge_ops_args *o)
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
 	o->binary = cl.binary;
+	o->output = cl.output;
 	return -1;
 }
 

@@ -27,6 +27,7 @@ static const hodge_opt table[] = {
 	HODGE_OPT_DEGREE,
 	HODGE_OPT_INPUT,
 	HODGE_OPT_NEW,
+	HODGE_OPT_OUTPUT,
 	{0}
 };
 
@@ -34,7 +35,8 @@ static int
 parse(int argc, char **argv, hodge_solve_args *o)
 {
 	hodge_cli cl = {prog, "[-epNqv] [-a route] [-w t|n] [-f name | -F file]\n"
-	    "       [-k 1|2] [-b X=tags ... | -B object] [-i file]", NULL,
+	    "       [-k 1|2] [-b X=tags ... | -B object] [-i file] [-o file]",
+	    NULL,
 	    table, 0, 0, NULL, 0};
 	const char *arg;
 	int ch, r;
@@ -78,6 +80,7 @@ parse(int argc, char **argv, hodge_solve_args *o)
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
 	o->binary = cl.binary;
+	o->output = cl.output;
 	if (o->reg.object && (o->reg.tags[0] || o->reg.tags[1] ||
 	    o->reg.tags[2]))
 		return hodge_cli_usage(&cl, "-B and -b exclude each other");

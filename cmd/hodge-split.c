@@ -24,6 +24,7 @@ static const hodge_opt table[] = {
 	{'r', "report", "file", "write the report to file instead of stderr"},
 	HODGE_OPT_INPUT,
 	HODGE_OPT_NEW,
+	HODGE_OPT_OUTPUT,
 	{'t', NULL, "tags", "", "use -b t=TAGS"},
 	{'n', NULL, "tags", "", "use -b n=TAGS"},
 	{'u', NULL, "tags", "", "use -b u=TAGS"},
@@ -36,7 +37,7 @@ parse(int argc, char **argv, hodge_split_args *o)
 	static const char old[] = "tnu";
 	hodge_cli cl = {prog, "[-Nqv] [-a route] [-f name | -F file] [-k 1|2]\n"
 	    "       [-m mode] [-r report] [-b X=tags ... | -B object] "
-	    "[-i file]", NULL, table, 0, 0, NULL, 0};
+	    "[-i file]\n       [-o file]", NULL, table, 0, 0, NULL, 0};
 	const char *arg;
 	int ch, r;
 	static hodge_opt oldb = {'b', NULL, "name", "", "-b NAME (an object) "
@@ -91,6 +92,7 @@ parse(int argc, char **argv, hodge_split_args *o)
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
 	o->binary = cl.binary;
+	o->output = cl.output;
 	if (o->reg.object && (o->reg.tags[0] || o->reg.tags[1] ||
 	    o->reg.tags[2]))
 		return hodge_cli_usage(&cl, "-B and -b exclude each other");

@@ -36,23 +36,15 @@ parse(int argc, char **argv, hodge_vtk_args *o)
 	int ch, k;
 
 	memset(o, 0, sizeof *o);
-	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
-		if (hodge_cli_stream(ch, arg, &o->input, NULL))
-			continue;
-		switch (ch) {
-		case 'o':
-			if (!*arg)
-				return hodge_cli_usage(&cl, "-o wants a file "
-				    "name");
-			o->output = strcmp(arg, "-") ? arg : NULL;
-			break;
-		}
-	}
+	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0)
+		hodge_cli_stream(ch, arg, &o->input, NULL);
 	if (ch < 0 || hodge_cli_end(&cl) < 0)
 		return cl.status;
 	o->quiet = cl.quiet;
 	o->verbose = cl.verbose;
 	o->solver = cl.solver;
+	if (cl.output && strcmp(cl.output, "-") != 0)
+		o->output = cl.output;
 	if (cl.binary)
 		return hodge_cli_usage(&cl, "--%s: hodge-vtk writes a .vtu, "
 		    "not a stream", cl.binary > 0 ? "binary" : "text");

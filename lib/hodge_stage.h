@@ -208,6 +208,16 @@ void hodge_atomic_abort(hodge_atomic *a);
  * error recorded). */
 int hodge_atomic_write(hodge_ctx *c, const char *path,
     int (*fill)(hodge_ctx *, FILE *, void *), void *arg);
+/*
+ * -o FILE of the stream commands (HODGE_MAIN): stdout becomes a
+ * temporary beside FILE, which goes over FILE only if the command ends
+ * with status 0 (synced first), and is removed otherwise.  path NULL or
+ * "-": stdout stays.  begin returns -1 to go on, or the exit status of
+ * a failure (its message printed); end the command's status, or that of
+ * a failure to sync or rename.
+ */
+int hodge_output_begin(const char *prog, const char *path, hodge_atomic *a);
+int hodge_output_end(const char *prog, hodge_atomic *a, int rc);
 
 /* ---- the command line (stage/opts.c) ------------------------------ */
 
@@ -248,6 +258,8 @@ typedef struct hodge_cli {
 	int verbose;                  /* -v */
 	int solver;                   /* --solver: hodge_solver_method */
 	int binary;                   /* --binary 1, --text -1, else 0 */
+	const char *output;           /* -o, if the table has HODGE_OPT_OUTPUT
+	                               * (or hodge-vtk's): NULL stdout */
 	int status;                   /* exit status once next/end fail */
 	int noperand;
 	const char *operand[HODGE_CLI_MAXOPERAND];
@@ -293,6 +305,8 @@ int hodge_cli_laplacian(const hodge_cli *cl, const char *spec,
 	"read the stream from file (default: stdin)"}
 #define HODGE_OPT_NEW {'N', "new-only", NULL, \
 	"write only the new objects, not the input"}
+#define HODGE_OPT_OUTPUT {'o', "output", "file", \
+	"write the stream to file, whole or not at all (default: stdout)"}
 #define HODGE_OPT_FIELD {'f', "field", "name", \
 	"the field: this object of the stream (default V)"}
 #define HODGE_OPT_FIELD_FILE {'F', "field-file", "file", \
@@ -443,14 +457,15 @@ int									\
 main(int argc, char **argv)						\
 {									\
 	hodge_##NAME##_args o;						\
+	hodge_atomic out;						\
 	int rc;								\
 									\
 	hodge_tune(argv);						\
 	if ((rc = hodge_petsc_start(prog)) >= 0)				\
 		return rc;						\
 	rc = parse(argc, argv, &o);					\
-	if (rc < 0)							\
-		rc = hodge_run_##NAME(prog, &o);			\
+	if (rc < 0 && (rc = hodge_output_begin(prog, o.output, &out)) < 0)	\
+		rc = hodge_output_end(prog, &out, hodge_run_##NAME(prog, &o));	\
 	return hodge_petsc_finish(rc);					\
 }
 
@@ -469,6 +484,7 @@ typedef struct hodge_ops_args {
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
 	int binary;           /* --binary 1, --text -1, 0 as read */
+	const char *output;   /* -o: the stream to this file (HODGE_MAIN) */
 } hodge_ops_args;
 int hodge_run_ops(const char *prog, const hodge_ops_args *a);
 
@@ -481,6 +497,7 @@ typedef struct hodge_lap_args {
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
 	int binary;           /* --binary 1, --text -1, 0 as read */
+	const char *output;   /* -o: the stream to this file (HODGE_MAIN) */
 } hodge_lap_args;
 int hodge_run_lap(const char *prog, const hodge_lap_args *a);
 
@@ -494,6 +511,7 @@ typedef struct hodge_harm_args {
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
 	int binary;           /* --binary 1, --text -1, 0 as read */
+	const char *output;   /* -o: the stream to this file (HODGE_MAIN) */
 	hodge_specs sp;
 } hodge_harm_args;
 int hodge_run_harm(const char *prog, const hodge_harm_args *a);
@@ -511,6 +529,7 @@ typedef struct hodge_field_args {
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
 	int binary;           /* --binary 1, --text -1, 0 as read */
+	const char *output;   /* -o: the stream to this file (HODGE_MAIN) */
 } hodge_field_args;
 int hodge_run_field(const char *prog, const hodge_field_args *a);
 
@@ -524,6 +543,7 @@ typedef struct hodge_get_args {
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
 	int binary;           /* --binary 1, --text -1, 0 as read */
+	const char *output;   /* -o: the stream to this file (HODGE_MAIN) */
 } hodge_get_args;
 int hodge_run_get(const char *prog, const hodge_get_args *a);
 
@@ -545,6 +565,7 @@ typedef struct hodge_solve_args {
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
 	int binary;           /* --binary 1, --text -1, 0 as read */
+	const char *output;   /* -o: the stream to this file (HODGE_MAIN) */
 	int eta;             /* -e: potentials of eta */
 	int harm;            /* -p: potentials of h_t and h_n */
 	char newton;         /* -w t|n: Newtonian potential */
@@ -571,6 +592,7 @@ typedef struct hodge_split_args {
 	int verbose;          /* -v: a line per phase */
 	int solver;           /* --solver */
 	int binary;           /* --binary 1, --text -1, 0 as read */
+	const char *output;   /* -o: the stream to this file (HODGE_MAIN) */
 	hodge_route route;   /* -a: scalar (default) or paper */
 	hodge_regions reg;   /* -b, -B: mixed conditions */
 } hodge_split_args;

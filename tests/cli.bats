@@ -121,3 +121,62 @@ env_of() {
 	cmp "$T/a" "$T/b"
 	grep -q '^D1' "$T/a"
 }
+
+# every stream command and its arguments, one a line: on the torus
+# (stream $T/ops, field $T/f), or (o_cases bad) with empty inputs
+o_cases() {
+	local ops=$T/ops f=$T/f msh=$MESHES/torus.msh
+
+	hodge-ops -q "$msh" > "$T/ops"
+	hodge-field -q 'y' '-x' 'z' < "$T/ops" > "$T/f"
+	if [ "${1-}" = bad ]; then
+		: > "$T/empty.msh"
+		ops=/dev/null f=/dev/null msh=$T/empty.msh
+	fi
+	cat <<-LIST
+	hodge-ops $msh
+	hodge-lap -i $ops 1t
+	hodge-harm -a free -i $ops
+	hodge-field -i $ops y -x z
+	hodge-solve -i $f
+	hodge-split -N -i $f
+	hodge-get -i $f V
+	hodge-vtk -i $f
+	LIST
+}
+
+@test "cli: -o writes what stdout would, and nothing goes to stdout" {
+	o_cases | while read -r c args; do
+		# shellcheck disable=SC2086
+		"$c" -q $args > "$T/want" || fail "$c $args"
+		rm -f "$T/got"
+		# shellcheck disable=SC2086
+		run --separate-stderr "$c" -q -o "$T/got" $args
+		assert_success
+		assert_equal "$output" ""
+		cmp "$T/want" "$T/got" || fail "$c -o: not what stdout had"
+		# --output is its long spelling; "-" is stdout
+		# shellcheck disable=SC2086
+		"$c" -q --output - $args | cmp - "$T/want" ||
+			fail "$c -o -: not stdout"
+	done
+	[ -z "$(find "$T" -name '*.tmp.*')" ] || fail "a temporary was left"
+}
+
+@test "cli: a command that fails with -o leaves the old file as it was, and no temporary" {
+	o_cases bad | while read -r c args; do
+		echo "old content" > "$T/got"
+		# shellcheck disable=SC2086
+		run --separate-stderr "$c" -q -o "$T/got" $args
+		# a data error (1), not a usage error
+		assert_equal "$status" 1
+		assert_equal "$output" ""
+		[ -n "$stderr" ] || fail "$c: no message"
+		assert_equal "$(cat "$T/got")" "old content"
+	done
+	# an output that cannot be made: exit 4 before any work, naming it
+	fails_cleanly 4 hodge-split -o "$T/no/such/dir/p" -i "$T/f"
+	[[ "$stderr" == *"$T/no/such/dir/p"* ]] || fail "$stderr"
+	fails_cleanly 2 hodge-split -o '' -i "$T/f"
+	[ -z "$(find "$T" -name '*.tmp.*')" ] || fail "a temporary was left"
+}

@@ -144,6 +144,25 @@ split12() {
 	done
 }
 
+@test "petsc: under mpirun -np 2, -o writes rank 0's stream to the file, whole; a failing run leaves the old one" {
+	need_petsc
+	hodge-ops -q -s diagonal "$MESHES/torus-cavity-11k.msh" |
+	    hodge-field 'sin(3*x)*y+z' 'cos(2*y)*x' 'x*y*z+exp(z)' > "$T/in"
+	hodge-split -q --solver cholmod < "$T/in" > "$T/out.c"
+	run --separate-stderr mpi2 hodge-split -q --solver petsc -i "$T/in" \
+	    -o "$T/out.o" < /dev/null
+	assert_success
+	assert_equal "$output" ""
+	run splitcheck routes "$T/out.o" "$T/out.c" 1e-10
+	[ "$status" -eq 0 ] || fail "$output"
+	echo "old content" > "$T/out.o"
+	run --separate-stderr mpi2 hodge-split -q --solver petsc -o "$T/out.o" \
+	    < /dev/null
+	assert_equal "$status" 1
+	assert_equal "$(cat "$T/out.o")" "old content"
+	[ -z "$(find "$T" -name '*.tmp.*')" ] || fail "a temporary was left"
+}
+
 @test "petsc: refused on an indefinite star; a failing stage under mpirun exits with rank 0's status, stdout empty, no rank left waiting" {
 	need_petsc
 	hodge-ops -q -s circumcentric "$MESHES/torus.msh" > "$T/ops"

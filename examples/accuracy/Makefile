@@ -103,16 +103,16 @@ $(OUT)/%.eig: $(OUT)/%.ops spectra.py
 # diagonal stars: the suite's own spectra (L0n, L0t, L1n, L1t) against
 # the scipy ones, and the Fig. 13 inputs (the stages take these stars)
 $(OUT)/%.spec: $(OUT)/%.ops
-	$(HB)hodge-harm -q -N -S 8 -i $< 0n 0t 1n 1t > $@
+	$(HB)hodge-harm -q -N -S 8 -i $< 0n 0t 1n 1t -o $@
 
 $(OUT)/%.xcheck: $(OUT)/%.eig $(OUT)/%.spec tables.py
 	$(PYTHON) tables.py xcheck $(OUT)/$*.eig $(OUT)/$*.spec > $@
 
 $(OUT)/%.field: $(OUT)/%.ops field.mk
-	$(HB)hodge-field -q -i $< -- $(FIELD) > $@
+	$(HB)hodge-field -q -i $< -o $@ -- $(FIELD)
 
 $(OUT)/%.parts: $(OUT)/%.field
-	$(HB)hodge-split -q -N -i $< > $@
+	$(HB)hodge-split -q -N -i $< -o $@
 
 .SECONDEXPANSION:
 $(OUT)/%.fig13: $(OUT)/%.field $(OUT)/%.parts fig13.py spectra.py \

@@ -73,10 +73,10 @@ meshes:
 	done; done
 
 $(OUT)/%.ops: $(OUT)/%.msh
-	$(HB)hodge-ops -q -s $(STAR) $< > $@
+	$(HB)hodge-ops -q -s $(STAR) $< -o $@
 
 $(OUT)/%.harm: $(OUT)/%.ops
-	$(HB)hodge-harm -q -a free -i $< > $@
+	$(HB)hodge-harm -q -a free -i $< -o $@
 
 # one rule per degree: the stem is the mesh's name
 define degree

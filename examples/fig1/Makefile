@@ -45,19 +45,19 @@ $(OUT)/torus-cavity-fine.msh: ../../scripts/fixtures/torus-cavity.geo | $(OUT)
 	$(GMSH) -v 0 -3 -clscale 0.5 $< -format msh22 -o $@
 
 $(OUT)/m.ops: $(MESH) | $(OUT)
-	$(HB)hodge-ops -q $< > $@
+	$(HB)hodge-ops -q $< -o $@
 
 $(OUT)/m.harm: $(OUT)/m.ops
-	$(HB)hodge-harm -q -i $< > $@
+	$(HB)hodge-harm -q -i $< -o $@
 
 $(OUT)/m.field: $(OUT)/m.harm field.mk
-	$(HB)hodge-field -i $< -- '$(VX)' '$(VY)' '$(VZ)' > $@
+	$(HB)hodge-field -i $< -o $@ -- '$(VX)' '$(VY)' '$(VZ)'
 
 $(OUT)/m.pot: $(OUT)/m.field
-	$(HB)hodge-solve -q -a paper -p -e -i $< > $@
+	$(HB)hodge-solve -q -a paper -p -e -i $< -o $@
 
 $(OUT)/m.parts: $(OUT)/m.pot
-	$(HB)hodge-split -r $(OUT)/report -i $< > $@
+	$(HB)hodge-split -r $(OUT)/report -i $< -o $@
 	grep -v inner $(OUT)/report
 
 $(OUT)/fig1.vtu: $(OUT)/m.parts

@@ -1,6 +1,6 @@
 /*
  * atomic.c - files that a command names (hodge-get -d, hodge-split -r,
- * hodge-vtk -o) are written whole or not at all: into a temporary file
+ * -o of every command) are written whole or not at all: into a temporary file
  * beside the target, checked (flush, fsync, close), then renamed over
  * it.  A failing run leaves the old file as it was, and no temporary.
  */
@@ -103,5 +103,45 @@ hodge_atomic_write(hodge_ctx *c, const char *path,
 	}
 	if (hodge_atomic_close(c, &a) < 0 || hodge_atomic_rename(c, &a) < 0)
 		return -1;
+	return 0;
+}
+
+int
+hodge_output_begin(const char *prog, const char *path, hodge_atomic *a)
+{
+	hodge_ctx c;
+
+	memset(a, 0, sizeof *a);
+	if (!path || strcmp(path, "-") == 0)
+		return -1;
+	hodge_ctx_init(&c, prog);
+	if (hodge_atomic_open(&c, a, path) < 0)
+		return hodge_report(&c);
+	/* nothing was written to stdout yet: its buffer is empty, and
+	 * glibc picks full buffering for the file on the first write */
+	if (fflush(stdout) == EOF || dup2(fileno(a->f), STDOUT_FILENO) < 0) {
+		hodge_fail(&c, HODGE_EIO, "%s: %s", a->tmp, strerror(errno));
+		hodge_atomic_abort(a);
+		return hodge_report(&c);
+	}
+	return -1;
+}
+
+int
+hodge_output_end(const char *prog, hodge_atomic *a, int rc)
+{
+	hodge_ctx c;
+
+	if (!a->tmp)
+		return rc;
+	if (rc != 0) {
+		hodge_atomic_abort(a);
+		return rc;
+	}
+	/* the command closed stdout, checked; a->f is the same file, with
+	 * nothing of its own to flush: fsync, close and rename */
+	hodge_ctx_init(&c, prog);
+	if (hodge_atomic_close(&c, a) < 0 || hodge_atomic_rename(&c, a) < 0)
+		return hodge_report(&c);
 	return 0;
 }

@@ -236,6 +236,17 @@ hodge_cli_next(hodge_cli *cl, int argc, char **argv, const char **arg)
 			    "(%s)", what, o && o->arg ? o->arg : "see -h");
 			return -1;
 		}
+		/* -o of any command's table: where HODGE_MAIN sends stdout */
+		if (ch == 'o' && (o = find(cl, 'o')) && o->name &&
+		    strcmp(o->name, "output") == 0) {
+			if (!*optarg) {
+				cl->status = hodge_cli_usage(cl, "-o wants a "
+				    "file name");
+				return -1;
+			}
+			cl->output = optarg;
+			continue;
+		}
 		switch (ch) {
 		case 'h':
 			cl->status = hodge_cli_help(cl);

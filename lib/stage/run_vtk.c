@@ -548,21 +548,6 @@ write_vtu(hodge_ctx *c, FILE *f, const struct mesh *m,
 	return 0;
 }
 
-/* -o file: written whole or not at all (stage/atomic.c). */
-struct vtu_job {
-	const struct mesh *m;
-	const struct arrays *as;
-	const char *meshid;
-};
-
-static int
-fill_vtu(hodge_ctx *c, FILE *f, void *arg)
-{
-	const struct vtu_job *j = arg;
-
-	return write_vtu(c, f, j->m, j->as, j->meshid);
-}
-
 int
 hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 {
@@ -622,15 +607,9 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 				goto out;
 			}
 	}
-	if (o.output) {
-		struct vtu_job job = { &m, &as, set.mesh };
-
-		if (hodge_atomic_write(&c, o.output, fill_vtu, &job) < 0)
-			goto out;
-	} else if (write_vtu(&c, stdout, &m, &as, set.mesh) < 0 ||
+	/* -o: stdout is the temporary that HODGE_MAIN renames (atomic.c) */
+	if (write_vtu(&c, stdout, &m, &as, set.mesh) < 0 ||
 	    hodge_close_stdout(&c) < 0)
-		goto out;
-	if (o.output && hodge_close_stdout(&c) < 0)
 		goto out;
 	hodge_phase(&c, "write", NULL);
 	if (!o.quiet) {
