@@ -2,12 +2,16 @@
 #
 #   make            build lib/libhodge.a and the commands in cmd/ (with
 #                   links cmd/hodge-render, cmd/hodge-vtu-data to scripts/)
-#   make check      the bats suite twice: on cmd/, then on a build with
-#                   AddressSanitizer, UBSan and LeakSanitizer in build/asan/
-#                   (made here, beside the normal build); one closing line
-#                   "N passed, N failed" for both, and it fails if either does
-#   make check SANITIZE=1  the sanitized half alone (SANITIZE=0: the normal)
-#   make SANITIZE=1 only builds build/asan/ (lib/, cmd/ stay as they are)
+#   make check      the bats suite three times: on cmd/, on the minimal
+#                   build in build/min/ (no hypre, PETSc, MPI), then on a
+#                   build with AddressSanitizer, UBSan and LeakSanitizer in
+#                   build/asan/ (both made here, beside the normal build);
+#                   one closing line "N passed, N failed" for all, and it
+#                   fails if any does
+#   make check SANITIZE=1  the sanitized suite alone (MINIMAL=1: the
+#                   minimal one; SANITIZE=0: the normal one)
+#   make SANITIZE=1 only builds build/asan/ (lib/, cmd/ stay as they are);
+#   make MINIMAL=1 only builds build/min/
 #   make bench      benchmarks (not part of check)
 #   make demo       the README's main job on a bundled mesh
 #   make fuzz       libFuzzer targets in fuzz/ (clang), run each FUZZTIME s
@@ -32,6 +36,16 @@ SS_LIBS := $(shell $(PKG_CONFIG) --libs cholmod umfpack 2>/dev/null || echo -lum
 ARPACK_CFLAGS := $(shell $(PKG_CONFIG) --cflags arpack 2>/dev/null)
 ARPACK_LIBS := $(shell $(PKG_CONFIG) --libs arpack 2>/dev/null || echo -larpack)
 BLAS_LIBS := $(shell $(PKG_CONFIG) --libs lapack blas 2>/dev/null || echo -llapack -lblas)
+
+# MINIMAL=1: the small dependency set alone (SuiteSparse, ARPACK-ng,
+# OpenMP: no hypre, no PETSc, no MPI), in build/min/ (B); make check
+# tests it too (tests/run -m), so that what the optional solvers leave
+# out is seen to work without them.
+ifeq ($(MINIMAL),1)
+HYPRE := 0
+PETSC := 0
+B = build/min/
+endif
 
 # The AMG solver (hypre's BoomerAMG-CG, Debian libhypre-dev, which
 # brings Open MPI; hypre ships no .pc file): built in when its header is
@@ -131,22 +145,33 @@ $(SCRIPTCMDS): $(B)cmd/hodge-%: scripts/%
 scripts/genmesh: scripts/genmesh.c
 	$(CC) -std=c11 -O2 $(WARN) -o $@ $< -lm
 
-# make check: the suite on cmd/, then again on build/asan/cmd/ (made by a
-# recursive make SANITIZE=1), one closing count for both (tests/run -s).
-# SANITIZE=1 runs the sanitized half alone, SANITIZE=0 the normal half.
+# make check: the suite on cmd/, on build/min/cmd/ (MINIMAL=1: no hypre,
+# PETSc or MPI) and on build/asan/cmd/ (SANITIZE=1), each made by a
+# recursive make, with one closing count for all three (tests/run -m -s).
+# SANITIZE=1 runs the sanitized suite alone, MINIMAL=1 the minimal one,
+# SANITIZE=0 the normal one.
+ifeq ($(SANITIZE)$(MINIMAL),11)
+$(error SANITIZE=1 and MINIMAL=1 are two builds: one at a time)
+endif
 ifeq ($(SANITIZE),1)
 check: all scripts/genmesh
 	HODGE_BIN=$(CURDIR)/build/asan/cmd HODGE_SANITIZE=1 tests/run
+else ifeq ($(MINIMAL),1)
+check: all scripts/genmesh
+	HODGE_BIN=$(CURDIR)/build/min/cmd tests/run
 else ifeq ($(SANITIZE),0)
 check: all scripts/genmesh
 	tests/run
 else
-check: all asan scripts/genmesh
-	tests/run -s $(CURDIR)/build/asan/cmd
+check: all asan minimal scripts/genmesh
+	tests/run -m $(CURDIR)/build/min/cmd -s $(CURDIR)/build/asan/cmd
 endif
 
 asan:
 	$(MAKE) SANITIZE=1 all
+
+minimal:
+	$(MAKE) MINIMAL=1 all
 
 bench: all scripts/genmesh
 	scripts/bench

@@ -27,3 +27,10 @@ fails_cleanly() {
 	assert_equal "$output" ""
 	[ -n "$stderr" ] || fail "no message on stderr"
 }
+
+# has_solver NAME: 0 if --solver NAME is built in (make HYPRE=0, PETSC=0
+# or MINIMAL=1 leave amg, petsc and mumps out: a usage error then)
+has_solver() {
+	! hodge-split -q --solver "$1" -N -i /dev/null -F /dev/null 2>&1 |
+	    grep -q 'not built in\|not available'
+}

@@ -93,6 +93,12 @@ ops() { hodge-ops -q -s circumcentric "$MESHES/$1" > "$T/ops"; }
 	ops torus.msh
 	field random "$T/ops" "$T/V.mtx" 1 1
 	for s in cholmod amg; do
+		if ! has_solver "$s"; then
+			# not built in: the usage error of any build without it
+			fails_cleanly 2 hodge-split -q --solver "$s" \
+			    -F "$T/V.mtx" -i "$T/ops"
+			continue
+		fi
 		fails_cleanly 3 hodge-split -q --solver "$s" -F "$T/V.mtx" -i "$T/ops"
 		[[ "$stderr" == "hodge-split: --solver $s needs a definite system, but the star has negative entries"* ]] ||
 			fail "$stderr"

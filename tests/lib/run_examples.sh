@@ -46,10 +46,25 @@ esac
 
 n=0 bad=0
 words() { tr -s ' \t\n' '   ' < "$1"; }
+# examples of the optional solvers run only where they are built in
+# (make PETSC=0, HYPRE=0, MINIMAL=1 leave them out: hodge(7), SOLVERS)
+has() {
+	! PATH="$HODGE_BIN:$PATH" hodge-split -q --solver "$1" -N -i /dev/null \
+	    -F /dev/null 2>&1 | grep -q 'not built in\|not available'
+}
+skip_petsc=0 skip_amg=0
+has petsc || skip_petsc=1
+has amg || skip_amg=1
 for f in "$d"/cmds/*.sh; do
 	[ -f "$f" ] || break
 	n=$((n + 1))
 	at="$name:$(basename "$f" .sh)"
+	if { [ $skip_petsc = 1 ] &&
+	    grep -qE 'mpirun|--solver (petsc|mumps)' "$f"; } ||
+	    { [ $skip_amg = 1 ] && grep -qE -- '--solver amg' "$f"; }; then
+		echo "$at: skipped (its solver is not built in)" >&2
+		continue
+	fi
 	if ! bash -n "$f" 2> "$d/err"; then
 		printf '%s: not a shell command:\n%s\n' "$at" "$(cat "$f")"
 		bad=1
