@@ -199,8 +199,14 @@ typedef struct hodge_atomic {
 	FILE *f;
 	char *tmp;
 	const char *path;
+	char *real;       /* path with its symbolic links resolved */
+	int direct;       /* not a regular file (/dev/null, a FIFO): written
+	                   * in place, as a redirection would */
 } hodge_atomic;
 int hodge_atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path);
+/* Before any work: 0 if path can be written (a regular file's
+ * temporary made and removed; anything else left unopened). */
+int hodge_atomic_probe(hodge_ctx *c, const char *path);
 int hodge_atomic_close(hodge_ctx *c, hodge_atomic *a);
 int hodge_atomic_rename(hodge_ctx *c, hodge_atomic *a);
 void hodge_atomic_abort(hodge_atomic *a);

@@ -180,3 +180,27 @@ o_cases() {
 	fails_cleanly 2 hodge-split -o '' -i "$T/f"
 	[ -z "$(find "$T" -name '*.tmp.*')" ] || fail "a temporary was left"
 }
+
+@test "cli: -o and -r into a FIFO write it in place, and through a symbolic link replace the file it names" {
+	o_cases > /dev/null
+	# a FIFO (as /dev/null or a terminal): not replaced by a file
+	mkfifo "$T/fifo"
+	# (timeout: a FIFO replaced would leave its reader waiting)
+	timeout 60 cat "$T/fifo" > "$T/read" &
+	hodge-split -q -N -i "$T/f" -o "$T/fifo"
+	wait
+	[ -p "$T/fifo" ] || fail "the FIFO was replaced"
+	hodge-split -q -N -i "$T/f" | cmp - "$T/read"
+	timeout 60 cat "$T/fifo" > "$T/rep" &
+	hodge-split -N -i "$T/f" -r "$T/fifo" -o "$T/p"
+	wait
+	[ -p "$T/fifo" ] || fail "the FIFO was replaced by -r"
+	grep -q max_inner "$T/rep" || fail "$(cat "$T/rep")"
+	# a link to a file: the file gets the stream, the link stays
+	echo old > "$T/target"
+	ln -s target "$T/link"
+	hodge-split -q -N -i "$T/f" -o "$T/link"
+	[ -L "$T/link" ] || fail "the link was replaced"
+	cmp "$T/target" "$T/p"
+	[ -z "$(find "$T" -name '*.tmp.*')" ] || fail "a temporary was left"
+}

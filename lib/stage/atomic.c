@@ -4,6 +4,7 @@
  * beside the target, checked (flush, fsync, close), then renamed over
  * it.  A failing run leaves the old file as it was, and no temporary.
  */
+#define _XOPEN_SOURCE 700	/* realpath */
 #include <sys/stat.h>
 
 #include <errno.h>
@@ -13,22 +14,43 @@
 
 #include "hodge_stage.h"
 
+/*
+ * A path that exists and is not a regular file (/dev/null, a FIFO, a
+ * terminal) is written in place: renaming a temporary over it would
+ * replace the device or the pipe by a file.  A symbolic link is
+ * followed, so that the file it names is replaced, not the link.
+ */
 int
 hodge_atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path)
 {
+	struct stat st;
+	const char *at;
 	mode_t mask;
 	int fd;
 
 	memset(a, 0, sizeof *a);
 	a->path = path;
-	if (!(a->tmp = hodge_malloc(c, strlen(path) + 16, 1)))
+	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+		a->direct = 1;
+		if (!(a->f = fopen(path, "wb")))
+			return hodge_fail(c, HODGE_EIO, "cannot open %s: %s",
+			    path, strerror(errno));
+		return 0;
+	}
+	/* an existing file through its links; a new one as named */
+	a->real = realpath(path, NULL);
+	at = a->real ? a->real : path;
+	if (!(a->tmp = hodge_malloc(c, strlen(at) + 16, 1))) {
+		hodge_atomic_abort(a);
 		return -1;
-	sprintf(a->tmp, "%s.tmp.XXXXXX", path);
+	}
+	sprintf(a->tmp, "%s.tmp.XXXXXX", at);
 	if ((fd = mkstemp(a->tmp)) < 0) {
 		hodge_fail(c, HODGE_EIO, "cannot create %s: %s", a->tmp,
 		    strerror(errno));
 		free(a->tmp);
 		a->tmp = NULL;
+		hodge_atomic_abort(a);
 		return -1;
 	}
 	/* mkstemp makes it 0600: give it the mode fopen would */
@@ -44,13 +66,29 @@ hodge_atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path)
 }
 
 int
+hodge_atomic_probe(hodge_ctx *c, const char *path)
+{
+	struct stat st;
+	hodge_atomic a;
+
+	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+		return 0;	/* opened only when written: a FIFO's reader
+				 * would see an end of file */
+	if (hodge_atomic_open(c, &a, path) < 0)
+		return -1;
+	hodge_atomic_abort(&a);
+	return 0;
+}
+
+int
 hodge_atomic_close(hodge_ctx *c, hodge_atomic *a)
 {
 	FILE *f = a->f;
 	int bad;
 
 	a->f = NULL;
-	bad = fflush(f) == EOF || ferror(f) || fsync(fileno(f)) < 0;
+	bad = fflush(f) == EOF || ferror(f) ||
+	    (!a->direct && fsync(fileno(f)) < 0);
 	if (fclose(f) == EOF)
 		bad = 1;
 	if (bad) {
@@ -65,7 +103,11 @@ hodge_atomic_close(hodge_ctx *c, hodge_atomic *a)
 int
 hodge_atomic_rename(hodge_ctx *c, hodge_atomic *a)
 {
-	if (rename(a->tmp, a->path) < 0) {
+	if (a->direct) {
+		hodge_atomic_abort(a);	/* nothing to rename */
+		return 0;
+	}
+	if (rename(a->tmp, a->real ? a->real : a->path) < 0) {
 		hodge_fail(c, HODGE_EIO, "cannot rename %s to %s: %s", a->tmp,
 		    a->path, strerror(errno));
 		hodge_atomic_abort(a);
@@ -73,6 +115,8 @@ hodge_atomic_rename(hodge_ctx *c, hodge_atomic *a)
 	}
 	free(a->tmp);
 	a->tmp = NULL;
+	free(a->real);
+	a->real = NULL;
 	return 0;
 }
 
@@ -87,6 +131,9 @@ hodge_atomic_abort(hodge_atomic *a)
 		free(a->tmp);
 	}
 	a->tmp = NULL;
+	free(a->real);
+	a->real = NULL;
+	a->direct = 0;
 }
 
 int
@@ -120,7 +167,8 @@ hodge_output_begin(const char *prog, const char *path, hodge_atomic *a)
 	/* nothing was written to stdout yet: its buffer is empty, and
 	 * glibc picks full buffering for the file on the first write */
 	if (fflush(stdout) == EOF || dup2(fileno(a->f), STDOUT_FILENO) < 0) {
-		hodge_fail(&c, HODGE_EIO, "%s: %s", a->tmp, strerror(errno));
+		hodge_fail(&c, HODGE_EIO, "%s: %s", a->tmp ? a->tmp : path,
+		    strerror(errno));
 		hodge_atomic_abort(a);
 		return hodge_report(&c);
 	}
@@ -132,7 +180,7 @@ hodge_output_end(const char *prog, hodge_atomic *a, int rc)
 {
 	hodge_ctx c;
 
-	if (!a->tmp)
+	if (!a->tmp && !a->direct)
 		return rc;
 	if (rc != 0) {
 		hodge_atomic_abort(a);

@@ -185,9 +185,8 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	memset(&rep, 0, sizeof rep);
 	/* a report that cannot be created stops the run before any work
 	 * (its temporary made and removed: stage/atomic.c) */
-	if (o.report && hodge_atomic_open(&c, &rep, o.report) < 0)
+	if (o.report && hodge_atomic_probe(&c, o.report) < 0)
 		goto out;
-	hodge_atomic_abort(&rep);
 	k = o.co.k;
 	if (hodge_stage_field(&c, &o.co, "the decomposition needs", &in, &op, &k, &V, &m,
 	    tag, sizeof tag) < 0)
