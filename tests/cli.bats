@@ -91,22 +91,27 @@ CMDS="hodge-ops hodge-lap hodge-harm hodge-field hodge-solve hodge-split hodge-g
 	[[ "$stderr" == *"hodge-harm: warning: -r is an old spelling"* ]] || fail "$stderr"
 }
 
-# env_of VAR...: start hodge-get on a fifo that stays open, print
-# GLIBC_TUNABLES as the running command has it ("(unset)" if it has none)
+# env_of [-v NAME] VAR...: start hodge-get on a fifo that stays open,
+# print NAME (GLIBC_TUNABLES) as the running command has it ("(unset)"
+# if it has none)
 env_of() {
-	local pid
+	local pid name=GLIBC_TUNABLES
+	if [ "$1" = -v ]; then
+		name=$2
+		shift 2
+	fi
 	rm -f "$T/fifo"
 	mkfifo "$T/fifo"
 	env "$@" hodge-get -l -i "$T/fifo" > /dev/null 2>&1 &
 	pid=$!
 	exec 7> "$T/fifo"
 	sleep 0.5
-	tr '\0' '\n' < "/proc/$pid/environ" | sed -n 's/^GLIBC_TUNABLES=//p' | grep . || echo "(unset)"
+	tr '\0' '\n' < "/proc/$pid/environ" | sed -n "s/^$name=//p" | grep . || echo "(unset)"
 	exec 7>&-
 	wait "$pid" || true
 }
 
-@test "cli: commands run with glibc's malloc in huge pages, unless HODGE_THP=0 or the user set GLIBC_TUNABLES" {
+@test "cli: commands run with glibc's malloc in huge pages, unless HODGE_THP=0 or the user set GLIBC_TUNABLES, and OpenMP's idle threads asleep" {
 	[ "${HODGE_SANITIZE-}" != 1 ] || skip "sanitizer build: ASan's allocator, no retune"
 	[ -r /proc/self/environ ] || skip "no /proc"
 	run env_of -u GLIBC_TUNABLES -u HODGE_THP
@@ -115,6 +120,17 @@ env_of() {
 	assert_output "(unset)"
 	run env_of GLIBC_TUNABLES=glibc.malloc.arena_max=2
 	assert_output "glibc.malloc.arena_max=2"
+	# OpenMP's idle threads sleep, unless the user chose otherwise
+	run env_of -v OMP_WAIT_POLICY -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT
+	assert_output "passive"
+	run env_of -v OMP_WAIT_POLICY -u GOMP_SPINCOUNT GLIBC_TUNABLES=x=1 \
+	    OMP_WAIT_POLICY=active
+	assert_output "active"
+	run env_of -v OMP_WAIT_POLICY -u OMP_WAIT_POLICY GOMP_SPINCOUNT=1000
+	assert_output "(unset)"
+	run env_of -v OMP_WAIT_POLICY -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT \
+	    GLIBC_TUNABLES=glibc.malloc.arena_max=2
+	assert_output "passive"
 	# and started again, a command reads the same stdin and argv
 	hodge-ops -q "$MESHES/torus.msh" | env -u GLIBC_TUNABLES hodge-get -l > "$T/a"
 	hodge-ops -q "$MESHES/torus.msh" | HODGE_THP=0 hodge-get -l > "$T/b"

@@ -9,6 +9,15 @@
  * start, from the environment: a command not given it starts itself
  * again with it.  Any GLIBC_TUNABLES the user set, or HODGE_THP=0, is
  * left as it is; so are sanitized builds (their allocator is ASan's).
+ *
+ * In the same start, OpenMP's idle threads are made to sleep
+ * (OMP_WAIT_POLICY=passive) instead of spinning for a while after each
+ * parallel loop: in a pipe the stages share the cores, and a spinning
+ * thread takes one from its neighbour.  The 25K-tet 2-form pipe took
+ * 1.56 s against 2.10 s beside a busy job, 1.40 against 1.46 s on a
+ * quiet machine; a 954K-tet 1-form split as much wall time (4.4 s) and
+ * 10-25% less CPU; the 2-form, whose MINRES runs in one thread, the
+ * same (63-64 s).  Unless the user set OMP_WAIT_POLICY or GOMP_SPINCOUNT.
  */
 #define _DEFAULT_SOURCE
 #include <stdlib.h>
@@ -30,13 +39,20 @@ hodge_tune(char **argv)
 {
 #if defined(__GLIBC__) && !defined(HODGE_NO_RETUNE)
 	const char *thp = getenv("HODGE_THP");
+	int thp_set = 0, omp_set = 0;
 
-	if (getenv("GLIBC_TUNABLES") || (thp && strcmp(thp, "0") == 0))
-		return;
-	if (setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1) == 0)
+	if (!getenv("GLIBC_TUNABLES") && !(thp && strcmp(thp, "0") == 0))
+		thp_set = setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1",
+		    1) == 0;
+	if (!getenv("OMP_WAIT_POLICY") && !getenv("GOMP_SPINCOUNT"))
+		omp_set = setenv("OMP_WAIT_POLICY", "passive", 1) == 0;
+	if (thp_set || omp_set)
 		execv("/proc/self/exe", argv);
 	/* no /proc, or no exec: go on as started */
-	unsetenv("GLIBC_TUNABLES");
+	if (thp_set)
+		unsetenv("GLIBC_TUNABLES");
+	if (omp_set)
+		unsetenv("OMP_WAIT_POLICY");
 #else
 	(void)argv;
 #endif
