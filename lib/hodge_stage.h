@@ -202,6 +202,7 @@ typedef struct hodge_atomic {
 	char *real;       /* path with its symbolic links resolved */
 	int direct;       /* not a regular file (/dev/null, a FIFO): written
 	                   * in place, as a redirection would */
+	int nosync;       /* close without fsync (-o: hodge_output_begin) */
 } hodge_atomic;
 int hodge_atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path);
 /* Before any work: 0 if path can be written (a regular file's
@@ -217,7 +218,9 @@ int hodge_atomic_write(hodge_ctx *c, const char *path,
 /*
  * -o FILE of the stream commands (HODGE_MAIN): stdout becomes a
  * temporary beside FILE, which goes over FILE only if the command ends
- * with status 0 (synced first), and is removed otherwise.  path NULL or
+ * with status 0, and is removed otherwise.  It is not synced: a
+ * redirection is not either, and fsync took 1.5 s for the 807 MB
+ * stream of a 954K-tet split (3.7 s without it).  path NULL or
  * "-": stdout stays.  begin returns -1 to go on, or the exit status of
  * a failure (its message printed); end the command's status, or that of
  * a failure to sync or rename.

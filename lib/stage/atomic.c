@@ -88,7 +88,7 @@ hodge_atomic_close(hodge_ctx *c, hodge_atomic *a)
 
 	a->f = NULL;
 	bad = fflush(f) == EOF || ferror(f) ||
-	    (!a->direct && fsync(fileno(f)) < 0);
+	    (!a->direct && !a->nosync && fsync(fileno(f)) < 0);
 	if (fclose(f) == EOF)
 		bad = 1;
 	if (bad) {
@@ -164,6 +164,7 @@ hodge_output_begin(const char *prog, const char *path, hodge_atomic *a)
 	hodge_ctx_init(&c, prog);
 	if (hodge_atomic_open(&c, a, path) < 0)
 		return hodge_report(&c);
+	a->nosync = 1;
 	/* nothing was written to stdout yet: its buffer is empty, and
 	 * glibc picks full buffering for the file on the first write */
 	if (fflush(stdout) == EOF || dup2(fileno(a->f), STDOUT_FILENO) < 0) {
@@ -187,7 +188,7 @@ hodge_output_end(const char *prog, hodge_atomic *a, int rc)
 		return rc;
 	}
 	/* the command closed stdout, checked; a->f is the same file, with
-	 * nothing of its own to flush: fsync, close and rename */
+	 * nothing of its own to flush: close and rename */
 	hodge_ctx_init(&c, prog);
 	if (hodge_atomic_close(&c, a) < 0 || hodge_atomic_rename(&c, a) < 0)
 		return hodge_report(&c);
