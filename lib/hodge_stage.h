@@ -223,7 +223,8 @@ int hodge_atomic_write(hodge_ctx *c, const char *path,
  * stream of a 954K-tet split (3.7 s without it).  path NULL or
  * "-": stdout stays.  begin returns -1 to go on, or the exit status of
  * a failure (its message printed); end the command's status, or that of
- * a failure to sync or rename.
+ * a failure to close or rename.  Until end, SIGHUP, SIGINT and SIGTERM
+ * remove the temporary before the command dies of them.
  */
 int hodge_output_begin(const char *prog, const char *path, hodge_atomic *a);
 int hodge_output_end(const char *prog, hodge_atomic *a, int rc);

@@ -220,3 +220,23 @@ o_cases() {
 	cmp "$T/target" "$T/p"
 	[ -z "$(find "$T" -name '*.tmp.*')" ] || fail "a temporary was left"
 }
+
+@test "cli: a command that a signal ends leaves the old file of -o, and no temporary" {
+	o_cases > /dev/null
+	echo "old content" > "$T/got"
+	mkfifo "$T/in"
+	# blocked opening its input, a FIFO with no writer, -o's temporary made
+	hodge-split -q -N -i "$T/in" -o "$T/got" &
+	pid=$!
+	for i in $(seq 100); do
+		[ -z "$(find "$T" -name 'got.tmp.*')" ] || break
+		sleep 0.1
+	done
+	[ -n "$(find "$T" -name 'got.tmp.*')" ] || fail "no temporary made"
+	kill -TERM "$pid"
+	st=0
+	wait "$pid" || st=$?
+	assert_equal "$st" 143
+	assert_equal "$(cat "$T/got")" "old content"
+	[ -z "$(find "$T" -name '*.tmp.*')" ] || fail "a temporary was left"
+}

@@ -1,13 +1,15 @@
 /*
  * atomic.c - files that a command names (hodge-get -d, hodge-split -r,
- * -o of every command) are written whole or not at all: into a temporary file
- * beside the target, checked (flush, fsync, close), then renamed over
- * it.  A failing run leaves the old file as it was, and no temporary.
+ * -o of every command) are written whole or not at all: into a
+ * temporary file beside the target, checked (flush, fsync, close; -o
+ * not synced), then renamed over it.  A failing run leaves the old file
+ * as it was, and no temporary (-o: nor a run that a signal ends).
  */
 #define _XOPEN_SOURCE 700	/* realpath */
 #include <sys/stat.h>
 
 #include <errno.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -153,10 +155,25 @@ hodge_atomic_write(hodge_ctx *c, const char *path,
 	return 0;
 }
 
+/* The temporary of -o, removed if a signal ends the command (Ctrl-C,
+ * mpirun's SIGTERM to its ranks), which then dies of that signal. */
+static char *volatile out_tmp;
+
+static void
+out_signal(int sig)
+{
+	if (out_tmp)
+		unlink(out_tmp);
+	signal(sig, SIG_DFL);
+	raise(sig);
+}
+
 int
 hodge_output_begin(const char *prog, const char *path, hodge_atomic *a)
 {
+	static const int sigs[] = {SIGHUP, SIGINT, SIGTERM};
 	hodge_ctx c;
+	size_t i;
 
 	memset(a, 0, sizeof *a);
 	if (!path || strcmp(path, "-") == 0)
@@ -173,6 +190,10 @@ hodge_output_begin(const char *prog, const char *path, hodge_atomic *a)
 		hodge_atomic_abort(a);
 		return hodge_report(&c);
 	}
+	if ((out_tmp = a->tmp))
+		for (i = 0; i < sizeof sigs / sizeof sigs[0]; i++)
+			if (signal(sigs[i], out_signal) == SIG_IGN)
+				signal(sigs[i], SIG_IGN);	/* nohup */
 	return -1;
 }
 
@@ -183,6 +204,7 @@ hodge_output_end(const char *prog, hodge_atomic *a, int rc)
 
 	if (!a->tmp && !a->direct)
 		return rc;
+	out_tmp = NULL;
 	if (rc != 0) {
 		hodge_atomic_abort(a);
 		return rc;
