@@ -212,7 +212,8 @@ int hodge_atomic_close(hodge_ctx *c, hodge_atomic *a);
 int hodge_atomic_rename(hodge_ctx *c, hodge_atomic *a);
 void hodge_atomic_abort(hodge_atomic *a);
 /* All four in one: fill writes the content to f (0, or -1 with the
- * error recorded). */
+ * error recorded); a symbolic link at path is replaced, not followed
+ * (hodge-get -d's names in a directory). */
 int hodge_atomic_write(hodge_ctx *c, const char *path,
     int (*fill)(hodge_ctx *, FILE *, void *), void *arg);
 /*

@@ -19,20 +19,24 @@
 /*
  * A path that exists and is not a regular file (/dev/null, a FIFO, a
  * terminal) is written in place: renaming a temporary over it would
- * replace the device or the pipe by a file.  A symbolic link is
- * followed, so that the file it names is replaced, not the link.
+ * replace the device or the pipe by a file.  follow: a symbolic link
+ * is followed, so that the file it names is replaced, not the link (a
+ * name the user gave: -o, -r); else a link is replaced (the names that
+ * hodge-get -d makes in a directory: a link planted there is not
+ * written through).
  */
-int
-hodge_atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path)
+static int
+atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path, int follow)
 {
 	struct stat st;
 	const char *at;
 	mode_t mask;
-	int fd;
+	int fd, r;
 
 	memset(a, 0, sizeof *a);
 	a->path = path;
-	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+	r = follow ? stat(path, &st) : lstat(path, &st);
+	if (r == 0 && !S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode)) {
 		a->direct = 1;
 		if (!(a->f = fopen(path, "wb")))
 			return hodge_fail(c, HODGE_EIO, "cannot open %s: %s",
@@ -40,7 +44,8 @@ hodge_atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path)
 		return 0;
 	}
 	/* an existing file through its links; a new one as named */
-	a->real = realpath(path, NULL);
+	if (follow)
+		a->real = realpath(path, NULL);
 	at = a->real ? a->real : path;
 	if (!(a->tmp = hodge_malloc(c, strlen(at) + 16, 1))) {
 		hodge_atomic_abort(a);
@@ -65,6 +70,12 @@ hodge_atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path)
 		return -1;
 	}
 	return 0;
+}
+
+int
+hodge_atomic_open(hodge_ctx *c, hodge_atomic *a, const char *path)
+{
+	return atomic_open(c, a, path, 1);
 }
 
 int
@@ -144,7 +155,7 @@ hodge_atomic_write(hodge_ctx *c, const char *path,
 {
 	hodge_atomic a;
 
-	if (hodge_atomic_open(c, &a, path) < 0)
+	if (atomic_open(c, &a, path, 0) < 0)
 		return -1;
 	if (fill(c, a.f, arg) < 0) {
 		hodge_atomic_abort(&a);
