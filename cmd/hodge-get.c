@@ -21,8 +21,9 @@ static const hodge_opt table[] = {
 static int
 parse(int argc, char **argv, hodge_get_args *op)
 {
-	hodge_cli cl = {prog, "[-i file] [-o file] name ... | -l [-i file] [-o file]\n"
-	    "       | -d dir [-i file] [name ...]", NULL, table, 0, -1, NULL, 0};
+	hodge_cli cl = {prog, "[-i file] [-o file] name ... | -l [-i file] "
+	    "[-o file]\n       | -d dir [-i file] [name ...]", NULL, table, 0,
+	    -1, NULL, 0};
 	const char *arg;
 	int ch, k;
 

@@ -37,7 +37,8 @@ parse(int argc, char **argv, hodge_harm_args *o)
 {
 	static const char *const routes[] = {"eigen", "free"};
 	hodge_cli cl = {prog, "[-Nq] [-a eigen|free] [-S N] "
-	    "[-b X=tags ... | -B object]\n       [-i file] [-o file] [spec ...]",
+	    "[-b X=tags ... | -B object]\n       [-i file] [-o file] "
+	    "[spec ...]",
 	    "  spec  kX, k = 0..3, X = t or n; default: 1t 1n 2t 2n; with "
 	    "-b or -B, k = 1, 2\n        and kt is ker L_{k,N} (h_t), kn "
 	    "ker L_{k,N+U} (h_n)\n", table, 0, -1, NULL, 0};

@@ -30,8 +30,8 @@ parse(int argc, char **argv, hodge_lap_args *o)
 	static const hodge_bc bcs[3] = {HODGE_BC_TANGENTIAL, HODGE_BC_NORMAL,
 	    HODGE_BC_REGION};
 	hodge_cli cl = {prog, "[-Nq] [-b n=tags | -B object] [-i file] "
-	    "[-o file] spec ...", "  spec  kX, k = 0..3, X = t (tangential), n (normal) "
-	    "or A (normal on\n        region A, tangential elsewhere); or "
+	    "[-o file] spec ...", "  spec  kX, k = 0..3, X = t (tangential), "
+	    "n (normal) or A (normal on\n        region A, tangential elsewhere); or "
 	    "'all' (every kt and kn)\n", table, 1, -1,
 	    "no Laplacian asked for", 0};
 	const char *arg;

@@ -25,8 +25,8 @@ static const hodge_opt table[] = {
 static int
 parse(int argc, char **argv, hodge_ops_args *o)
 {
-	hodge_cli cl = {prog, "[-Iq] [-M format] [-s star] [-o file] [mesh]", NULL, table,
-	    0, 1, NULL, 0};
+	hodge_cli cl = {prog, "[-Iq] [-M format] [-s star] [-o file] [mesh]",
+	    NULL, table, 0, 1, NULL, 0};
 	const char *arg;
 	int ch;
 

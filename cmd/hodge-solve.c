@@ -36,8 +36,7 @@ parse(int argc, char **argv, hodge_solve_args *o)
 {
 	hodge_cli cl = {prog, "[-epNqv] [-a route] [-w t|n] [-f name | -F file]\n"
 	    "       [-k 1|2] [-b X=tags ... | -B object] [-i file] [-o file]",
-	    NULL,
-	    table, 0, 0, NULL, 0};
+	    NULL, table, 0, 0, NULL, 0};
 	const char *arg;
 	int ch, r;
 
