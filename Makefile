@@ -196,7 +196,7 @@ clean:
 		$(SCRIPTS:%=cmd/hodge-%) scripts/genmesh
 	rm -rf build tests/tmp fuzz/obj fuzz/bin
 
-.PHONY: all asan check bench demo install clean fuzz fuzz-build
+.PHONY: all asan minimal check bench demo install clean fuzz fuzz-build
 .SECONDARY: $(LIBOBJ)
 
 # ---- fuzzing (clang's libFuzzer; not part of check) ----------------------
