@@ -66,6 +66,10 @@ typedef struct hodge_ctx {
 	double plast;     /* when it was drawn */
 	int pupdate;      /* by hodge_progress_update */
 	char pstep[48];   /* hodge_progress_step: what the lines are part of */
+	char *logbuf;     /* a child's log, kept for hodge_ctx_join */
+	size_t loglen;
+	struct hodge_ctx *pshare; /* a child draws the status line of this
+	                   * context, under a lock */
 } hodge_ctx;
 
 void hodge_ctx_init(hodge_ctx *c, const char *prog);
@@ -77,6 +81,17 @@ void hodge_warn(hodge_ctx *c, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
 /* Print the recorded error as "prog: message" on stderr, return status. */
 int hodge_report(const hodge_ctx *c);
+/*
+ * A context for work on another thread (stage/chains.c): c's settings,
+ * no error, its own solver cache, no status line; its notes and phases
+ * go to a buffer.  hodge_ctx_join puts that buffer on c's log, so the
+ * lines of two threads never interleave, passes on d's error unless c
+ * has one, hands d's cached solvers to c (or frees them) and restarts
+ * c's phase clock.  hodge_ctx_child returns -1 (no error recorded)
+ * when the buffer cannot be made.
+ */
+int hodge_ctx_child(hodge_ctx *d, hodge_ctx *c);
+void hodge_ctx_join(hodge_ctx *c, hodge_ctx *d);
 /* -v: "prog: phase NAME 0.12 s, peak 45 MiB" on the log, the wall time
  * since the previous mark (or hodge_ctx_init), and the process's peak
  * resident memory; what (a hodge_solver, or NULL) adds what ran. */
@@ -439,6 +454,11 @@ void hodge_solver_free(hodge_solver *s);
  */
 void hodge_cache_begin(hodge_ctx *c);
 void hodge_cache_end(hodge_ctx *c);
+/* d's cached solvers moved to c's cache, or freed if c does not cache. */
+void hodge_cache_adopt(hodge_ctx *c, hodge_ctx *d);
+/* Whether the solves of a scalar Laplacian of n unknowns and m columns
+ * may run hypre (AMG as solver or preconditioner), which needs MPI. */
+int hodge_solver_may_use_hypre(const hodge_ctx *c, int n, int m);
 
 /* ---- eigenproblems (solve/eig.c) ------------------------------------- */
 
@@ -576,6 +596,14 @@ void hodge_potentials_free(hodge_potentials *p);
  * of L_{0,t} and L_{3,n} are constants per component). */
 int hodge_potentials_scalar(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, hodge_potentials *p);
+/* The same in parts: _begin sets p up, then _one solves system which
+ * (0 the gradient side, alpha or beta_n; 1 alpha_t or beta) into its
+ * own members of p.  The two calls share nothing but op and V, which
+ * they only read: they may run at once, each with its own context. */
+int hodge_potentials_scalar_begin(hodge_ctx *c, const hodge_ops *op, int k,
+    int m, hodge_potentials *p);
+int hodge_potentials_scalar_one(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, hodge_potentials *p, int which);
 /* p->resid of given potentials (from a stream), both systems rebuilt. */
 int hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, hodge_potentials *p);

@@ -162,6 +162,21 @@ void hodge_field_tag(const char *name, const double *V, size_t n, char *out,
 int hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
     int k, const double *V, int m, const char *tag, hodge_route route,
     hodge_potentials *p, const char **from);
+/* Whether hodge_potentials_get would take them from the stream. */
+int hodge_potentials_in_stream(hodge_set *s, const hodge_ops *op, int k,
+    int m, const char *tag);
+/*
+ * The harmonic bases (H not NULL: H[0], q[0], hf[0] as hodge_harm_get
+ * gives H_kt, H[1]... H_kn) and the potentials (hodge_potentials_get),
+ * in two chains that share no system: T, the basis H_kt and alpha_t or
+ * beta, and N, H_kn and alpha or beta_n (stage/chains.c).  With two
+ * threads or more, the scalar route and no launcher, the chains run at
+ * once, each on one thread; else one after the other.
+ */
+int hodge_stage_inputs(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
+    int k, const double *V, int m, const char *tag, hodge_route route,
+    double **H, int *q, const char **hf, hodge_potentials *p,
+    const char **from);
 /* The -a words of hodge-split and hodge-solve: "scalar", "paper". */
 /* Object name of the set as nc ascending 1-based vertex numbers (< nv)
  * a row, checked, returned 0-based (a new array; *ns rows): the

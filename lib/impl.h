@@ -30,6 +30,10 @@ void dpotrf_(const char *uplo, const int *n, double *a, const int *lda,
  * work buffer taken while the memory limits leave room for it,
  * else HODGE_ENOMEM (solve/blas.c). */
 int hodge_blas_reserve(hodge_ctx *c);
+/* Held around every call into BLAS-heavy library code (solve/blas.c):
+ * Debian's OpenBLAS is not safe to enter from two threads at once. */
+void hodge_blas_lock(void);
+void hodge_blas_unlock(void);
 /* Bytes left under RLIMIT_AS and RLIMIT_DATA (ulimit -v, -d), the
  * smaller, with *which naming that limit; -1 if there is no limit or it
  * cannot be told. */
@@ -213,6 +217,8 @@ int hodge_amg_rows(hodge_ctx *c, const hodge_csr *L, signed char **sign,
  * finalized at exit; c may be NULL (then no message). */
 int hodge_mpi_once(hodge_ctx *c);
 int hodge_mpi_launched(void);
+/* MPI was started at MPI_THREAD_MULTIPLE (a singleton, mpi.c) */
+int hodge_mpi_multiple(void);
 
 /* CG preconditioned by BoomerAMG (PCGAMG where PETSc has no hypre),
  * through PETSc, the matrix distributed by blocks of rows over the

@@ -157,11 +157,12 @@ ops() { hodge-ops -q -s circumcentric "$MESHES/$1" > "$T/ops"; }
 
 @test "indefinite: a nearly singular indefinite Laplacian (cube-pi-2's tet graph) is refused, not passed on" {
 	# S2 entries near 0 make S3 D2 S2^-1 D2^T S3 nearly singular: LU's
-	# rcond estimate passes (1.7e-12), refinement stalls at 2.6e-6
+	# rcond estimate passes (1.7e-12), refinement stalls at 2.6e-6.  The
+	# system is L_{3,t}, beta's (named beta_n here until 2026-12-22)
 	ops cube-pi-2.msh
 	field random "$T/ops" "$T/V2.mtx" 1 2
 	fails_cleanly 3 hodge-split -q -F "$T/V2.mtx" -i "$T/ops"
-	[[ "$stderr" == "hodge-split: the 13167 x 13167 indefinite system of beta_n is ill-conditioned: refinement stopped at a relative residual of "*" (UMFPACK rcond "*"): it is nearly singular" ]] ||
+	[[ "$stderr" == "hodge-split: the 13167 x 13167 indefinite system of beta is ill-conditioned: refinement stopped at a relative residual of "*" (UMFPACK rcond "*"): it is nearly singular" ]] ||
 		fail "$stderr"
 	# the 1-form's scalar route needs only the vertex Laplacians, which
 	# are well conditioned there

@@ -382,3 +382,44 @@ scipy.io.mmwrite('$T/V.mtx', V)"
 		st = $(i + 1); if (it / (st + 1) > 80) bad = 1 }
 	    END { exit bad }' "$T/err" || fail "$(grep amg "$T/err")"
 }
+
+@test "hodge-split, hodge-solve: the two chains at once give one thread's parts, run after run; -v shows them chain by chain" {
+	# the tangential and normal chains run on two threads (stage/
+	# chains.c).  Two threads each factoring with CHOLMOD got wrong
+	# factors or "not positive definite" in 9 runs of 16 on this mesh
+	# before CHOLMOD and LAPACK were put under one lock (solve/blas.c)
+	hodge-ops -q "$MESHES/cube-pi-2.msh" > "$T/ops"
+	hodge-field 'sin(3*x)*y+z' 'cos(2*y)*x' 'x*y*z+exp(z)' < "$T/ops" > "$T/in"
+	OMP_NUM_THREADS=1 hodge-split -q < "$T/in" > "$T/ref"
+	OMP_NUM_THREADS=1 hodge-solve -q -N < "$T/in" > "$T/pref"
+	for r in 1 2 3 4 5 6; do
+		OMP_NUM_THREADS=2 hodge-split -q < "$T/in" > "$T/out" ||
+		    fail "run $r: exit $?"
+		run splitcheck routes "$T/ref" "$T/out" 1e-12
+		[ "$status" -eq 0 ] || fail "run $r: $output"
+		OMP_NUM_THREADS=2 hodge-solve -q -N < "$T/in" > "$T/pot"
+		cmp -s "$T/pref" "$T/pot" || fail "hodge-solve run $r differs"
+	done
+	# the order of the systems: the chains' (T, T, N, N) on two
+	# threads, one after the other (T, N, T, N) on one; with hypre's
+	# AMG in both chains at once too
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/ops"
+	hodge-field -k 2 'sin(3*x)*y+z' 'cos(2*y)*x' 'x*y*z+exp(z)' < "$T/ops" > "$T/in"
+	solvers=cholmod
+	! has_solver amg || solvers="cholmod amg"
+	for s in $solvers; do
+		OMP_NUM_THREADS=1 hodge-split -q --solver "$s" < "$T/in" > "$T/ref"
+		for t in 1 2; do
+			OMP_NUM_THREADS=$t hodge-split -v --solver "$s" \
+			    < "$T/in" 2> "$T/err" > "$T/out"
+			run sh -c "sed -n 's/.*tet-graph solve: \([0-9]*\) faces.*/\1/p' '$T/err' | tr '\n' ' '"
+			if [ "$t" = 1 ]; then
+				assert_output "5930 4790 5930 4790 "
+			else
+				assert_output "5930 5930 4790 4790 "
+			fi
+			run splitcheck routes "$T/ref" "$T/out" 1e-12
+			[ "$status" -eq 0 ] || fail "$s, $t threads: $output"
+		done
+	done
+}

@@ -15,6 +15,7 @@
 #include <sys/resource.h>
 
 #include <dlfcn.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <unistd.h>
 
@@ -25,6 +26,45 @@
 #define HODGE_OPENBLAS_BUFFER ((128L << 20) + 4096)
 
 static int blas_ready;
+
+/*
+ * One BLAS-heavy call at a time in the process.  Two threads (the
+ * chains of stage/chains.c) that each factored and solved with CHOLMOD
+ * got wrong factors or "not positive definite" in 9 runs of 16 on a
+ * 6K-tet mesh, with METIS or AMD, with OPENBLAS_NUM_THREADS=1 and with
+ * OpenBLAS started beforehand: Debian's OpenBLAS (pthreads) is not
+ * safe to enter from two threads at once.  So every call into
+ * CHOLMOD's and UMFPACK's numeric work and into LAPACK holds this
+ * lock; hypre and the suite's own Krylov loops do not use BLAS and run
+ * side by side.
+ */
+static pthread_mutex_t blas_mutex;
+static pthread_once_t blas_once = PTHREAD_ONCE_INIT;
+
+/* recursive: ARPACK's loop (eig.c) holds it and calls CHOLMOD */
+static void
+blas_init(void)
+{
+	pthread_mutexattr_t a;
+
+	pthread_mutexattr_init(&a);
+	pthread_mutexattr_settype(&a, PTHREAD_MUTEX_RECURSIVE);
+	pthread_mutex_init(&blas_mutex, &a);
+	pthread_mutexattr_destroy(&a);
+}
+
+void
+hodge_blas_lock(void)
+{
+	pthread_once(&blas_once, blas_init);
+	pthread_mutex_lock(&blas_mutex);
+}
+
+void
+hodge_blas_unlock(void)
+{
+	pthread_mutex_unlock(&blas_mutex);
+}
 
 double
 hodge_mem_left(const char **which)
@@ -82,16 +122,21 @@ hodge_blas_reserve(hodge_ctx *c)
 {
 	double a = 1, left;
 	const char *lim = "";
-	int n = 1, info = 0;
+	int n = 1, info = 0, ready;
 
-	if (blas_ready)
+	hodge_blas_lock();
+	ready = blas_ready;
+	hodge_blas_unlock();
+	if (ready)
 		return 0;
 	left = hodge_mem_left(&lim);
 	if (left >= 0 && left < HODGE_OPENBLAS_BUFFER + (8L << 20) && is_openblas())
 		return hodge_fail(c, HODGE_ENOMEM, "out of memory: OpenBLAS "
 		    "needs a %.0f MiB work buffer, %s leaves %.0f MiB",
 		    HODGE_OPENBLAS_BUFFER / 1048576.0, lim, left / 1048576.0);
+	hodge_blas_lock();
 	dpotrf_("L", &n, &a, &n, &info, 1);
 	blas_ready = 1;
+	hodge_blas_unlock();
 	return 0;
 }

@@ -602,14 +602,19 @@ null_vectors(hodge_ctx *c, const double *S, int nslot, int nf,
 	if (expect > 0 && hodge_blas_reserve(c) < 0)
 		goto out;
 	if (expect > 0) {
+		hodge_blas_lock();
 		dgels_("N", &m, &rank, &expect, a, &m, b, &m, &q, &lwork,
 		    &info, 1);
+		hodge_blas_unlock();
 		lwork = info == 0 ? (int)q : 0;
 		if (info == 0 && !(work = hodge_malloc(c, lwork, sizeof *work)))
 			goto out;
-		if (info == 0)
+		if (info == 0) {
+			hodge_blas_lock();
 			dgels_("N", &m, &rank, &expect, a, &m, b, &m, work,
 			    &lwork, &info, 1);
+			hodge_blas_unlock();
+		}
 		if (info != 0) {
 			hodge_fail(c, HODGE_ENUM, "null basis: dgels failed "
 			    "(info %d) on %d constraints of rank %d", info, m,

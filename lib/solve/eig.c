@@ -91,13 +91,17 @@ eig_dense(hodge_ctx *c, const hodge_csr *A, const hodge_wt *W, int nev,
 			for (k = W->M.p[i]; k < W->M.p[i + 1]; k++)
 				b[i + (size_t)W->M.j[k] * n] = W->M.x[k];
 	}
+	hodge_blas_lock();
 	dsygv_(&itype, &jobz, &uplo, &n, a, &n, b, &n, w, &q, &lwork, &info,
 	    1, 1);
+	hodge_blas_unlock();
 	lwork = info == 0 && q > 3 * n ? (int)q : 3 * n;
 	if (!(work = hodge_malloc(c, lwork, sizeof *work)))
 		goto fail;
+	hodge_blas_lock();
 	dsygv_(&itype, &jobz, &uplo, &n, a, &n, b, &n, w, work, &lwork, &info,
 	    1, 1);
+	hodge_blas_unlock();
 	if (info != 0) {
 		hodge_fail(c, HODGE_ENUM, "eigenproblem: LAPACK dsygv failed "
 		    "(info %d)", info);
@@ -244,9 +248,12 @@ eig_arpack(hodge_ctx *c, hodge_factor *f, const hodge_wt *W, int n, int nev,
 	workl = hodge_malloc(c, (size_t)ncv * (ncv + 8), sizeof *workl);
 	select = hodge_calloc(c, ncv, sizeof *select);
 	if (resid && workd && workl && select) {
+		/* ARPACK's own LAPACK calls: under the BLAS lock */
 		pthread_mutex_lock(&arpack_lock);
+		hodge_blas_lock();
 		rc = arpack_run(c, f, W, n, nev, ncv, sigma, vals, z, v, resid,
 		    workd, workl, select);
+		hodge_blas_unlock();
 		pthread_mutex_unlock(&arpack_lock);
 	}
 	free(resid);

@@ -204,7 +204,9 @@ hodge_factor_chol(hodge_ctx *c, const hodge_csr *A, double shift,
 		goto fail;
 	hodge_progress(c, "factor: %ld unknowns, %.3g million entries", f->n,
 	    f->cm.lnz / 1e6);
+	hodge_blas_lock();
 	cholmod_l_factorize(S, f->L, &f->cm);
+	hodge_blas_unlock();
 	if (f->cm.status == CHOLMOD_NOT_POSDEF && (long)f->L->minor < f->n) {
 		/* minor counts in CHOLMOD's fill-reducing order */
 		hodge_fail(c, HODGE_ENUM, "matrix is not positive definite "
@@ -242,8 +244,10 @@ hodge_factor_solve(hodge_ctx *c, hodge_factor *f, double *B, int ncol)
 	b.xtype = CHOLMOD_REAL;
 	b.dtype = CHOLMOD_DOUBLE;
 	cm_ctx = c;
+	hodge_blas_lock();
 	ok = cholmod_l_solve2(CHOLMOD_A, f->L, &b, NULL, &f->X, NULL, &f->Y,
 	    &f->E, &f->cm);
+	hodge_blas_unlock();
 	cm_ctx = saved;
 	if (cm_check(c, &f->cm, "solve") < 0)
 		return -1;

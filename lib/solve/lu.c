@@ -124,8 +124,10 @@ hodge_lu_factor(hodge_ctx *c, const hodge_csr *A, double *rcond)
 		um_fail(c, st, "symbolic analysis");
 		goto fail;
 	}
+	hodge_blas_lock();
 	st = umfpack_dl_numeric(f->p, f->i, f->x, sym, &f->num, f->control,
 	    f->info);
+	hodge_blas_unlock();
 	umfpack_dl_free_symbolic(&sym);
 	*rcond = f->info[UMFPACK_RCOND];
 	if (st == UMFPACK_WARNING_singular_matrix || (st == UMFPACK_OK &&
@@ -155,8 +157,10 @@ hodge_lu_solve(hodge_ctx *c, hodge_lu *f, double *B, int ncol)
 
 	for (j = 0; j < ncol; j++) {
 		double *b = B + (size_t)j * f->n;
+		hodge_blas_lock();
 		st = umfpack_dl_solve(UMFPACK_A, f->p, f->i, f->x, f->y, b,
 		    f->num, f->control, f->info);
+		hodge_blas_unlock();
 		if (st != UMFPACK_OK)
 			return um_fail(c, st, "solve");
 		memcpy(b, f->y, (size_t)f->n * sizeof *b);

@@ -31,9 +31,21 @@ hodge_mpi_once(hodge_ctx *c)
 	return hodge_fail(c, HODGE_EUSAGE, "built without MPI");
 }
 
+int
+hodge_mpi_multiple(void)
+{
+	return 0;
+}
+
 #else
 
 #include <mpi.h>
+#include <pthread.h>
+
+#include <HYPRE_utilities.h>
+
+static pthread_mutex_t once_lock = PTHREAD_MUTEX_INITIALIZER;
+static int multiple;	/* MPI_THREAD_MULTIPLE provided */
 
 /*
  * A process not started by mpirun is an Open MPI singleton, whose
@@ -61,19 +73,42 @@ fin(void)
 		MPI_Finalize();
 }
 
+/*
+ * A singleton asks for MPI_THREAD_MULTIPLE: the two chains of a stage
+ * (stage/chains.c) may each run hypre, whose calls on MPI_COMM_SELF
+ * then come from two threads.  Under a launcher the ranks serve one
+ * another (petsc.c) and the chains run one after the other, so MPI is
+ * started as it always was.  HYPRE_Init here, in one thread, creates
+ * hypre's global handle before any thread uses it.
+ */
 int
 hodge_mpi_once(hodge_ctx *c)
 {
-	int ok = 0;
+	int ok = 0, got = MPI_THREAD_SINGLE, rc = 0;
 
+	pthread_mutex_lock(&once_lock);
 	MPI_Initialized(&ok);
-	if (ok)
-		return 0;
-	singleton_env();
-	if (MPI_Init(NULL, NULL) != MPI_SUCCESS)
-		return c ? hodge_fail(c, HODGE_ENUM, "MPI_Init failed") : -1;
-	atexit(fin);
-	return 0;
+	if (!ok) {
+		singleton_env();
+		if (hodge_mpi_launched() ? MPI_Init(NULL, NULL) !=
+		    MPI_SUCCESS : MPI_Init_thread(NULL, NULL,
+		    MPI_THREAD_MULTIPLE, &got) != MPI_SUCCESS)
+			rc = c ? hodge_fail(c, HODGE_ENUM, "MPI_Init failed") :
+			    -1;
+		else {
+			multiple = got >= MPI_THREAD_MULTIPLE;
+			HYPRE_Init();
+			atexit(fin);
+		}
+	}
+	pthread_mutex_unlock(&once_lock);
+	return rc;
+}
+
+int
+hodge_mpi_multiple(void)
+{
+	return multiple;
 }
 
 #endif

@@ -29,8 +29,10 @@ block_svd(const double *K, int n, int q, const int *idx, double *sv)
 	for (j = 0; j < q; j++)
 		for (i = 0; i < q; i++)
 			a[j * q + i] = K[(size_t)j * n + idx[i]];
+	hodge_blas_lock();
 	dgesvd_("N", "N", &q, &q, a, &q, sv, &dummy, &one, &dummy, &one, work,
 	    &lwork, &info, 1, 1);
+	hodge_blas_unlock();
 	return info;
 }
 
@@ -605,20 +607,15 @@ aux_system(hodge_ctx *c, const hodge_ops *op, int k, const double *V, int m,
  *          alpha_t L_{0,t} alpha_t = D0^T S1 V             (constants)
  *   k = 2: beta_n  L_{3,n} beta_n = S3 D_{2,int} P2 V      (constants)
  *          beta    L_{3,t} beta = S3 D2 V                  (definite)
- * The order is that of p->resid: the gradient-side system first.
+ * The order is that of p->resid: the gradient-side system first.  The
+ * two share nothing: hodge_potentials_scalar_one solves one of them
+ * into its own members of p, so that two threads may solve both.
  */
 int
-hodge_potentials_scalar(hodge_ctx *c, const hodge_ops *op, int k,
-    const double *V, int m, hodge_potentials *p)
+hodge_potentials_scalar_begin(hodge_ctx *c, const hodge_ops *op, int k,
+    int m, hodge_potentials *p)
 {
-	hodge_restrict r;
-	hodge_csr L;
-	double *rhs = NULL;
-	int rows, rc = -1, d, tang;
-
 	memset(p, 0, sizeof *p);
-	memset(&L, 0, sizeof L);
-	memset(&r, 0, sizeof r);
 	if (sparse_guard(c, op, k) < 0)
 		return -1;
 	p->k = k;
@@ -628,70 +625,87 @@ hodge_potentials_scalar(hodge_ctx *c, const hodge_ops *op, int k,
 	p->name[1] = k == 1 ? "alpha_t" : "beta";
 	if (!(p->resid = hodge_calloc(c, 2 * (size_t)m + 1, sizeof *p->resid)))
 		return -1;
+	return 0;
+}
+
+int
+hodge_potentials_scalar_one(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, hodge_potentials *p, int which)
+{
+	hodge_restrict r;
+	hodge_csr L;
+	double *rhs = NULL, **x;
+	int rows, rc = -1;
+
+	memset(&L, 0, sizeof L);
+	memset(&r, 0, sizeof r);
 	if (k == 2 && hodge_star_sparse(op, 2)) {
-		/* both tet potentials in the mixed form */
-		p->beta = hodge_malloc(c, (size_t)op->n[3] * m + 1,
-		    sizeof *p->beta);
-		p->scal = hodge_malloc(c, (size_t)op->n[3] * m + 1,
-		    sizeof *p->scal);
-		p->nb = p->ns = op->n[3];
-		if (!p->beta || !p->scal)
-			goto out;
-		hodge_progress_step(c, p->name[1]);
-		if (galerkin_tet_potential(c, op, 1, V, m, p->beta,
-		    p->resid + (size_t)m) < 0)
-			goto out;
-		hodge_progress_step(c, p->name[0]);
-		if (galerkin_tet_potential(c, op, 0, V, m, p->scal,
-		    p->resid) < 0)
-			goto out;
+		/* both tet potentials in the mixed form: beta (which 1) on
+		 * all faces, beta_n (0) on the interior ones */
+		x = which ? &p->beta : &p->scal;
+		if (!(*x = hodge_malloc(c, (size_t)op->n[3] * m + 1,
+		    sizeof **x)))
+			return -1;
+		*(which ? &p->nb : &p->ns) = op->n[3];
+		hodge_progress_step(c, p->name[which]);
+		rc = galerkin_tet_potential(c, op, which, V, m, *x,
+		    p->resid + (size_t)which * m);
 		hodge_progress_step(c, NULL);
-		return 0;
+		return rc;
 	}
-	/* the definite system of the paper's route, as it is */
-	if (potential_system(c, op, k, k == 1 ? 0 : 1, V, m, &L, &rhs,
-	    &rows) < 0)
-		goto out;
-	hodge_phase(c, "assemble", NULL);
-	hodge_progress_step(c, p->name[0]);
-	if (rows > 0 && hodge_solve_refined(c, &L, NULL, 0, NULL, rhs, m,
-	    p->resid + (size_t)(k == 1 ? 0 : 1) * m,
-	    &p->steps[k == 1 ? 0 : 1]) < 0)
-		goto out;
-	hodge_progress_step(c, NULL);
-	hodge_csr_free(&L);
-	if (k == 1) {
-		p->alpha = rhs;
-		p->na = rows;
+	hodge_progress_step(c, p->name[which]);
+	if (which == (k == 1 ? 0 : 1)) {
+		/* the definite system of the paper's route, as it is */
+		if (potential_system(c, op, k, which, V, m, &L, &rhs,
+		    &rows) < 0)
+			goto out;
+		hodge_phase(c, "assemble", NULL);
+		if (rows > 0 && hodge_solve_refined(c, &L, NULL, 0, NULL, rhs,
+		    m, p->resid + (size_t)which * m, &p->steps[which]) < 0)
+			goto out;
+		if (k == 1) {
+			p->alpha = rhs;
+			p->na = rows;
+		} else {
+			p->beta = rhs;
+			p->nb = rows;
+		}
 	} else {
-		p->beta = rhs;
-		p->nb = rows;
+		/* the other: L_{0,t} on all vertices or L_{3,n} on all
+		 * tets, with the constants per component as kernel (the
+		 * system the bases solve: hodge_scalar_solve) */
+		if (aux_system(c, op, k, V, m, NULL, &rhs, &rows) < 0 ||
+		    hodge_restrict_make(c, op, k == 1 ? HODGE_BC_TANGENTIAL :
+		    HODGE_BC_NORMAL, NULL, &r) < 0)
+			goto out;
+		if (hodge_scalar_solve(c, op, &r, k == 1 ? 0 : 3, rhs, m,
+		    p->resid + (size_t)which * m, &p->steps[which], 1) < 0)
+			goto out;
+		p->scal = rhs;
+		p->ns = rows;
 	}
-	rhs = NULL;
-	/* the other: L_{0,t} on all vertices or L_{3,n} on all tets, with
-	 * the constants per component as kernel (the system the bases
-	 * solve: hodge_scalar_solve) */
-	d = k == 1 ? 0 : 3;
-	tang = k == 1;
-	if (aux_system(c, op, k, V, m, NULL, &rhs, &rows) < 0 ||
-	    hodge_restrict_make(c, op, tang ? HODGE_BC_TANGENTIAL :
-	    HODGE_BC_NORMAL, NULL, &r) < 0)
-		goto out;
-	hodge_progress_step(c, p->name[1]);
-	if (hodge_scalar_solve(c, op, &r, d, rhs, m,
-	    p->resid + (size_t)(k == 1 ? 1 : 0) * m,
-	    &p->steps[k == 1 ? 1 : 0], 1) < 0)
-		goto out;
-	hodge_progress_step(c, NULL);
-	p->scal = rhs;
-	p->ns = rows;
 	rhs = NULL;
 	rc = 0;
 out:
+	hodge_progress_step(c, NULL);
 	hodge_csr_free(&L);
 	hodge_restrict_free(&r);
 	free(rhs);
-	if (rc < 0)
-		hodge_potentials_free(p);
 	return rc;
+}
+
+int
+hodge_potentials_scalar(hodge_ctx *c, const hodge_ops *op, int k,
+    const double *V, int m, hodge_potentials *p)
+{
+	/* one thread: the definite system first, as the paper's route */
+	int first = k == 1 ? 0 : 1;
+
+	if (hodge_potentials_scalar_begin(c, op, k, m, p) < 0 ||
+	    hodge_potentials_scalar_one(c, op, k, V, m, p, first) < 0 ||
+	    hodge_potentials_scalar_one(c, op, k, V, m, p, !first) < 0) {
+		hodge_potentials_free(p);
+		return -1;
+	}
+	return 0;
 }

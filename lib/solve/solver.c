@@ -646,6 +646,28 @@ hodge_cache_end(hodge_ctx *c)
 	c->caching = 0;
 }
 
+void
+hodge_cache_adopt(hodge_ctx *c, hodge_ctx *d)
+{
+	hodge_solver **end = &c->cache;
+
+	if (!c->caching) {
+		hodge_cache_end(d);
+		return;
+	}
+	while (*end)
+		end = &(*end)->next;
+	*end = d->cache;
+	d->cache = NULL;
+}
+
+int
+hodge_solver_may_use_hypre(const hodge_ctx *c, int n, int m)
+{
+	return pick(c, n, m, HODGE_AMG_FROM) == HODGE_SOLVER_AMG ||
+	    pick(c, n, 1, HODGE_AMG_PRECOND_FROM) == HODGE_SOLVER_AMG;
+}
+
 static int
 same(const void *a, const void *b, size_t n)
 {

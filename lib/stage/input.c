@@ -185,6 +185,29 @@ take(hodge_ctx *c, const hodge_obj *o, double **x)
 	return 0;
 }
 
+/* The stream's objects that may be V's potentials (NULL: none such):
+ * which pairs of them hodge_potentials_get takes. */
+static int
+stream_potentials(hodge_set *s, const hodge_ops *op, int k, int m,
+    const char *tag, hodge_obj **a, hodge_obj **b, hodge_obj **x)
+{
+	int na = op->n[k - 1] - op->nb[k - 1], nd = op->n[k == 1 ? 0 : 3];
+
+	*a = matching(s, "alpha", na, m, tag);
+	*b = matching(s, "beta", op->n[k + 1], m, tag);
+	*x = matching(s, k == 1 ? "alpha_t" : "beta_n", nd, m, tag);
+	return (*a && *b) || (*x && (k == 1 ? *a : *b));
+}
+
+int
+hodge_potentials_in_stream(hodge_set *s, const hodge_ops *op, int k, int m,
+    const char *tag)
+{
+	hodge_obj *a, *b, *x;
+
+	return stream_potentials(s, op, k, m, tag, &a, &b, &x);
+}
+
 int
 hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
     const double *V, int m, const char *tag, hodge_route route,
@@ -197,9 +220,7 @@ hodge_potentials_get(hodge_ctx *c, hodge_set *s, const hodge_ops *op, int k,
 	const char *hf;
 
 	memset(p, 0, sizeof *p);
-	a = matching(s, "alpha", na, m, tag);
-	b = matching(s, "beta", op->n[k + 1], m, tag);
-	x = matching(s, k == 1 ? "alpha_t" : "beta_n", nd, m, tag);
+	stream_potentials(s, op, k, m, tag, &a, &b, &x);
 	p->k = k;
 	p->m = m;
 	if (a && b) {

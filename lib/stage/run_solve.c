@@ -226,8 +226,8 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 	/* -e and -p compute the bases the stream lacks from the scalar
 	 * Laplacians the potentials solve: each is factored once */
 	hodge_cache_begin(&c);
-	if (hodge_potentials_get(&c, &in, &op, k, V, m, tag, o.route, &pot,
-	    &from) < 0)
+	if (hodge_stage_inputs(&c, &in, &op, k, V, m, tag, o.route, NULL,
+	    NULL, NULL, &pot, &from) < 0)
 		goto out;
 	if (!o.quiet) {
 		double r[2] = {0, 0};

@@ -160,7 +160,7 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	hodge_split sp;
 	double *V = NULL, *Ht = NULL, *Hn = NULL;
 	int k, m, qt, qn, i, j, ng;
-	const char *hf1, *hf2, *pfrom, *names[HODGE_NPARTS];
+	const char *pfrom, *names[HODGE_NPARTS];
 	const char *pn[HODGE_NPARTS];
 	unsigned masks[HODGE_NPARTS];
 	char tag[HODGE_NAMELEN], hfrom[320];
@@ -279,26 +279,29 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		    mix.betti_nu[0], mix.betti_nu[1], mix.betti_nu[2],
 		    mix.betti_nu[3]);
 	} else {
-		int bad;
+		double *H[2];
+		int q[2], bad;
+		const char *hf[2];
 
 		/* the bases the stream lacks and the potentials solve the
 		 * same scalar Laplacians: each is factored once */
 		hodge_cache_begin(&c);
-		bad = hodge_harm_get(&c, &in, &op, k, HODGE_BC_TANGENTIAL,
-		    &Ht, &qt, &hf1) < 0 ||
-		    hodge_harm_get(&c, &in, &op, k, HODGE_BC_NORMAL, &Hn, &qn,
-		    &hf2) < 0;
-		if (!bad)
-			hodge_phase(&c, "harmonic", NULL);
-		bad = bad || hodge_potentials_get(&c, &in, &op, k, V, m, tag,
-		    o.route, &pot, &pfrom) < 0 ||
-		    hodge_split_parts(&c, &op, k, V, m, &pot, Ht, qt, Hn, qn,
-		    &sp) < 0;
+		bad = hodge_stage_inputs(&c, &in, &op, k, V, m, tag, o.route,
+		    H, q, hf, &pot, &pfrom) < 0;
+		if (!bad) {
+			Ht = H[0];
+			Hn = H[1];
+			qt = q[0];
+			qn = q[1];
+		}
+		bad = bad || hodge_split_parts(&c, &op, k, V, m, &pot, Ht, qt,
+		    Hn, qn, &sp) < 0;
 		hodge_cache_end(&c);
 		if (bad)
 			goto out;
-		snprintf(hfrom, sizeof hfrom, "%s%s%s", hf1,
-		    strcmp(hf1, hf2) ? "/" : "", strcmp(hf1, hf2) ? hf2 : "");
+		snprintf(hfrom, sizeof hfrom, "%s%s%s", hf[0],
+		    strcmp(hf[0], hf[1]) ? "/" : "", strcmp(hf[0], hf[1]) ?
+		    hf[1] : "");
 	}
 
 	hodge_phase(&c, "parts", NULL);

@@ -1,6 +1,7 @@
 /* err.c - the context object: first error, warnings, allocation. */
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
@@ -174,6 +175,44 @@ wall(void)
 	return t.tv_sec + t.tv_nsec * 1e-9;
 }
 
+static int progress_on(hodge_ctx *c);
+
+int
+hodge_ctx_child(hodge_ctx *d, hodge_ctx *c)
+{
+	int draw = progress_on(c);
+
+	*d = *c;
+	d->status = HODGE_OK;
+	d->msg[0] = '\0';
+	d->cache = NULL;
+	d->progress = -1;
+	d->pshare = draw ? c : NULL;
+	d->plen = 0;
+	d->pstep[0] = '\0';
+	d->logbuf = NULL;
+	d->loglen = 0;
+	if (!(d->log = open_memstream(&d->logbuf, &d->loglen)))
+		return -1;
+	return 0;
+}
+
+void
+hodge_ctx_join(hodge_ctx *c, hodge_ctx *d)
+{
+	fclose(d->log);
+	hodge_progress_done(c);
+	if (d->logbuf && d->loglen)
+		fwrite(d->logbuf, 1, d->loglen, c->log);
+	free(d->logbuf);
+	d->logbuf = NULL;
+	d->log = NULL;
+	if (d->status != HODGE_OK)
+		hodge_fail(c, d->status, "%s", d->msg);
+	hodge_cache_adopt(c, d);
+	c->t0 = wall();
+}
+
 void
 hodge_phase(hodge_ctx *c, const char *name, const struct hodge_solver *what)
 {
@@ -209,6 +248,9 @@ hodge_phase(hodge_ctx *c, const char *name, const struct hodge_solver *what)
 
 /* ---- progress -------------------------------------------------------- */
 
+/* The status line of a parent and its children (hodge_ctx_child). */
+static pthread_mutex_t plock = PTHREAD_MUTEX_INITIALIZER;
+
 /* Whether this context draws a status line: decided once, at its first. */
 static int
 progress_on(hodge_ctx *c)
@@ -227,6 +269,19 @@ vprogress(hodge_ctx *c, int update, const char *fmt, va_list ap)
 	double now;
 	int n, width = 80, pad;
 
+	if (c->pshare) {
+		/* a child: the parent's line, with the child's step */
+		hodge_ctx *p = c->pshare;
+		char save[sizeof p->pstep];
+
+		pthread_mutex_lock(&plock);
+		memcpy(save, p->pstep, sizeof save);
+		memcpy(p->pstep, c->pstep, sizeof save);
+		vprogress(p, update, fmt, ap);
+		memcpy(p->pstep, save, sizeof save);
+		pthread_mutex_unlock(&plock);
+		return;
+	}
 	if (!progress_on(c))
 		return;
 	now = wall();
@@ -284,6 +339,12 @@ hodge_progress_step(hodge_ctx *c, const char *step)
 void
 hodge_progress_done(hodge_ctx *c)
 {
+	if (c->pshare) {
+		pthread_mutex_lock(&plock);
+		hodge_progress_done(c->pshare);
+		pthread_mutex_unlock(&plock);
+		return;
+	}
 	if (c->plen <= 0)
 		return;
 	/* blanks, not an escape sequence: any terminal erases so */

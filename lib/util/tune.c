@@ -18,8 +18,17 @@
  * quiet machine; a 954K-tet 1-form split as much wall time (4.4 s) and
  * 10-25% less CPU; the 2-form, whose MINRES runs in one thread, the
  * same (63-64 s).  Unless the user set OMP_WAIT_POLICY or GOMP_SPINCOUNT.
+ *
+ * And one malloc arena for all threads (M_ARENA_MAX 1): the second
+ * chain of a split (stage/chains.c) allocated in an arena of its own,
+ * whose fresh pages cost it 0.09 s more than the first chain at 23K
+ * tets (its setup phase 0.147 s against 0.066 s in the main arena;
+ * the 2-form split 0.83-0.95 s against 0.75-0.79 s).  The threads
+ * allocate a few large blocks each, so the arena's lock is not
+ * contended.  Unless the user set MALLOC_ARENA_MAX or an arena tunable.
  */
 #define _DEFAULT_SOURCE
+#include <malloc.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -53,6 +62,9 @@ hodge_tune(char **argv)
 		unsetenv("GLIBC_TUNABLES");
 	if (omp_set)
 		unsetenv("OMP_WAIT_POLICY");
+	if (!getenv("MALLOC_ARENA_MAX") && !(getenv("GLIBC_TUNABLES") &&
+	    strstr(getenv("GLIBC_TUNABLES"), "arena_")))
+		mallopt(M_ARENA_MAX, 1);
 #else
 	(void)argv;
 #endif
