@@ -81,6 +81,65 @@ incidence_ok(hodge_ctx *c, const hodge_csr *D, int d, const char *name,
 }
 
 /*
+ * Both triangles of a symmetric object's lower triangle, straight into
+ * M's rows (sorted), with no triplet copy: at 954K tets the triplets of
+ * S1 and S2 were 0.5 GB of fresh memory.  seen[r]: row r has its
+ * diagonal entry.  (r, j) and (j, r) are one entry of the object, so
+ * equal: no symmetry check is needed.
+ */
+static int
+sym_rows(hodge_ctx *c, const hodge_obj *o, int n, long off, hodge_csr *M,
+    int *seen)
+{
+	long q, *next;
+	int r;
+
+	if (hodge_csr_alloc(c, M, n, n, o->nnz + off) < 0)
+		return -1;
+	if (!(next = hodge_malloc(c, (size_t)n + 1, sizeof *next)))
+		return -1;
+	for (q = 0; q < o->nnz; q++) {
+		M->p[o->i[q] + 1]++;
+		if (o->i[q] != o->j[q])
+			M->p[o->j[q] + 1]++;
+		else
+			seen[o->i[q]] = 1;
+	}
+	for (r = 0; r < n; r++)
+		M->p[r + 1] += M->p[r];
+	memcpy(next, M->p, (size_t)n * sizeof *next);
+	for (q = 0; q < o->nnz; q++) {
+		long t = next[o->i[q]]++;
+
+		M->j[t] = o->j[q];
+		M->x[t] = o->v[q];
+		if (o->i[q] != o->j[q]) {
+			t = next[o->j[q]]++;
+			M->j[t] = o->i[q];
+			M->x[t] = o->v[q];
+		}
+	}
+	free(next);
+	/* rows of some 15 entries: insertion sort */
+	for (r = 0; r < n; r++) {
+		long lo = M->p[r], hi = M->p[r + 1], x, y;
+
+		for (x = lo + 1; x < hi; x++) {
+			int j = M->j[x];
+			double v = M->x[x];
+
+			for (y = x; y > lo && M->j[y - 1] > j; y--) {
+				M->j[y] = M->j[y - 1];
+				M->x[y] = M->x[y - 1];
+			}
+			M->j[y] = j;
+			M->x[y] = v;
+		}
+	}
+	return 0;
+}
+
+/*
  * S_d: diagonal (op->S[d]) when it has no off-diagonal entry, else
  * sparse (op->M[d], both triangles), as the Galerkin star of Sec. 5.5.
  * A general object must be symmetric; a symmetric one holds its lower
@@ -93,7 +152,7 @@ star_load(hodge_ctx *c, const hodge_obj *o, const char *name,
 {
 	int n = op->n[d], *ti = NULL, *tj = NULL, *seen = NULL, rc = -1, r;
 	double *tx = NULL;
-	long q, off = 0, nt = 0, z;
+	long q, off = 0, nt = 0;
 	const char *kind = o->kind[0] ? o->kind : "none";
 	hodge_csr *M = &op->M[d];
 
@@ -115,24 +174,24 @@ star_load(hodge_ctx *c, const hodge_obj *o, const char *name,
 			    n);
 		return 0;
 	}
-	/* both triangles of a symmetric object */
-	z = o->symmetry == HODGE_MM_SYMMETRIC ? o->nnz + off : o->nnz;
-	ti = hodge_malloc(c, z + 1, sizeof *ti);
-	tj = hodge_malloc(c, z + 1, sizeof *tj);
-	tx = hodge_malloc(c, z + 1, sizeof *tx);
-	seen = hodge_calloc(c, (size_t)n + 1, sizeof *seen);
-	if (!ti || !tj || !tx || !seen)
+	if (!(seen = hodge_calloc(c, (size_t)n + 1, sizeof *seen)))
 		goto out;
-	for (q = 0; q < o->nnz; q++) {
-		ti[nt] = o->i[q];
-		tj[nt] = o->j[q];
-		tx[nt++] = o->v[q];
-		if (o->i[q] == o->j[q])
-			seen[o->i[q]] = 1;
-		else if (o->symmetry == HODGE_MM_SYMMETRIC) {
-			ti[nt] = o->j[q];
-			tj[nt] = o->i[q];
+	if (o->symmetry == HODGE_MM_SYMMETRIC) {
+		if (sym_rows(c, o, n, off, M, seen) < 0)
+			goto out;
+	} else {
+		/* a general object: its entries as they are, checked below */
+		ti = hodge_malloc(c, o->nnz + 1, sizeof *ti);
+		tj = hodge_malloc(c, o->nnz + 1, sizeof *tj);
+		tx = hodge_malloc(c, o->nnz + 1, sizeof *tx);
+		if (!ti || !tj || !tx)
+			goto out;
+		for (q = 0; q < o->nnz; q++) {
+			ti[nt] = o->i[q];
+			tj[nt] = o->j[q];
 			tx[nt++] = o->v[q];
+			if (o->i[q] == o->j[q])
+				seen[o->i[q]] = 1;
 		}
 	}
 	for (r = 0; r < n; r++)
@@ -142,6 +201,10 @@ star_load(hodge_ctx *c, const hodge_obj *o, const char *name,
 			    name, o->line, kind, r + 1);
 			goto out;
 		}
+	if (o->symmetry == HODGE_MM_SYMMETRIC) {
+		rc = 0;
+		goto out;
+	}
 	if (hodge_csr_from_triplets(c, M, n, n, nt, ti, tj, tx) < 0)
 		goto out;
 	/* rows are sorted: (r, j) and (j, r) found by bisection */

@@ -270,7 +270,7 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 	if (hodge_stage_read(&c, o.input, &set) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)
 		goto out;
-	hodge_phase(&c, "read", NULL);
+	hodge_phase(&c, "load", NULL);
 	if (hodge_regions_any(&o.reg)) {
 		if (mixed(&c, &o, &set, &op) < 0)
 			goto out;

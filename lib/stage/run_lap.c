@@ -126,7 +126,7 @@ hodge_run_lap(const char *progname, const hodge_lap_args *args)
 	if (hodge_stage_read(&c, o.input, &set) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)
 		goto out;
-	hodge_phase(&c, "read", NULL);
+	hodge_phase(&c, "load", NULL);
 	for (i = 0; i < o.sp.n; i++)
 		if (o.sp.bc[i] == HODGE_BC_REGION && !region &&
 		    !(region = region_faces(&c, &o, &set, &op, from, desc,

@@ -217,7 +217,7 @@ hodge_run_solve(const char *progname, const hodge_solve_args *args)
 	if (hodge_stage_field(&c, &o.co, "the potentials need", &in, &op, &k, &V, &m,
 	    tag, sizeof tag) < 0)
 		goto out;
-	hodge_phase(&c, "read", NULL);
+	hodge_phase(&c, "load", NULL);
 	if (hodge_regions_any(&o.reg)) {
 		if (mixed(&c, &o, &in, &out, &op, k, V, m, tag) < 0)
 			goto out;

@@ -191,7 +191,7 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 	if (hodge_stage_field(&c, &o.co, "the decomposition needs", &in, &op, &k, &V, &m,
 	    tag, sizeof tag) < 0)
 		goto out;
-	hodge_phase(&c, "read", NULL);
+	hodge_phase(&c, "load", NULL);
 	/* the Newtonian inputs and the mixed bases were not made for an
 	 * indefinite form (their kernels come from eigensolves or need S
 	 * positive): refused, not guessed */

@@ -577,7 +577,7 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 	}
 	if (mesh_load(&c, &set, from, &m) < 0)
 		goto out;
-	hodge_phase(&c, "read", NULL);
+	hodge_phase(&c, "load", NULL);
 	if (o.nnames) {
 		for (i = 0; i < o.nnames; i++) {
 			for (j = 0; j < i; j++)

@@ -22,6 +22,10 @@ hodge_stage_read(hodge_ctx *c, const char *path, hodge_set *s)
 	rc = hodge_set_read(c, s, f, f == stdin ? "<stdin>" : path);
 	if (f != stdin)
 		fclose(f);
+	/* the stream itself; what a stage builds from its objects (the
+	 * operators, checked) is the phase "load" */
+	if (rc == 0)
+		hodge_phase(c, "read", NULL);
 	return rc;
 }
 
