@@ -83,8 +83,8 @@ void hodge_warn(hodge_ctx *c, const char *fmt, ...)
 int hodge_report(const hodge_ctx *c);
 /*
  * A context for work on another thread (stage/chains.c): c's settings,
- * no error, its own solver cache, no status line; its notes and phases
- * go to a buffer.  hodge_ctx_join puts that buffer on c's log, so the
+ * no error, its own solver cache; its progress drawn on c's status line
+ * (under a lock), its notes and phases kept in a buffer.  hodge_ctx_join puts that buffer on c's log, so the
  * lines of two threads never interleave, passes on d's error unless c
  * has one, hands d's cached solvers to c (or frees them) and restarts
  * c's phase clock.  hodge_ctx_child returns -1 (no error recorded)

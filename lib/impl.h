@@ -31,7 +31,7 @@ void dpotrf_(const char *uplo, const int *n, double *a, const int *lda,
  * else HODGE_ENOMEM (solve/blas.c). */
 int hodge_blas_reserve(hodge_ctx *c);
 /* Held around every call into BLAS-heavy library code (solve/blas.c):
- * Debian's OpenBLAS is not safe to enter from two threads at once. */
+ * CHOLMOD over Debian's OpenBLAS gave wrong factors from two threads. */
 void hodge_blas_lock(void);
 void hodge_blas_unlock(void);
 /* Bytes left under RLIMIT_AS and RLIMIT_DATA (ulimit -v, -d), the

@@ -30,13 +30,16 @@ static int blas_ready;
 /*
  * One BLAS-heavy call at a time in the process.  Two threads (the
  * chains of stage/chains.c) that each factored and solved with CHOLMOD
- * got wrong factors or "not positive definite" in 9 runs of 16 on a
- * 6K-tet mesh, with METIS or AMD, with OPENBLAS_NUM_THREADS=1 and with
- * OpenBLAS started beforehand: Debian's OpenBLAS (pthreads) is not
- * safe to enter from two threads at once.  So every call into
+ * got wrong parts or "not positive definite" in 4 to 10 runs of 10 to
+ * 16 on cube-pi-2 (13K tets; 0 of 20 with the lock), whether CHOLMOD
+ * ordered with METIS or AMD, with OPENBLAS_NUM_THREADS=1, and with
+ * OpenBLAS started beforehand.  So CHOLMOD's numeric work over Debian's
+ * OpenBLAS (pthreads) is not safe in two threads at once here; which
+ * of the two is at fault was not found.  Every call into
  * CHOLMOD's and UMFPACK's numeric work and into LAPACK holds this
- * lock; hypre and the suite's own Krylov loops do not use BLAS and run
- * side by side.
+ * lock.  hypre as amg.c sets it up (the coarsest level relaxed, not
+ * eliminated) and the suite's own Krylov loops showed no BLAS in a
+ * profile of the 23K-tet 2-form split, and run side by side.
  */
 static pthread_mutex_t blas_mutex;
 static pthread_once_t blas_once = PTHREAD_ONCE_INIT;
