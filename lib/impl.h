@@ -62,6 +62,8 @@ int hodge_mesh_validate(hodge_ctx *c, hodge_mesh *m);
 
 int hodge_csr_from_triplets(hodge_ctx *c, hodge_csr *a, int nrows,
     int ncols, long nnz, const int *ti, const int *tj, const double *tx);
+/* Each row's entries in column order (stable; for short rows). */
+void hodge_csr_sort_rows(hodge_csr *a);
 
 /* Rows with rmap[r] >= 0 and columns with cmap[j] >= 0, renumbered;
  * a NULL map keeps all (P_r A P_c^T). */

@@ -62,20 +62,32 @@ hodge_csr_from_triplets(hodge_ctx *c, hodge_csr *a, int nrows, int ncols,
 		a->x[d] = tx[k];
 	}
 	free(next);
-	/* rows are short (2-4 entries for D_k): insertion sort */
-	for (r = 0; r < nrows; r++) {
+	hodge_csr_sort_rows(a);
+	return 0;
+}
+
+void
+hodge_csr_sort_rows(hodge_csr *a)
+{
+	int r;
+
+	/* rows are short (2-4 entries for D_k, some 15 for a Galerkin
+	 * star): insertion sort, stable */
+	for (r = 0; r < a->nrows; r++) {
 		long lo = a->p[r], hi = a->p[r + 1], x, y;
-		for (x = lo + 1; x < hi; x++)
-			for (y = x; y > lo && a->j[y - 1] > a->j[y]; y--) {
-				int tj2 = a->j[y];
-				double tx2 = a->x[y];
+
+		for (x = lo + 1; x < hi; x++) {
+			int j = a->j[x];
+			double v = a->x[x];
+
+			for (y = x; y > lo && a->j[y - 1] > j; y--) {
 				a->j[y] = a->j[y - 1];
 				a->x[y] = a->x[y - 1];
-				a->j[y - 1] = tj2;
-				a->x[y - 1] = tx2;
 			}
+			a->j[y] = j;
+			a->x[y] = v;
+		}
 	}
-	return 0;
 }
 
 int

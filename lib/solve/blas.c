@@ -125,21 +125,22 @@ hodge_blas_reserve(hodge_ctx *c)
 {
 	double a = 1, left;
 	const char *lim = "";
-	int n = 1, info = 0, ready;
+	int n = 1, info = 0, rc = 0;
 
 	hodge_blas_lock();
-	ready = blas_ready;
+	if (!blas_ready) {
+		left = hodge_mem_left(&lim);
+		if (left >= 0 && left < HODGE_OPENBLAS_BUFFER + (8L << 20) &&
+		    is_openblas())
+			rc = hodge_fail(c, HODGE_ENOMEM, "out of memory: "
+			    "OpenBLAS needs a %.0f MiB work buffer, %s leaves "
+			    "%.0f MiB", HODGE_OPENBLAS_BUFFER / 1048576.0, lim,
+			    left / 1048576.0);
+		else {
+			dpotrf_("L", &n, &a, &n, &info, 1);
+			blas_ready = 1;
+		}
+	}
 	hodge_blas_unlock();
-	if (ready)
-		return 0;
-	left = hodge_mem_left(&lim);
-	if (left >= 0 && left < HODGE_OPENBLAS_BUFFER + (8L << 20) && is_openblas())
-		return hodge_fail(c, HODGE_ENOMEM, "out of memory: OpenBLAS "
-		    "needs a %.0f MiB work buffer, %s leaves %.0f MiB",
-		    HODGE_OPENBLAS_BUFFER / 1048576.0, lim, left / 1048576.0);
-	hodge_blas_lock();
-	dpotrf_("L", &n, &a, &n, &info, 1);
-	blas_ready = 1;
-	hodge_blas_unlock();
-	return 0;
+	return rc;
 }

@@ -120,22 +120,7 @@ sym_rows(hodge_ctx *c, const hodge_obj *o, int n, long off, hodge_csr *M,
 		}
 	}
 	free(next);
-	/* rows of some 15 entries: insertion sort */
-	for (r = 0; r < n; r++) {
-		long lo = M->p[r], hi = M->p[r + 1], x, y;
-
-		for (x = lo + 1; x < hi; x++) {
-			int j = M->j[x];
-			double v = M->x[x];
-
-			for (y = x; y > lo && M->j[y - 1] > j; y--) {
-				M->j[y] = M->j[y - 1];
-				M->x[y] = M->x[y - 1];
-			}
-			M->j[y] = j;
-			M->x[y] = v;
-		}
-	}
+	hodge_csr_sort_rows(M);
 	return 0;
 }
 
