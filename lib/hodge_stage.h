@@ -75,6 +75,10 @@ hodge_reader *hodge_reader_open(hodge_ctx *c, FILE *f, const char *name);
 /* 1: an object was read into o; 0: clean end of input; -1: error
  * (message names the file, the line and the object). */
 int hodge_reader_next(hodge_reader *r, hodge_obj *o);
+/* Whether objects keep their entry lines as read (hodge_obj.raw, on by
+ * default), for a stage that writes them on.  A stage that does not
+ * saves their memory: at 1M tets, 1.2 GB of fresh pages. */
+void hodge_reader_keep_text(hodge_reader *r, int keep);
 void hodge_reader_close(hodge_reader *r);
 
 /* A set of objects read from one or more inputs, all of one mesh. */
@@ -87,8 +91,10 @@ typedef struct hodge_set {
 void hodge_set_init(hodge_set *s);
 void hodge_set_free(hodge_set *s);
 /* Read a whole stream into s; objects of another mesh are an error.
- * On an error s is freed (empty). */
-int hodge_set_read(hodge_ctx *c, hodge_set *s, FILE *f, const char *name);
+ * On an error s is freed (empty).  pass: the objects may be written on
+ * unchanged (hodge_reader_keep_text). */
+int hodge_set_read(hodge_ctx *c, hodge_set *s, FILE *f, const char *name,
+    int pass);
 /* Take ownership of o (o is reset).  Same-name objects replace. */
 int hodge_set_add(hodge_ctx *c, hodge_set *s, hodge_obj *o);
 hodge_obj *hodge_set_find(hodge_set *s, const char *name);
@@ -193,8 +199,9 @@ int hodge_stage_newton(hodge_ctx *c, hodge_set *s, const hodge_ops *op,
 
 /* ---- stages (stage/stage.c) ------------------------------------------ */
 
-/* Read a whole stream from path (NULL or "-": stdin) into s. */
-int hodge_stage_read(hodge_ctx *c, const char *path, hodge_set *s);
+/* Read a whole stream from path (NULL or "-": stdin) into s; pass: the
+ * stage writes its input on (no -N). */
+int hodge_stage_read(hodge_ctx *c, const char *path, hodge_set *s, int pass);
 /* Write in (unless only_new), then out, then close stdout, checked. */
 int hodge_stage_write(hodge_ctx *c, const hodge_set *in,
     const hodge_set *out, int only_new);

@@ -400,7 +400,7 @@ hodge_stage_field(hodge_ctx *c, const hodge_common *co, const char *needs,
     hodge_set *in, hodge_ops *op, int *k, double **V, int *m, char *tag,
     size_t taglen)
 {
-	if (hodge_stage_read(c, co->input, in) < 0 ||
+	if (hodge_stage_read(c, co->input, in, !co->only_new) < 0 ||
 	    hodge_ops_load(c, in, co->input ? co->input : "<stdin>", op) < 0 ||
 	    hodge_field_get(c, in, op, co->field, co->file, k, V, m) < 0)
 		return -1;

@@ -190,7 +190,7 @@ hodge_run_field(const char *progname, const hodge_field_args *args)
 		    strerror(errno));
 		goto out;
 	}
-	if (hodge_set_read(&c, &set, in, from) < 0 ||
+	if (hodge_set_read(&c, &set, in, from, !o.co.only_new) < 0 ||
 	    !(xyz = coordinates(&c, &set, from, &nv)))
 		goto out;
 	ns = (int)nv;

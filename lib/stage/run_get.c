@@ -151,6 +151,7 @@ run(hodge_ctx *c, const hodge_get_args *op, FILE *in, const char *file)
 	hodge_set_init(&got);
 	if (!(r = hodge_reader_open(c, in, file)))
 		return -1;
+	hodge_reader_keep_text(r, !op->list);	/* -l writes no object */
 	while ((rc = hodge_reader_next(r, &o)) == 1) {
 		if (hodge_set_check(c, &got, &o, file) < 0 ||
 		    meta_add(c, &all, &o) < 0)

@@ -267,7 +267,7 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 	hodge_set_init(&out);
 	memset(&op, 0, sizeof op);
 	memset(&info, 0, sizeof info);
-	if (hodge_stage_read(&c, o.input, &set) < 0 ||
+	if (hodge_stage_read(&c, o.input, &set, !o.only_new) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)
 		goto out;
 	hodge_phase(&c, "load", NULL);

@@ -123,7 +123,7 @@ hodge_run_lap(const char *progname, const hodge_lap_args *args)
 	c.solver = o.solver;
 	c.binary = o.binary;
 	from = o.input ? o.input : "<stdin>";
-	if (hodge_stage_read(&c, o.input, &set) < 0 ||
+	if (hodge_stage_read(&c, o.input, &set, !o.only_new) < 0 ||
 	    hodge_ops_load(&c, &set, from, &op) < 0)
 		goto out;
 	hodge_phase(&c, "load", NULL);

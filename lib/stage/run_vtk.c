@@ -569,7 +569,7 @@ hodge_run_vtk(const char *progname, const hodge_vtk_args *args)
 	c.solver = o.solver;
 	memset(&as, 0, sizeof as);
 	from = o.input ? o.input : "<stdin>";
-	if (hodge_stage_read(&c, o.input, &set) < 0)
+	if (hodge_stage_read(&c, o.input, &set, 0) < 0)
 		goto out;
 	if (set.n == 0) {
 		hodge_fail(&c, HODGE_EDATA, "%s: empty stream", from);

@@ -10,7 +10,7 @@
 #include "hodge_stage.h"
 
 int
-hodge_stage_read(hodge_ctx *c, const char *path, hodge_set *s)
+hodge_stage_read(hodge_ctx *c, const char *path, hodge_set *s, int pass)
 {
 	FILE *f = stdin;
 	int rc;
@@ -19,7 +19,7 @@ hodge_stage_read(hodge_ctx *c, const char *path, hodge_set *s)
 	if (path && strcmp(path, "-") != 0 && !(f = fopen(path, "r")))
 		return hodge_fail(c, HODGE_EIO, "cannot open %s: %s", path,
 		    strerror(errno));
-	rc = hodge_set_read(c, s, f, f == stdin ? "<stdin>" : path);
+	rc = hodge_set_read(c, s, f, f == stdin ? "<stdin>" : path, pass);
 	if (f != stdin)
 		fclose(f);
 	/* the stream itself; what a stage builds from its objects (the

@@ -6,6 +6,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -159,17 +160,22 @@ fast_entry(hodge_obj *o, long k, const char *p, const char *e)
 		canon = 0;
 	while (*p == ' ')
 		p++;
-	for (w = p; w < e && !isblank_(*w) && *w != '\r'; w++)
-		;
-	rc = o->field == HODGE_MM_INTEGER ? hodge_rd_parse_int(p, w, &v) :
-	    hodge_rd_parse_real(p, w, &v);
-	if (rc < 0)
-		return -1;
-	if (w != e)
+	/* the value to the line's end, as written; else find its end */
+	rc = o->field == HODGE_MM_INTEGER ? hodge_rd_parse_int(p, e, &v) :
+	    hodge_rd_parse_real(p, e, &v);
+	if (rc == -1) {
+		for (w = p; w < e && !isblank_(*w) && *w != '\r'; w++)
+			;
+		rc = o->field == HODGE_MM_INTEGER ? hodge_rd_parse_int(p, w,
+		    &v) : hodge_rd_parse_real(p, w, &v);
+		if (rc < 0 || w == e)
+			return -1;
 		canon = 0;
-	while (w < e && (isblank_(*w) || *w == '\r'))
-		w++;
-	if (w != e)
+		while (w < e && (isblank_(*w) || *w == '\r'))
+			w++;
+		if (w != e)
+			return -1;
+	} else if (rc < 0)
 		return -1;
 	if (o->layout == HODGE_MM_COORD) {
 		o->i[k] = (int)u[0] - 1;
@@ -233,32 +239,79 @@ keep_raw(hodge_reader *r, hodge_obj *o, size_t *cap, size_t from, size_t to)
 	return 0;
 }
 
+/* The buffer is cut into pieces of CHUNK bytes for the threads; a line
+ * belongs to the piece that holds its newline. */
+#define CHUNK  (1 << 16)
+#define NCHUNK (BUFSIZE / CHUNK + 1)
+
+/* The newlines in [p, p + n): eight bytes at a time, a byte's high bit
+ * set where it was '\n' (exactly: no carry crosses a byte), the bits
+ * summed per byte lane for 31 steps, so that the eight lanes' sum
+ * still fits in the byte that the multiplication gathers it in. */
+static long
+count_newlines(const char *p, size_t n)
+{
+	const uint64_t lo7 = 0x7F7F7F7F7F7F7F7FULL, ones = 0x0101010101010101ULL;
+	uint64_t v, t, lanes;
+	size_t i = 0, k;
+	long c = 0;
+
+	while (n - i >= 8) {
+		lanes = 0;
+		for (k = 0; k < 31 && n - i >= 8; k++, i += 8) {
+			memcpy(&v, p + i, 8);
+			v ^= 0x0A0A0A0A0A0A0A0AULL;
+			t = ~(((v & lo7) + lo7) | v | lo7);
+			lanes += t >> 7;
+		}
+		c += (long)((lanes * ones) >> 56);
+	}
+	for (; i < n; i++)
+		c += p[i] == '\n';
+	return c;
+}
+
+/* The start of the line that holds buf[at] (at > from, at a line start
+ * or after one). */
+static size_t
+line_start(const char *buf, size_t from, size_t at)
+{
+	while (at > from && buf[at - 1] != '\n')
+		at--;
+	return at;
+}
+
 /*
- * The entry lines: whole lines in the buffer are found serially (a
- * memchr each), then parsed in parallel; on a failure the first bad
- * line is parsed again to word the message.
+ * The entry lines, a buffer at a time, in parallel: each piece of the
+ * buffer counts its newlines, so that each knows the number of its
+ * first line, then parses its lines.  On a failure the first bad line
+ * is found again and parsed to word the message.
  */
 int
 hodge_rd_read_entries(hodge_reader *r, hodge_obj *o, long lines)
 {
 	char msg[600], ref[HODGE_NAMELEN + 40];
-	long k = 0, cap = 0, n, t, first;
-	size_t rawcap = 0;
-	int canon, keep = 1;
-	size_t p;
-	char *q;
+	long k = 0, cap = 0, n, first, cnt[NCHUNK + 1];
+	size_t rawcap = 0, end, pos;
+	int canon, keep = 1, nc, c;
 
 	while (k < lines) {
-		p = r->pos;
-		r->ls[0] = p;
+		pos = r->pos;
+		nc = (int)((r->len - pos + CHUNK - 1) / CHUNK);
+		/* Dynamic, so that a thread put aside by the system (pipeline
+		 * stages run at once) holds up the buffer by little. */
+#pragma omp parallel for schedule(dynamic, 1) if (nc > 1)
+		for (c = 0; c < nc; c++) {
+			size_t a = pos + (size_t)c * CHUNK;
+
+			cnt[c + 1] = count_newlines(r->buf + a, r->len - a < CHUNK ?
+			    r->len - a : CHUNK);
+		}
 		/* Whole lines only: a last line without its newline is an
 		 * input cut short (0.1035238288 of 0.10352382881045141). */
-		for (n = 0; n < MAXBATCH && k + n < lines && p < r->len; ) {
-			if (!(q = memchr(r->buf + p, '\n', r->len - p)))
-				break;
-			p = (size_t)(q - r->buf) + 1;
-			r->ls[++n] = p;
-		}
+		for (cnt[0] = 0, c = 0; c < nc; c++)
+			cnt[c + 1] += cnt[c];
+		n = cnt[nc] < lines - k ? cnt[nc] : lines - k;
 		if (n == 0) {
 			if (r->eof && r->pos < r->len) {
 				char show[MAXSHOW + 4];
@@ -280,48 +333,64 @@ hodge_rd_read_entries(hodge_reader *r, hodge_obj *o, long lines)
 			return -1;
 		first = n;
 		canon = 1;
-		/* Dynamic, so that a thread put aside by the system (pipeline
-		 * stages run at once) holds up the batch by little. */
-#pragma omp parallel for reduction(min:first, canon) \
-    schedule(dynamic, 4096) if (n > 4096)
-		for (t = 0; t < n; t++) {
-			const char *s = r->buf + r->ls[t];
-			const char *e = r->buf + r->ls[t + 1] - 1;
-			int f = fast_entry(o, k + t, s, e);
+		end = pos;
+#pragma omp parallel for schedule(dynamic, 1) \
+    reduction(min:first, canon) reduction(max:end) if (nc > 1)
+		for (c = 0; c < nc; c++) {
+			size_t a = pos + (size_t)c * CHUNK;
+			size_t b = r->len - a < CHUNK ? r->len : a + CHUNK;
+			const char *s, *q;
+			long t = cnt[c];
 
-			if (f < 0) {
-				canon = 0;
-				if (parse_entry(o, k + t, lines, s, e, NULL,
-				    0) < 0 && t < first)
-					first = t;
-			} else if (f == 0)
-				canon = 0;
+			if (t >= n || cnt[c + 1] == t)
+				continue;
+			s = r->buf + line_start(r->buf, pos, a);
+			for (; t < n && t < cnt[c + 1]; t++, s = q + 1) {
+				int f;
+
+				q = memchr(s, '\n', (size_t)(r->buf + b - s));
+				f = fast_entry(o, k + t, s, q);
+				if (f < 0) {
+					canon = 0;
+					if (parse_entry(o, k + t, lines, s, q, NULL,
+					    0) < 0 && t < first)
+						first = t;
+				} else if (f == 0)
+					canon = 0;
+			}
+			if (t == n)
+				end = (size_t)(s - r->buf);
 		}
 		if (first < n) {
-			const char *s = r->buf + r->ls[first];
+			const char *s = r->buf + pos, *q;
+			long t;
+
+			for (t = 0; t < first; t++)
+				s = (char *)memchr(s, '\n', (size_t)(r->buf +
+				    r->len - s)) + 1;
+			q = memchr(s, '\n', (size_t)(r->buf + r->len - s));
 			/* a banner among the entries: the object was cut short */
-			if (r->ls[first + 1] - r->ls[first] >= 14 &&
-			    hodge_rd_is_banner(s))
+			if (q - s >= 13 && hodge_rd_is_banner(s))
 				return hodge_rd_bad(r, r->line + 1 + first, NULL, "%s: "
 				    "expected %ld entries, got %ld before the "
 				    "next object's banner",
 				    hodge_rd_objref(o, ref, sizeof ref), lines,
 				    k + first);
-			parse_entry(o, k + first, lines, s,
-			    r->buf + r->ls[first + 1] - 1, msg, sizeof msg);
+			parse_entry(o, k + first, lines, s, q, msg, sizeof msg);
 			return hodge_rd_bad(r, r->line + 1 + first, o, "%s", msg);
 		}
 		/* only the text of a stage's object (it has a mesh id: a
-		 * hodge writer printed its numbers) in the writer's spacing */
-		if (!canon || !o->mesh[0]) {
+		 * hodge writer printed its numbers) in the writer's spacing,
+		 * and only if it may be written on */
+		if (!canon || !o->mesh[0] || r->notext) {
 			free(o->raw);
 			o->raw = NULL;
 			o->rawlen = rawcap = 0;
 			keep = 0;
 		}
-		if (keep && keep_raw(r, o, &rawcap, r->ls[0], p) < 0)
+		if (keep && keep_raw(r, o, &rawcap, pos, end) < 0)
 			return -1;
-		r->pos = p < r->len ? p : r->len;
+		r->pos = end;
 		r->line += n;
 		k += n;
 	}

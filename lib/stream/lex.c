@@ -6,6 +6,7 @@
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -228,45 +229,83 @@ static const double pow10_exact[] = {
 	1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22
 };
 
+/* Whether the 8 bytes of v (little-endian, as loaded) are all digits:
+ * every high nibble 3, and no low nibble above 9 (adding 6 would
+ * carry it into the high one). */
+static inline int
+eight_digits(uint64_t v)
+{
+	return ((v & 0xF0F0F0F0F0F0F0F0ULL) |
+	    (((v + 0x0606060606060606ULL) & 0xF0F0F0F0F0F0F0F0ULL) >> 4)) ==
+	    0x3333333333333333ULL;
+}
+
+/* Their value, by pairs, then fours, then all eight. */
+static inline uint64_t
+eight_value(uint64_t v)
+{
+	v -= 0x3030303030303030ULL;
+	v = v * 10 + (v >> 8);
+	v = ((v & 0x000000FF000000FFULL) * (100 + (1000000ULL << 32)) +
+	    ((v >> 16) & 0x000000FF000000FFULL) * (1 + (10000ULL << 32))) >> 32;
+	return v & 0xFFFFFFFFULL;
+}
+
+/* The digits from p on, onto *sig (which may wrap: *n counts them),
+ * eight at a time while there are eight; returns the first non-digit. */
+static inline const char *
+scan_digits(const char *p, const char *e, uint64_t *sig, int *n)
+{
+	uint64_t v;
+
+	while (e - p >= 8) {
+		memcpy(&v, p, 8);
+		if (!eight_digits(v))
+			break;
+		*sig = *sig * 100000000 + eight_value(v);
+		p += 8;
+		*n += 8;
+	}
+	for (; p < e && isdigit_(*p); p++, ++*n)
+		*sig = *sig * 10 + (unsigned)(*p - '0');
+	return p;
+}
+
 /*
  * A decimal real: 0, -1 if not one, -2 if not finite.  The grammar is
  * checked here (strtod would also take hex, nan and inf); short
  * numbers are converted exactly with one rounding (Clinger's fast
- * path), the rest by strtod.
+ * path), those of up to 19 digits in 128-bit arithmetic
+ * (hodge_rd_decimal), longer ones and the undecided few by strtod.
  */
 int
 hodge_rd_parse_real(const char *s, const char *e, double *out)
 {
-	const char *p = s;
-	unsigned long long sig = 0;
+	const char *p = s, *q;
+	uint64_t sig = 0;
 	long x = 0, ex = 0;
-	int nd = 0, any = 0, slow = 0, neg = 0, eneg = 0;
+	int nd = 0, any = 0, neg = 0, eneg = 0;
 	double v;
 
 	if (p < e && (*p == '+' || *p == '-'))
 		neg = *p++ == '-';
-	for (; p < e && isdigit_(*p); p++, any = 1)
-		if (sig || *p != '0') {
-			if (nd < 19) {
-				sig = sig * 10 + (unsigned)(*p - '0');
-				nd++;
-			} else {
-				x++;
-				slow = 1;
-			}
-		}
-	if (p < e && *p == '.')
-		for (p++; p < e && isdigit_(*p); p++, any = 1) {
-			if (sig || *p != '0') {
-				if (nd >= 19) {
-					slow = 1;
-					continue;
-				}
-				sig = sig * 10 + (unsigned)(*p - '0');
-				nd++;
-			}
-			x--;
-		}
+	/* leading zeros are not significant digits: skip them, so that
+	 * nd counts only those */
+	for (; p < e && *p == '0'; p++)
+		any = 1;
+	q = p;
+	p = scan_digits(p, e, &sig, &nd);
+	any |= p > q;
+	if (p < e && *p == '.') {
+		p++;
+		if (nd == 0)
+			for (; p < e && *p == '0'; p++, x--)
+				any = 1;
+		q = p;
+		p = scan_digits(p, e, &sig, &nd);
+		any |= p > q;
+		x -= (long)(p - q);
+	}
 	if (!any)
 		return hodge_rd_nonfinite_word(s, e) ? -2 : -1;
 	if (p < e && (*p == 'e' || *p == 'E')) {
@@ -281,14 +320,15 @@ hodge_rd_parse_real(const char *s, const char *e, double *out)
 	if (p != e)
 		return -1;
 	x += eneg ? -ex : ex;
-	if (sig == 0)
+	if (nd == 0)
 		v = 0;
-	else if (!slow && sig <= (1ULL << 53) && x >= -22 && x <= 22)
+	else if (nd <= 19 && sig <= (1ULL << 53) && x >= -22 && x <= 22)
 		v = x >= 0 ? (double)sig * pow10_exact[x] :
 		    (double)sig / pow10_exact[-x];
-	else {
-		/* The word ends in a blank, a line end or the NUL after the
-		 * buffer: strtod stops there too. */
+	else if (nd > 19 || !hodge_rd_decimal(sig, x, &v)) {
+		/* more than 19 digits (sig wrapped), or undecided: the word
+		 * ends in a blank, a line end or the NUL after the buffer,
+		 * and strtod stops there too */
 		v = strtod(s, NULL);
 		if (!isfinite(v))
 			return -2;

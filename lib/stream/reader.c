@@ -24,8 +24,7 @@ hodge_reader_open(hodge_ctx *c, FILE *f, const char *name)
 	r->c = c;
 	r->f = f;
 	if (!(r->name = hodge_malloc(c, strlen(name ? name : "<stdin>") + 1,
-	    1)) || !(r->buf = hodge_malloc(c, BUFSIZE + 1, 1)) ||
-	    !(r->ls = hodge_malloc(c, MAXBATCH + 1, sizeof *r->ls))) {
+	    1)) || !(r->buf = hodge_malloc(c, BUFSIZE + 1, 1))) {
 		hodge_reader_close(r);
 		return NULL;
 	}
@@ -43,13 +42,18 @@ hodge_reader_open(hodge_ctx *c, FILE *f, const char *name)
 }
 
 void
+hodge_reader_keep_text(hodge_reader *r, int keep)
+{
+	r->notext = !keep;
+}
+
+void
 hodge_reader_close(hodge_reader *r)
 {
 	if (!r)
 		return;
 	free(r->name);
 	free(r->buf);
-	free(r->ls);
 	free(r);
 }
 

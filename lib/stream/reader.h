@@ -10,7 +10,7 @@
 #include "hodge_stage.h"
 
 /* The read buffer, which is also the longest line accepted, and the
- * most entry lines parsed in one parallel batch. */
+ * most binary entries checked in one parallel batch. */
 #define BUFSIZE  (1 << 22)
 #define MAXBATCH (1 << 17)
 #define MAXSHOW  40
@@ -29,10 +29,10 @@ struct hodge_reader {
 	char *name;            /* the input's name in messages */
 	char *buf;             /* BUFSIZE + 1: a NUL always follows the data */
 	size_t len, pos;       /* data in buf[0, len), next byte at pos */
-	size_t *ls;            /* starts of the lines of a batch */
 	long line;             /* lines consumed so far */
 	int eof, failed;
 	int bin;               /* the object being read is binary */
+	int notext;            /* keep no object's text (hodge_obj.raw) */
 	char prev[HODGE_NAMELEN + 40]; /* the last object, for messages */
 	long prevlines;
 	int nobj;
@@ -79,6 +79,9 @@ int hodge_rd_scan_uint(const char *s, const char *e, unsigned long long max,
 int hodge_rd_nonfinite_word(const char *s, const char *e);
 int hodge_rd_parse_real(const char *s, const char *e, double *out);
 int hodge_rd_parse_int(const char *s, const char *e, double *out);
+
+/* decimal.c: w * 10^q (w > 0) to the nearest double; 0 if undecided */
+int hodge_rd_decimal(unsigned long long w, long q, double *out);
 
 /* header.c */
 int hodge_rd_is_banner(const char *s);

@@ -111,7 +111,8 @@ hodge_set_need(hodge_ctx *c, hodge_set *s, const char *name,
 }
 
 int
-hodge_set_read(hodge_ctx *c, hodge_set *s, FILE *f, const char *name)
+hodge_set_read(hodge_ctx *c, hodge_set *s, FILE *f, const char *name,
+    int pass)
 {
 	hodge_reader *r;
 	hodge_obj o;
@@ -121,6 +122,7 @@ hodge_set_read(hodge_ctx *c, hodge_set *s, FILE *f, const char *name)
 		name = "<stdin>";
 	if (!(r = hodge_reader_open(c, f, name)))
 		return -1;
+	hodge_reader_keep_text(r, pass);
 	while ((rc = hodge_reader_next(r, &o)) == 1)
 		if (hodge_set_check(c, s, &o, name) < 0 ||
 		    hodge_set_add(c, s, &o) < 0) {
