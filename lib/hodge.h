@@ -266,6 +266,21 @@ int hodge_whitney_mass(hodge_ctx *c, const hodge_complex *k, int d,
 /* y = A x and y = A^T x, m columns, column-major. */
 void hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y);
 void hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y);
+/* The same for m vectors anywhere, y[t] = A x[t]: A is read once for
+ * HODGE_CSR_BLOCK of them (a 16-field split's star is 0.2 GB a pass),
+ * and each y[t] is summed in the order of a product of its own, so the
+ * results are those of one vector at a time, bit for bit. */
+#define HODGE_CSR_BLOCK 8
+void hodge_csr_mulv(const hodge_csr *A, int m, const double *const *x,
+    double *const *y);
+void hodge_csr_tmulv(const hodge_csr *A, int m, const double *const *x,
+    double *const *y);
+/* Y = A X for b <= HODGE_CSR_BLOCK vectors stored by rows (X ncols x b,
+ * Y nrows x b, both row-major): a row's b values in one cache line where
+ * b vectors apart would take b; each sum in the order of one product,
+ * as above. */
+void hodge_csr_mul_rows(const hodge_csr *A, int b, const double *X,
+    double *Y);
 /* d[i] = A(i, i) (0 where row i has none); the sum of them. */
 void hodge_csr_diag(const hodge_csr *A, double *d);
 double hodge_csr_trace(const hodge_csr *A);
@@ -320,6 +335,9 @@ int hodge_star_diagonal(hodge_ctx *c, const hodge_ops *op, int d,
 /* y = S_d x for m columns of n_d rows (x and y distinct). */
 void hodge_star_apply(const hodge_ops *op, int d, const double *x, int m,
     double *y);
+/* y[t] = S_d x[t] for m vectors anywhere (hodge_csr_mulv). */
+void hodge_star_applyv(const hodge_ops *op, int d, int m,
+    const double *const *x, double *const *y);
 
 /* ---- Laplacians (dec/lap.c) ------------------------------------------ */
 
@@ -389,8 +407,8 @@ void hodge_lu_free(hodge_lu *f);
  * (sparse Cholesky) or AMG (hypre BoomerAMG-CG, built in unless make
  * HYPRE=0), auto = AMG from HODGE_AMG_FROM unknowns when built in and
  * ncols (the columns to be solved; 0 if not known) is at most
- * HODGE_AMG_MAXCOLS; UMFPACK (sparse LU with pivoting) for a symmetric
- * indefinite L, which auto takes when c->indefinite is set (and only
+ * HODGE_AMG_MAXCOLS or n / HODGE_AMG_COLUNKNOWNS; UMFPACK (sparse LU
+ * with pivoting) for a symmetric indefinite L, which auto takes when c->indefinite is set (and only
  * then: AMG-CG and Cholesky need a definite system, and refuse one when
  * c->indefinite is set); PETSC (CG with BoomerAMG through PETSc, built
  * in unless make PETSC=0; distributed over the ranks under mpirun,

@@ -343,6 +343,15 @@ EOF
 	assert_success
 }
 
+@test "hodge-get: decimals of 16 to 40 digits, ties and near ties are read to the nearest double" {
+	# read by the 128-bit path (lib/stream/decimal.c) or strtod; the
+	# shortest form written back names the double that was read
+	hodge-get -i "$SW/decimals.mtx" x > "$T/y.mtx"
+	run check nearest "$SW/decimals.mtx" "$T/y.mtx"
+	assert_success
+	[ "$output" -gt 6000 ] || fail "only $output values checked"
+}
+
 # ---- malformed streams -----------------------------------------------------
 
 # malformed LINE OBJECT WHY: hodge-get -i $T/bad.mtx A fails with status

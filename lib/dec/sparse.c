@@ -283,21 +283,105 @@ hodge_csr_scale_rows(hodge_csr *a, const double *s)
 			a->x[k] *= s[r];
 }
 
+/* y[t] = A x[t] for m vectors: a block's sums side by side, one pass
+ * over A (hodge.h). */
+void
+hodge_csr_mulv(const hodge_csr *A, int m, const double *const *x,
+    double *const *y)
+{
+	int j0, r;
+
+	for (j0 = 0; j0 < m; j0 += HODGE_CSR_BLOCK) {
+		int b = m - j0 < HODGE_CSR_BLOCK ? m - j0 : HODGE_CSR_BLOCK;
+		const double *const *xb = x + j0;
+		double *const *yb = y + j0;
+
+		if (b == 1) {
+			const double *x0 = xb[0];
+			double *y0 = yb[0];
+
+#pragma omp parallel for schedule(static)
+			for (r = 0; r < A->nrows; r++) {
+				double s = 0;
+				long q;
+
+				for (q = A->p[r]; q < A->p[r + 1]; q++)
+					s += A->x[q] * x0[A->j[q]];
+				y0[r] = s;
+			}
+			continue;
+		}
+#pragma omp parallel for schedule(static)
+		for (r = 0; r < A->nrows; r++) {
+			double s[HODGE_CSR_BLOCK] = { 0 };
+			long q;
+			int t;
+
+			for (q = A->p[r]; q < A->p[r + 1]; q++) {
+				double a = A->x[q];
+				int col = A->j[q];
+
+				for (t = 0; t < b; t++)
+					s[t] += a * xb[t][col];
+			}
+			for (t = 0; t < b; t++)
+				yb[t][r] = s[t];
+		}
+	}
+}
+
+/* Row r of Y = A X, b values a row; inlined with b a constant, its
+ * loops are unrolled (and paired in SSE2). */
+static inline void
+mul_row(const hodge_csr *A, int b, const double *X, double *Y, int r)
+{
+	double s[HODGE_CSR_BLOCK] = { 0 };
+	long q;
+	int t;
+
+	for (q = A->p[r]; q < A->p[r + 1]; q++) {
+		const double *x = X + (size_t)A->j[q] * b;
+		double a = A->x[q];
+
+		for (t = 0; t < b; t++)
+			s[t] += a * x[t];
+	}
+	for (t = 0; t < b; t++)
+		Y[(size_t)r * b + t] = s[t];
+}
+
+void
+hodge_csr_mul_rows(const hodge_csr *A, int b, const double *X, double *Y)
+{
+	int r;
+
+	if (b == 6) {	/* the five parts and V (split/split.c) */
+#pragma omp parallel for schedule(static)
+		for (r = 0; r < A->nrows; r++)
+			mul_row(A, 6, X, Y, r);
+		return;
+	}
+#pragma omp parallel for schedule(static)
+	for (r = 0; r < A->nrows; r++)
+		mul_row(A, b, X, Y, r);
+}
+
 /* y = A x for m columns (A CSR, x ncols x m, y nrows x m). */
 void
 hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y)
 {
-	int j, r;
+	const double *xs[HODGE_CSR_BLOCK];
+	double *ys[HODGE_CSR_BLOCK];
+	int j0, t, b;
 
-	for (j = 0; j < m; j++)
-#pragma omp parallel for schedule(static)
-		for (r = 0; r < A->nrows; r++) {
-			double s = 0;
-			long q;
-			for (q = A->p[r]; q < A->p[r + 1]; q++)
-				s += A->x[q] * x[(size_t)j * A->ncols + A->j[q]];
-			y[(size_t)j * A->nrows + r] = s;
+	for (j0 = 0; j0 < m; j0 += b) {
+		b = m - j0 < HODGE_CSR_BLOCK ? m - j0 : HODGE_CSR_BLOCK;
+		for (t = 0; t < b; t++) {
+			xs[t] = x + (size_t)(j0 + t) * A->ncols;
+			ys[t] = y + (size_t)(j0 + t) * A->nrows;
 		}
+		hodge_csr_mulv(A, b, xs, ys);
+	}
 }
 
 /* d[i] = A(i, i), 0 where row i has no diagonal entry. */
@@ -330,19 +414,46 @@ hodge_csr_trace(const hodge_csr *A)
 	return s;
 }
 
+/* y[t] = A^T x[t] for m vectors, a block a pass over A. */
+void
+hodge_csr_tmulv(const hodge_csr *A, int m, const double *const *x,
+    double *const *y)
+{
+	int j0, r, t;
+	long q;
+
+	for (t = 0; t < m; t++)
+		memset(y[t], 0, (size_t)A->ncols * sizeof *y[t]);
+	for (j0 = 0; j0 < m; j0 += HODGE_CSR_BLOCK) {
+		int b = m - j0 < HODGE_CSR_BLOCK ? m - j0 : HODGE_CSR_BLOCK;
+
+		for (r = 0; r < A->nrows; r++)
+			for (q = A->p[r]; q < A->p[r + 1]; q++) {
+				double a = A->x[q];
+				int col = A->j[q];
+
+				for (t = 0; t < b; t++)
+					y[j0 + t][col] += a * x[j0 + t][r];
+			}
+	}
+}
+
 /* y = A^T x for m columns. */
 void
 hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y)
 {
-	int j, r;
-	long q;
+	const double *xs[HODGE_CSR_BLOCK];
+	double *ys[HODGE_CSR_BLOCK];
+	int j0, t, b;
 
-	memset(y, 0, (size_t)A->ncols * m * sizeof *y);
-	for (j = 0; j < m; j++)
-		for (r = 0; r < A->nrows; r++)
-			for (q = A->p[r]; q < A->p[r + 1]; q++)
-				y[(size_t)j * A->ncols + A->j[q]] += A->x[q] *
-				    x[(size_t)j * A->nrows + r];
+	for (j0 = 0; j0 < m; j0 += b) {
+		b = m - j0 < HODGE_CSR_BLOCK ? m - j0 : HODGE_CSR_BLOCK;
+		for (t = 0; t < b; t++) {
+			xs[t] = x + (size_t)(j0 + t) * A->nrows;
+			ys[t] = y + (size_t)(j0 + t) * A->ncols;
+		}
+		hodge_csr_tmulv(A, b, xs, ys);
+	}
 }
 
 /* y = A x, one column, in one thread: inside an iteration a parallel

@@ -36,11 +36,18 @@ const char *const hodge_solver_name[HODGE_NSOLVERS] = {
 #ifndef HODGE_AMG_FROM
 #define HODGE_AMG_FROM 10000
 #endif
-/* ... and up to this many columns: 16 columns of the vertex Laplacians
- * took 2.7 s with CHOLMOD against 3.9 s with AMG at 290K tets, 14.7
- * against 12.5 s at 954K (2026-12-22). */
+/* ... and up to this many columns, or one per this many unknowns if
+ * more: a CHOLMOD factorization costs about n^2 in 3D, AMG about n per
+ * column.  16 columns of the 1-form's vertex Laplacians (a split) took
+ * 3.1-4.0 s with CHOLMOD against 4.2-4.3 s with AMG at 290K tets (50K
+ * unknowns), 15.2 against 12.5 s and 5.0 against 3.9 GiB at 954K (170K
+ * and 148K); the crossing is near 11 columns at 50K unknowns and 19 at
+ * 170K (2026-12-22, by hand). */
 #ifndef HODGE_AMG_MAXCOLS
 #define HODGE_AMG_MAXCOLS 4
+#endif
+#ifndef HODGE_AMG_COLUNKNOWNS
+#define HODGE_AMG_COLUNKNOWNS 9000
 #endif
 /* ... and from this many as a preconditioner (one V-cycle a MINRES step
  * in solve/saddle.c): per tet-graph solve of a Galerkin 2-form split,
@@ -186,8 +193,9 @@ pick(const hodge_ctx *c, int n, int ncols, int from)
 		return (hodge_solver_method)c->solver;
 	if (c->indefinite)
 		return HODGE_SOLVER_UMFPACK;
-	return n >= from && ncols <= HODGE_AMG_MAXCOLS &&
-	    hodge_amg_available() ? HODGE_SOLVER_AMG : HODGE_SOLVER_CHOLMOD;
+	return n >= from && (ncols <= HODGE_AMG_MAXCOLS ||
+	    ncols <= n / HODGE_AMG_COLUNKNOWNS) && hodge_amg_available() ?
+	    HODGE_SOLVER_AMG : HODGE_SOLVER_CHOLMOD;
 }
 
 static hodge_solver *setup(hodge_ctx *c, const hodge_csr *L,

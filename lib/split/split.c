@@ -37,21 +37,42 @@ hodge_split_free(hodge_split *s)
 	memset(s, 0, sizeof *s);
 }
 
-/* H H^T S x for the m columns of x (n rows), into y (n x m). */
-static void
-project(const double *H, int n, int q, const hodge_wt *W, const double *x,
-    int m, double *y)
+/* H H^T S x for the m columns of x (n rows), into y (n x m).  The
+ * coefficient h^T S x is (S^T h) . x: one product with a sparse S per
+ * basis vector, not one per column (16 fields at 1M tets: 1 s of 2.8).
+ * For a diagonal S the products are those of h_i w_i x_i as before. */
+static int
+project(hodge_ctx *c, const double *H, int n, int q, const hodge_wt *W,
+    const double *x, int m, double *y)
 {
+	double *Sh;
 	int j, a, i;
 
 	memset(y, 0, (size_t)n * m * sizeof *y);
+	if (q == 0)
+		return 0;
+	if (!(Sh = hodge_malloc(c, (size_t)n * q, sizeof *Sh)))
+		return -1;
+	for (a = 0; a < q; a++) {
+		const double *h = H + (size_t)a * n;
+		double *sh = Sh + (size_t)a * n;
+
+		if (W->M.p)
+			hodge_csr_tmul(&W->M, h, 1, sh);
+		else
+			for (i = 0; i < n; i++)
+				sh[i] = h[i] * W->w[i];
+	}
 	for (j = 0; j < m; j++)
 		for (a = 0; a < q; a++) {
 			const double *h = H + (size_t)a * n;
-			double s = hodge_wt_dot(W, h, x + (size_t)j * n);
+			double s = hodge_dot(Sh + (size_t)a * n, x + (size_t)j *
+			    n, n);
 			for (i = 0; i < n; i++)
 				y[(size_t)j * n + i] += s * h[i];
 		}
+	free(Sh);
+	return 0;
 }
 
 /* Sum of squares of x (entries with skip[i] set left out). */
@@ -249,14 +270,16 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 				s->part[1][(size_t)j * n + i] /= op->S[k][i];
 	/* h_t on all simplices, h_n on the interior ones, each the
 	 * S_k-orthogonal projection (S_{k,int} = P_k S_k P_k^T for h_n) */
-	project(Ht, n, qt, &W, V, m, s->part[2]);
+	if (project(c, Ht, n, qt, &W, V, m, s->part[2]) < 0)
+		goto out;
 	for (j = 0; j < m; j++)
 		for (i = 0; i < rn.n[k]; i++)
 			xi[(size_t)j * rn.n[k] + i] =
 			    V[(size_t)j * n + rn.idx[k][i]];
-	if (!Wi.M.p)
-		project(Hn, rn.n[k], qn, &Wi, xi, m, yi);
-	else if (qn > 0) {
+	if (!Wi.M.p) {
+		if (project(c, Hn, rn.n[k], qn, &Wi, xi, m, yi) < 0)
+			goto out;
+	} else if (qn > 0) {
 		/* a sparse S_k couples interior and boundary simplices:
 		 * the coefficients are <h, V>_{S_k} of h extended by 0 */
 		double *he = hodge_calloc(c, (size_t)n * qn, sizeof *he);
@@ -266,8 +289,10 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			for (i = 0; i < rn.n[k]; i++)
 				he[(size_t)j * n + rn.idx[k][i]] =
 				    Hn[(size_t)j * rn.n[k] + i];
-		project(he, n, qn, &W, V, m, s->part[3]);
+		j = project(c, he, n, qn, &W, V, m, s->part[3]);
 		free(he);
+		if (j < 0)
+			goto out;
 	}
 	for (j = 0; !Wi.M.p && j < m; j++)
 		for (i = 0; i < rn.n[k]; i++)
@@ -312,50 +337,68 @@ out:
 	return rc;
 }
 
-/* x . y in long double, whose range holds the square of any double:
- * the report of a field of 1e300 or 1e-300 neither overflows nor
- * vanishes (y carries the weight S_k already). */
-static long double
-ldot(const double *x, const double *y, int n)
-{
-	long double s = 0;
-	int i;
-
-	for (i = 0; i < n; i++)
-		s += (long double)x[i] * y[i];
-	return s;
-}
-
 /* The report of column j (see hodge_split_measure); buf holds
- * (HODGE_NPARTS + 1) n + 2 nk1 + 2 nkm doubles. */
+ * MEASURE_BUF(n, nk1, nkm) doubles.  The five parts and V go through S_k
+ * side by side, a row's six values together (X, then S_k X in Y): one
+ * pass over S_k, one cache line fetched where six were. */
+#define NV (HODGE_NPARTS + 1)
+#define MEASURE_BUF(n, nk1, nkm) ((size_t)(2 * NV + 2) * (n) + \
+	2 * (size_t)(nk1) + 2 * (size_t)(nkm))
 static void
 measure_column(const hodge_ops *op, int k, const double *V, int j,
     hodge_split *s, double *buf)
 {
 	int n = op->n[k], nkm = op->n[k - 1], nk1 = op->n[k + 1], a, b, i;
 	const double *v = V + (size_t)j * n, *p[HODGE_NPARTS];
-	double *Sp[HODGE_NPARTS], *Sv = buf + (size_t)HODGE_NPARTS * n;
-	double *dv = Sv + n, *de = dv + nk1, *gv = de + nk1, *ge = gv + nkm;
-	long double e, G[HODGE_NPARTS][HODGE_NPARTS], nrm[HODGE_NPARTS];
+	double *X = buf, *Y = X + (size_t)NV * n, *Sv = Y + (size_t)NV * n;
+	double *Sp4 = Sv + n, *dv = Sp4 + n, *de = dv + nk1, *gv = de + nk1;
+	double *ge = gv + nkm;
+	long double e = 0, G[HODGE_NPARTS][HODGE_NPARTS], nrm[HODGE_NPARTS];
 	long double nsq[HODGE_NPARTS];
 	int indef = !hodge_star_sparse(op, k) && hodge_ops_nonpos(op, k,
 	    NULL) >= 0;
 	long double a1, a2, b1, b2, vv = 0, svv = 0, fl;
+	const double *xs[2];
+	double *ys[2];
 
-	/* S_k (diagonal or sparse) applied once to V and to each part;
-	 * then the Gram matrix of the parts, its upper triangle.  A
-	 * diagonal S_k with negative entries: hodge-split.1, "Indefinite
-	 * stars" */
-	hodge_star_apply(op, k, v, 1, Sv);
-	for (a = 0; a < HODGE_NPARTS; a++) {
+	/* S_k (diagonal or sparse) applied to each part and to V; then the
+	 * Gram matrix of the parts, its upper triangle, each entry summed
+	 * in row order as a dot product of its own, in long double, whose
+	 * range holds the square of any double: the report of a field of
+	 * 1e300 or 1e-300 neither overflows nor vanishes.  A diagonal S_k
+	 * with negative entries: hodge-split.1, "Indefinite stars" */
+	for (a = 0; a < HODGE_NPARTS; a++)
 		p[a] = s->part[a] + (size_t)j * n;
-		Sp[a] = buf + (size_t)a * n;
-		hodge_star_apply(op, k, p[a], 1, Sp[a]);
+	for (i = 0; i < n; i++) {
+		for (a = 0; a < HODGE_NPARTS; a++)
+			X[(size_t)i * NV + a] = p[a][i];
+		X[(size_t)i * NV + HODGE_NPARTS] = v[i];
 	}
-	e = ldot(v, Sv, n);
+	if (hodge_star_sparse(op, k))
+		hodge_csr_mul_rows(&op->M[k], NV, X, Y);
+	else
+		for (i = 0; i < n; i++)
+			for (a = 0; a < NV; a++)
+				Y[(size_t)i * NV + a] = op->S[k][i] *
+				    X[(size_t)i * NV + a];
 	for (a = 0; a < HODGE_NPARTS; a++)
 		for (b = a; b < HODGE_NPARTS; b++)
-			G[a][b] = G[b][a] = ldot(p[a], Sp[b], n);
+			G[a][b] = 0;
+	for (i = 0; i < n; i++) {
+		const double *x = X + (size_t)i * NV, *y = Y + (size_t)i * NV;
+
+		for (a = 0; a < HODGE_NPARTS; a++)
+			for (b = a; b < HODGE_NPARTS; b++)
+				G[a][b] += (long double)x[a] * y[b];
+		e += (long double)x[HODGE_NPARTS] * y[HODGE_NPARTS];
+		vv += (long double)x[HODGE_NPARTS] * x[HODGE_NPARTS];
+		svv += (long double)y[HODGE_NPARTS] * y[HODGE_NPARTS];
+		Sv[i] = y[HODGE_NPARTS];
+		Sp4[i] = y[4];
+	}
+	for (a = 0; a < HODGE_NPARTS; a++)
+		for (b = a; b < HODGE_NPARTS; b++)
+			G[b][a] = G[a][b];
 	for (a = 0; a < HODGE_NPARTS; a++)
 		nsq[a] = G[a][a];
 	if (indef) {
@@ -386,14 +429,16 @@ measure_column(const hodge_ops *op, int k, const double *V, int j,
 
 	/* eta is closed (D_k eta = 0) and coclosed at the interior:
 	 * sizes relative to the same operators applied to V */
-	hodge_csr_mul(&op->D[k], v, 1, dv);
-	hodge_csr_mul(&op->D[k], p[4], 1, de);
-	hodge_csr_tmul(&op->D[k - 1], Sv, 1, gv);
-	hodge_csr_tmul(&op->D[k - 1], Sp[4], 1, ge);
-	for (i = 0; i < n; i++) {
-		vv += (long double)v[i] * v[i];
-		svv += (long double)Sv[i] * Sv[i];
-	}
+	xs[0] = v;
+	xs[1] = p[4];
+	ys[0] = dv;
+	ys[1] = de;
+	hodge_csr_mulv(&op->D[k], 2, xs, ys);
+	xs[0] = Sv;
+	xs[1] = Sp4;
+	ys[0] = gv;
+	ys[1] = ge;
+	hodge_csr_tmulv(&op->D[k - 1], 2, xs, ys);
 	a1 = sumsq(dv, nk1, NULL);
 	a2 = sumsq(de, nk1, NULL);
 	b1 = sumsq(gv, nkm, op->bnd[k - 1]);
@@ -422,8 +467,7 @@ hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, hodge_split *s)
 {
 	int n = op->n[k], nkm = op->n[k - 1], nk1 = op->n[k + 1], j, nth = 1;
-	size_t per = (size_t)(HODGE_NPARTS + 1) * n + 2 * (size_t)nk1 +
-	    2 * (size_t)nkm;
+	size_t per = MEASURE_BUF(n, nk1, nkm);
 	double *buf;
 
 #ifdef _OPENMP

@@ -24,8 +24,9 @@ static const hodge_opt common[] = {
 	    "peak memory, and what each solver did"},
 	{HODGE_OPT_SOLVER_KEY, "solver", "name", "the scalar solves: auto "
 	    "(default: umfpack for an indefinite star, else amg from 10000 "
-	    "unknowns and up to 4 columns), cholmod, amg, umfpack, petsc, "
-	    "mumps (the last two distributed under mpirun)"},
+	    "unknowns and up to 4 columns or one per 9000 unknowns), "
+	    "cholmod, amg, umfpack, petsc, mumps (the last two distributed "
+	    "under mpirun)"},
 	{HODGE_OPT_BINARY_KEY, "binary", NULL, "write the stream's objects "
 	    "in binary (hodge.5; default: binary if the input was)"},
 	{HODGE_OPT_TEXT_KEY, "text", NULL, "write them as text (Matrix "

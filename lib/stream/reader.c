@@ -159,7 +159,8 @@ read_object(hodge_reader *r, hodge_obj *o)
 	if (o->layout == HODGE_MM_ARRAY && o->symmetry == HODGE_MM_SYMMETRIC &&
 	    hodge_rd_unpack_symmetric(r, o) < 0)
 		return -1;
-	o->rawsum = hodge_obj_sum(o);
+	if (o->raw)	/* what hodge_obj_write compares, only for the text */
+		o->rawsum = hodge_obj_sum(o);
 	return 1;
 }
 

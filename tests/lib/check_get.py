@@ -20,7 +20,14 @@ usage: check_get.py CHECK args
         symarr.mtx (array real symmetric); and doubles.mtx, a one-object
         stream (name x, array real) of doubles hard to print shortest:
         every power of two and its neighbours, subnormals, random bit
-        patterns, each as %.17e
+        patterns, each as %.17e; and decimals.mtx (name x, array real),
+        decimals hard to read: 16 to 19 digits at every scale, exact
+        ties between two doubles, near ties, 20 to 40 digits, leading
+        and trailing zeros
+  nearest IN OUT
+        object x of OUT (hodge-get's rewrite of IN) holds, value for
+        value, the doubles nearest to the decimals of IN, which Python's
+        float() gives; prints the number of values checked
 Exit 0 when the check holds, 1 with a message otherwise.
 """
 import io
@@ -221,6 +228,59 @@ def doubles(path):
             f.write("%.17e\n" % v)
 
 
+def decimals(path):
+    rnd = random.Random(11)
+    toks = []
+
+    def digits(n):
+        return str(rnd.randrange(1, 10)) + "".join(
+            str(rnd.randrange(10)) for _ in range(n - 1))
+    # 16 to 19 digits, every decimal exponent with a finite result
+    for e in range(-340, 308):
+        for n in (16, 17, 18, 19):
+            d = digits(n)
+            toks.append("%s%s.%se%d" % (rnd.choice(["", "-"]), d[0], d[1:], e))
+    # exact ties: odd multiples of half the spacing of doubles near 2^53,
+    # as integers and with 1 to 3 decimals (all within 19 digits)
+    for j in range(4):
+        for _ in range(300):
+            m = rnd.randrange(2**52, 2**53)
+            t = (2 * m + 1) * 5**j        # (2m + 1) / 2^j * 10^j
+            s = str(t)
+            toks.append(s[:len(s) - j] + ("." + s[len(s) - j:] if j else ""))
+    # near ties: the same, one unit of the 19th digit either side
+    for _ in range(1000):
+        m = rnd.randrange(2**52, 2**53)
+        t = (2 * m + 1) * 5**3 * 10       # 19 or 20 digits, tie at .../2^3
+        toks.append(str(t + rnd.choice([-1, 1]))[:19] + "e-3")
+    # long tokens, leading and trailing zeros
+    for _ in range(1000):
+        n = rnd.randrange(20, 41)
+        toks.append("0." + "0" * rnd.randrange(5) + digits(n) +
+                    "e%d" % rnd.randrange(-300, 300))
+    for _ in range(500):
+        toks.append("0" * rnd.randrange(1, 4) + digits(rnd.randrange(1, 19)) +
+                    "0" * rnd.randrange(4) + "." + "0" * rnd.randrange(4))
+    with open(path, "w") as f:
+        f.write("%%MatrixMarket matrix array real general\n")
+        f.write("%%hodge name=x\n%d 1\n" % len(toks))
+        for t in toks:
+            f.write(t + "\n")
+
+
+def nearest(a, b):
+    ta = [e[-1] for e in tokens(object_text(a, "x"))[2]]
+    tb = [e[-1] for e in tokens(object_text(b, "x"))[2]]
+    if len(ta) != len(tb):
+        die("%d values in %s, %d in %s" % (len(ta), a, len(tb), b))
+    bad = [(s, t) for s, t in zip(ta, tb) if bits(s) != bits(t)]
+    if bad:
+        die("%d of %d decimals not read to the nearest double, e.g. %s" %
+            (len(bad), len(ta), ", ".join("%s read as %s (nearest %r)" %
+                                         (s, t, float(s)) for s, t in bad[:3])))
+    print(len(ta))
+
+
 def main():
     a = sys.argv[1:]
     if not a:
@@ -246,6 +306,9 @@ def main():
     elif check == "fixtures" and len(a) == 1:
         scipy_write(a[0])
         doubles(a[0] + "/doubles.mtx")
+        decimals(a[0] + "/decimals.mtx")
+    elif check == "nearest" and len(a) == 2:
+        nearest(*a)
     else:
         die("bad arguments: " + " ".join(sys.argv[1:]))
 
