@@ -366,22 +366,35 @@ hodge_csr_mul_rows(const hodge_csr *A, int b, const double *X, double *Y)
 		mul_row(A, b, X, Y, r);
 }
 
-/* y = A x for m columns (A CSR, x ncols x m, y nrows x m). */
-void
-hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y)
+/* The m columns of x and y as vectors, a block at a time, to A x
+ * (trans 0) or A^T x. */
+static void
+by_columns(const hodge_csr *A, int trans, const double *x, int m, double *y)
 {
 	const double *xs[HODGE_CSR_BLOCK];
 	double *ys[HODGE_CSR_BLOCK];
+	size_t nx = (size_t)(trans ? A->nrows : A->ncols);
+	size_t ny = (size_t)(trans ? A->ncols : A->nrows);
 	int j0, t, b;
 
 	for (j0 = 0; j0 < m; j0 += b) {
 		b = m - j0 < HODGE_CSR_BLOCK ? m - j0 : HODGE_CSR_BLOCK;
 		for (t = 0; t < b; t++) {
-			xs[t] = x + (size_t)(j0 + t) * A->ncols;
-			ys[t] = y + (size_t)(j0 + t) * A->nrows;
+			xs[t] = x + (size_t)(j0 + t) * nx;
+			ys[t] = y + (size_t)(j0 + t) * ny;
 		}
-		hodge_csr_mulv(A, b, xs, ys);
+		if (trans)
+			hodge_csr_tmulv(A, b, xs, ys);
+		else
+			hodge_csr_mulv(A, b, xs, ys);
 	}
+}
+
+/* y = A x for m columns (A CSR, x ncols x m, y nrows x m). */
+void
+hodge_csr_mul(const hodge_csr *A, const double *x, int m, double *y)
+{
+	by_columns(A, 0, x, m, y);
 }
 
 /* d[i] = A(i, i), 0 where row i has no diagonal entry. */
@@ -442,18 +455,7 @@ hodge_csr_tmulv(const hodge_csr *A, int m, const double *const *x,
 void
 hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y)
 {
-	const double *xs[HODGE_CSR_BLOCK];
-	double *ys[HODGE_CSR_BLOCK];
-	int j0, t, b;
-
-	for (j0 = 0; j0 < m; j0 += b) {
-		b = m - j0 < HODGE_CSR_BLOCK ? m - j0 : HODGE_CSR_BLOCK;
-		for (t = 0; t < b; t++) {
-			xs[t] = x + (size_t)(j0 + t) * A->nrows;
-			ys[t] = y + (size_t)(j0 + t) * A->ncols;
-		}
-		hodge_csr_tmulv(A, b, xs, ys);
-	}
+	by_columns(A, 1, x, m, y);
 }
 
 /* y = A x, one column, in one thread: inside an iteration a parallel
