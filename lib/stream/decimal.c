@@ -22,9 +22,10 @@
 typedef unsigned __int128 u128;
 
 /* 10^q ~ m * 2^e2, m in [2^127, 2^128), for q in [QMIN, QMAX]: beyond,
- * the result is not a normal double for any 19-digit w. */
+ * the result is not a normal double for any 19-digit w; up to 340 for
+ * the 17 digits of the smallest subnormal (hodge_rd_digits). */
 #define QMIN (-342)
-#define QMAX 308
+#define QMAX 340
 static struct {
 	u128 m;
 	int e2;
@@ -140,4 +141,69 @@ hodge_rd_decimal(unsigned long long w, long q, double *out)
 	bits = ((uint64_t)e << 52) | (mant & (((uint64_t)1 << 52) - 1));
 	memcpy(out, &bits, sizeof *out);
 	return 1;
+}
+
+/*
+ * The 17 significant digits of v (finite, > 0) rounded to nearest, as
+ * printf's %.16e gives them: T in [10^16, 10^17) and k with T ~ v 10^k.
+ * 1, or 0 when v 10^k is too near a half to tell (the writer then asks
+ * snprintf).  v = m 2^q times 10^k ~ M 2^e2 is known to 2^-119 of itself
+ * (see above), and only a value near a half can round either way.
+ */
+int
+hodge_rd_digits(double v, unsigned long long *T, int *k)
+{
+	uint64_t bits, m, p1, p2, half, f, t;
+	u128 a, b, h;
+	int be, q, kk, n, sh;
+
+	memcpy(&bits, &v, sizeof bits);
+	be = (int)(bits >> 52 & 0x7ff);
+	m = bits & (((uint64_t)1 << 52) - 1);
+	if (be)
+		m |= (uint64_t)1 << 52;
+	q = (be ? be : 1) - 1075;
+	if (m == 0)
+		return 0;
+	pthread_once(&pow10_once, pow10_init);
+	/* log10 v from the binary exponent: floor(e log10 2), or one less
+	 * for a subnormal's lost bits; corrected below */
+	n = 63 - __builtin_clzll(m) + q;
+	kk = 16 - (int)(((long long)n * 78913) >> 18);
+	for (int tries = 0; tries < 3; tries++) {
+		if (kk < QMIN || kk > QMAX)
+			return 0;
+		a = (u128)m * (uint64_t)(pow10_tab[kk - QMIN].m >> 64);
+		b = (u128)m * (uint64_t)pow10_tab[kk - QMIN].m;
+		/* m M = h 2^64 + p2, then shifted by sh = -(q + e2) - 64 */
+		h = a + (b >> 64);
+		p2 = (uint64_t)b;
+		sh = -(q + pow10_tab[kk - QMIN].e2) - 64;
+		if (sh < 48 || sh > 120)
+			return 0;
+		t = (uint64_t)(h >> sh);
+		p1 = (uint64_t)(h << (128 - sh) >> 64);	/* top 64 bits below */
+		(void)p2;
+		if (t < 10000000000000000ULL)
+			kk++;
+		else if (t >= 100000000000000000ULL)
+			kk--;
+		else {
+			/* p1: the fraction, in units of 2^-64 (p2 is below the
+			 * error); near a half, undecided */
+			half = (uint64_t)1 << 63;
+			f = p1 - half + ((uint64_t)1 << 24);
+			if (f <= (uint64_t)1 << 25)
+				return 0;
+			t += p1 > half;
+			if (t == 100000000000000000ULL) {
+				t /= 10;
+				kk--;
+			}
+			*T = t;
+			*k = kk;
+			return 1;
+		}
+	}
+	return 0;
 }

@@ -80,8 +80,10 @@ int hodge_rd_nonfinite_word(const char *s, const char *e);
 int hodge_rd_parse_real(const char *s, const char *e, double *out);
 int hodge_rd_parse_int(const char *s, const char *e, double *out);
 
-/* decimal.c: w * 10^q (w > 0) to the nearest double; 0 if undecided */
+/* decimal.c: w * 10^q (w > 0) to the nearest double; 0 if undecided.
+ * The 17 digits T ~ v 10^k of v > 0 rounded to nearest; 0 if undecided. */
 int hodge_rd_decimal(unsigned long long w, long q, double *out);
+int hodge_rd_digits(double v, unsigned long long *T, int *k);
 
 /* header.c */
 int hodge_rd_is_banner(const char *s);

@@ -30,17 +30,28 @@ static const char digits2[] =
     "6061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
+static const uint64_t pow10_u64[] = {
+	1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL,
+	10000000ULL, 100000000ULL, 1000000000ULL, 10000000000ULL,
+	100000000000ULL, 1000000000000ULL, 10000000000000ULL,
+	100000000000000ULL, 1000000000000000ULL, 10000000000000000ULL,
+	100000000000000000ULL, 1000000000000000000ULL,
+	10000000000000000000ULL
+};
+
 /* Decimal digits of u at p; returns the end.  Written from the end
- * back, two digits at a time, once the length is known. */
+ * back, two digits at a time, once the length is known: from the bit
+ * length (1233 / 4096 ~ log10 2), one comparison, not a division a
+ * digit. */
 static char *
 fmt_u64(char *p, uint64_t u)
 {
-	uint64_t t;
 	char *q;
-	int n = 1;
+	int n = ((64 - __builtin_clzll(u | 1)) * 1233) >> 12;
 
-	for (t = u; t >= 10; t /= 10)
-		n++;
+	n += n < 20 && u >= pow10_u64[n];
+	if (n == 0)
+		n = 1;
 	q = p + n;
 	while (u >= 100) {
 		q -= 2;
@@ -120,15 +131,6 @@ sci_digits(double v, int prec, char *d, int *x)
 #ifdef __SIZEOF_INT128__
 __extension__ typedef unsigned __int128 u128;
 
-static const uint64_t pow10_u64[] = {
-	1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL,
-	10000000ULL, 100000000ULL, 1000000000ULL, 10000000000ULL,
-	100000000000ULL, 1000000000000ULL, 10000000000000ULL,
-	100000000000000ULL, 1000000000000000ULL, 10000000000000000ULL,
-	100000000000000000ULL, 1000000000000000000ULL,
-	10000000000000000000ULL
-};
-
 static u128
 pow10_u128(int k)
 {
@@ -157,7 +159,9 @@ shortest_exact(double v, char *d, int *nd, int *x)
 		return 0;
 	m = (bits & ((1ULL << 52) - 1)) | 1ULL << 52;
 	s = 1075 - be;
-	k = 16 - (int)floor(log10(v));
+	/* floor(log10 v) is floor(e log10 2) or one more (e = be - 1023,
+	 * 78913 / 2^18 ~ log10 2): the loop takes the second */
+	k = 16 - (int)(((be - 1023) * 78913) >> 18);
 	for (n = 0; n < 2; n++) {
 		if (s < 1 || s > 80 || k < 1 || k > 22)
 			return 0;
@@ -180,15 +184,16 @@ shortest_exact(double v, char *d, int *nd, int *x)
 	lo = ((wide ? 4 * m : 2 * m) - 1) * five;
 	hi = ((wide ? 4 * m : 2 * m) + 1 + wide) * five;
 	for (prec = 15; prec <= 17; prec++) {
-		unit = pow10_u64[17 - prec];
-		q = t / unit;
+		uint64_t rem;
+
+		/* constant divisors: multiplications, not divisions */
+		unit = prec == 15 ? 100 : prec == 16 ? 10 : 1;
+		q = prec == 15 ? t / 100 : prec == 16 ? t / 10 : t;
+		rem = t - q * unit;
 		if (prec == 17)
 			up = r > h || (r == h && (q & 1));
-		else {
-			uint64_t rem = t % unit, half = unit / 2;
-
-			up = rem > half || (rem == half && (r || (q & 1)));
-		}
+		else
+			up = rem > unit / 2 || (rem == unit / 2 && (r || (q & 1)));
 		/* the rounded candidate first, then the other neighbour of
 		 * v at this precision: the shortest form is one of the two */
 		for (int side = 0; side < 2; side++) {
@@ -247,7 +252,9 @@ bump(char *d, int prec, int *x, int delta)
 }
 
 /*
- * Shortest of %.15g, %.16g, %.17g that strtod reads back as v.  One
+ * Shortest of %.15g, %.16g, %.17g that reads back as v (the reader's
+ * exact conversion, lex.c: strtod was half of a text split's writing
+ * where values fall outside shortest_exact's range).  One
  * snprintf gives 17 digits; 15 and 16 are rounded from them, except
  * when the dropped digits are an exact half, where rounding twice
  * could differ from printf's rounding of v itself.  A normal double
@@ -260,6 +267,7 @@ fmt_real(char *p, double v)
 	char d17[20], d[20], out[40];
 	char *end;
 	int neg, x17, x, prec, n, k;
+	double back;
 
 	if (v == 0) {
 		if (signbit(v))
@@ -282,7 +290,18 @@ fmt_real(char *p, double v)
 		goto done;
 	}
 #endif
-	sci_digits(v, 17, d17, &x17);
+	/* 17 digits in 128-bit arithmetic, or from printf if too near a
+	 * half to tell */
+	{
+		unsigned long long T;
+		int k10;
+
+		if (hodge_rd_digits(v, &T, &k10)) {
+			fmt_u64(d17, T);
+			x17 = 16 - k10;
+		} else
+			sci_digits(v, 17, d17, &x17);
+	}
 	for (prec = v < DBL_MIN ? 1 : 15; prec <= 17; prec++) {
 		x = x17;
 		memcpy(d, d17, 17);
@@ -317,8 +336,9 @@ fmt_real(char *p, double v)
 			for (n = prec; n > 1 && e[n - 1] == '0'; n--)
 				;
 			end = layout_g(out, 0, e, n, ex, prec);
-			*end = '\0';
-			if (prec == 17 || strtod(out, NULL) == v)
+			*end = '\0';	/* where a strtod fallback stops */
+			if (prec == 17 || (hodge_rd_parse_real(out, end, &back) ==
+			    0 && back == v))
 				goto done;
 		}
 	}
