@@ -2,7 +2,8 @@
  * decimal.c - w * 10^q to the nearest double in 128-bit integer
  * arithmetic, for the reader's numbers of 16 to 19 digits, which
  * Clinger's fast path (lex.c) cannot take and strtod converts with
- * big numbers, at a fifth of the reader's time.
+ * big numbers, at a fifth of the reader's time; and the other way, the
+ * 17 digits of a double for the writer (write.c), where snprintf was.
  *
  * The method is Eisel and Lemire's ("Number parsing at a gigabyte per
  * second", 2021) with a simpler, wider guard: 10^q is known to 128 bits
@@ -153,7 +154,7 @@ hodge_rd_decimal(unsigned long long w, long q, double *out)
 int
 hodge_rd_digits(double v, unsigned long long *T, int *k)
 {
-	uint64_t bits, m, p1, p2, half, f, t;
+	uint64_t bits, m, p1, half, f, t;
 	u128 a, b, h;
 	int be, q, kk, n, sh;
 
@@ -175,22 +176,21 @@ hodge_rd_digits(double v, unsigned long long *T, int *k)
 			return 0;
 		a = (u128)m * (uint64_t)(pow10_tab[kk - QMIN].m >> 64);
 		b = (u128)m * (uint64_t)pow10_tab[kk - QMIN].m;
-		/* m M = h 2^64 + p2, then shifted by sh = -(q + e2) - 64 */
+		/* m M = h 2^64 + (the low word of b, below the error),
+		 * then shifted by sh = -(q + e2) - 64 */
 		h = a + (b >> 64);
-		p2 = (uint64_t)b;
 		sh = -(q + pow10_tab[kk - QMIN].e2) - 64;
 		if (sh < 48 || sh > 120)
 			return 0;
 		t = (uint64_t)(h >> sh);
 		p1 = (uint64_t)(h << (128 - sh) >> 64);	/* top 64 bits below */
-		(void)p2;
 		if (t < 10000000000000000ULL)
 			kk++;
 		else if (t >= 100000000000000000ULL)
 			kk--;
 		else {
-			/* p1: the fraction, in units of 2^-64 (p2 is below the
-			 * error); near a half, undecided */
+			/* p1: the fraction, in units of 2^-64; within 2^-40 of
+			 * a half, undecided */
 			half = (uint64_t)1 << 63;
 			f = p1 - half + ((uint64_t)1 << 24);
 			if (f <= (uint64_t)1 << 25)
