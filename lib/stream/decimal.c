@@ -20,7 +20,21 @@
 
 #include "reader.h"
 
-typedef unsigned __int128 u128;
+#ifndef __SIZEOF_INT128__
+/* No 128-bit integers: every number goes to strtod and snprintf. */
+int
+hodge_rd_decimal(unsigned long long w, long q, double *out)
+{
+	return 0;
+}
+
+int
+hodge_rd_digits(double v, unsigned long long *T, int *k)
+{
+	return 0;
+}
+#else
+__extension__ typedef unsigned __int128 u128;
 
 /* 10^q ~ m * 2^e2, m in [2^127, 2^128), for q in [QMIN, QMAX]: beyond,
  * the result is not a normal double for any 19-digit w; up to 340 for
@@ -207,3 +221,4 @@ hodge_rd_digits(double v, unsigned long long *T, int *k)
 	}
 	return 0;
 }
+#endif
