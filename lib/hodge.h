@@ -335,9 +335,6 @@ int hodge_star_diagonal(hodge_ctx *c, const hodge_ops *op, int d,
 /* y = S_d x for m columns of n_d rows (x and y distinct). */
 void hodge_star_apply(const hodge_ops *op, int d, const double *x, int m,
     double *y);
-/* y[t] = S_d x[t] for m vectors anywhere (hodge_csr_mulv). */
-void hodge_star_applyv(const hodge_ops *op, int d, int m,
-    const double *const *x, double *const *y);
 
 /* ---- Laplacians (dec/lap.c) ------------------------------------------ */
 

@@ -114,21 +114,6 @@ hodge_star_apply(const hodge_ops *op, int d, const double *x, int m,
 	hodge_wt_mul(&W, x, m, y);
 }
 
-void
-hodge_star_applyv(const hodge_ops *op, int d, int m, const double *const *x,
-    double *const *y)
-{
-	int t, i;
-
-	if (hodge_star_sparse(op, d)) {
-		hodge_csr_mulv(&op->M[d], m, x, y);
-		return;
-	}
-	for (t = 0; t < m; t++)
-		for (i = 0; i < op->n[d]; i++)
-			y[t][i] = op->S[d][i] * x[t][i];
-}
-
 int
 hodge_wt_make(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
     int d, hodge_wt *W)

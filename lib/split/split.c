@@ -39,8 +39,9 @@ hodge_split_free(hodge_split *s)
 
 /* H H^T S x for the m columns of x (n rows), into y (n x m).  The
  * coefficient h^T S x is (S^T h) . x: one product with a sparse S per
- * basis vector, not one per column (16 fields at 1M tets: 1 s of 2.8).
- * For a diagonal S the products are those of h_i w_i x_i as before. */
+ * basis vector, not one per column (16 fields at 1M tets: 32 products
+ * with S1 before).  For a diagonal S the products are those of
+ * h_i w_i x_i as before. */
 static int
 project(hodge_ctx *c, const double *H, int n, int q, const hodge_wt *W,
     const double *x, int m, double *y)
