@@ -252,13 +252,14 @@ eight_value(uint64_t v)
 }
 
 /* The digits from p on, onto *sig (which may wrap: *n counts them),
- * eight at a time while there are eight; returns the first non-digit. */
+ * eight at a time while there are eight (the byte order above is
+ * little-endian's); returns the first non-digit. */
 static inline const char *
 scan_digits(const char *p, const char *e, uint64_t *sig, int *n)
 {
 	uint64_t v;
 
-	while (e - p >= 8) {
+	while (__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__ && e - p >= 8) {
 		memcpy(&v, p, 8);
 		if (!eight_digits(v))
 			break;
