@@ -330,8 +330,8 @@ hodge_csr_mulv(const hodge_csr *A, int m, const double *const *x,
 	}
 }
 
-/* Row r of Y = A X, b values a row; inlined with b a constant, its
- * loops are unrolled (and paired in SSE2). */
+/* Row r of Y = A X, b values a row; inlined with b a constant so that
+ * the compiler may unroll its loops (not measured to matter). */
 static inline void
 mul_row(const hodge_csr *A, int b, const double *X, double *Y, int r)
 {
