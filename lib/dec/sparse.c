@@ -330,40 +330,27 @@ hodge_csr_mulv(const hodge_csr *A, int m, const double *const *x,
 	}
 }
 
-/* Row r of Y = A X, b values a row; inlined with b a constant so that
- * the compiler may unroll its loops (not measured to matter). */
-static inline void
-mul_row(const hodge_csr *A, int b, const double *X, double *Y, int r)
-{
-	double s[HODGE_CSR_BLOCK] = { 0 };
-	long q;
-	int t;
-
-	for (q = A->p[r]; q < A->p[r + 1]; q++) {
-		const double *x = X + (size_t)A->j[q] * b;
-		double a = A->x[q];
-
-		for (t = 0; t < b; t++)
-			s[t] += a * x[t];
-	}
-	for (t = 0; t < b; t++)
-		Y[(size_t)r * b + t] = s[t];
-}
-
 void
 hodge_csr_mul_rows(const hodge_csr *A, int b, const double *X, double *Y)
 {
 	int r;
 
-	if (b == 6) {	/* the five parts and V (split/split.c) */
 #pragma omp parallel for schedule(static)
-		for (r = 0; r < A->nrows; r++)
-			mul_row(A, 6, X, Y, r);
-		return;
+	for (r = 0; r < A->nrows; r++) {
+		double s[HODGE_CSR_BLOCK] = { 0 };
+		long q;
+		int t;
+
+		for (q = A->p[r]; q < A->p[r + 1]; q++) {
+			const double *x = X + (size_t)A->j[q] * b;
+			double a = A->x[q];
+
+			for (t = 0; t < b; t++)
+				s[t] += a * x[t];
+		}
+		for (t = 0; t < b; t++)
+			Y[(size_t)r * b + t] = s[t];
 	}
-#pragma omp parallel for schedule(static)
-	for (r = 0; r < A->nrows; r++)
-		mul_row(A, b, X, Y, r);
 }
 
 /* The m columns of x and y as vectors, a block at a time, to A x
