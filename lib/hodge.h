@@ -405,7 +405,8 @@ void hodge_lu_free(hodge_lu *f);
  * HYPRE=0), auto = AMG from HODGE_AMG_FROM unknowns when built in and
  * ncols (the columns to be solved; 0 if not known) is at most
  * HODGE_AMG_MAXCOLS or n / HODGE_AMG_COLUNKNOWNS; UMFPACK (sparse LU
- * with pivoting) for a symmetric indefinite L, which auto takes when c->indefinite is set (and only
+ * with pivoting) for a symmetric indefinite L, which auto takes when
+ * c->indefinite is set (and only
  * then: AMG-CG and Cholesky need a definite system, and refuse one when
  * c->indefinite is set); PETSC (CG with BoomerAMG through PETSc, built
  * in unless make PETSC=0; distributed over the ranks under mpirun,
