@@ -123,7 +123,13 @@ endif
 
 $(B)lib/%.o: lib/%.c $(LIBHDR)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+	$(CC) $(ALL_CFLAGS) $(FILE_CFLAGS) -c -o $@ $<
+
+# The block V-cycle's loops over 8 columns are vectorized at -O3 only:
+# with GCC 12, CG on 8 columns of the vertex Laplacian at 954K tets took
+# 0.65-0.71 s against 1.03-1.07 s at -O2 (and -O2 -ftree-vectorize).
+# After CFLAGS, so it sets this file's level whatever CFLAGS says.
+$(B)lib/solve/amgblock.o: FILE_CFLAGS = -O3
 
 $(B)lib/hodge-petsc.so: lib/solve/petsc.c $(LIBHDR)
 	$(CC) $(ALL_CFLAGS) $(PETSC_CFLAGS) -fPIC -shared -o $@ $< \

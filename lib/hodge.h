@@ -309,6 +309,9 @@ typedef struct hodge_ops {
 	int nbcomp;
 	int betti[4];
 	char mesh[17];
+	double *xyz;              /* nv x 3, row-major: the vertices'
+	                           * coordinates, from the stream's
+	                           * 'vertices' (NULL if it has none) */
 } hodge_ops;
 
 void hodge_ops_free(hodge_ops *op);
@@ -364,6 +367,25 @@ void hodge_restrict_free(hodge_restrict *r);
  * are the eigenpairs with D_{k-1,X}^T S_{k,X} h = 0 (dec/lap.c). */
 int hodge_laplacian(hodge_ctx *c, const hodge_ops *op,
     const hodge_restrict *r, int k, hodge_csr *L);
+
+/*
+ * The complex around L_{k,X} for k = 1 or 2, in the terms of hypre's
+ * auxiliary-space preconditioners, AMS (k = 1, edges: H(curl)) and ADS
+ * (k = 2, faces: H(div)), which take the system's D_{k-1} and D_{k-2}
+ * as discrete curl and gradient and the vertices' coordinates for the
+ * interpolation of vector fields.  Indexed like L: G = D0 restricted to
+ * the kept edges and vertices of r, C = D1 to its kept faces and edges
+ * (k = 2 only), xyz the kept vertices' coordinates (3 per vertex).
+ * k = 0: none (no coordinates in the stream, or a scalar L).
+ */
+typedef struct hodge_auxspace {
+	int k;
+	hodge_csr G, C;
+	double *xyz;
+} hodge_auxspace;
+int hodge_auxspace_make(hodge_ctx *c, const hodge_ops *op,
+    const hodge_restrict *r, int k, hodge_auxspace *a);
+void hodge_auxspace_free(hodge_auxspace *a);
 
 /* ---- factorizations (solve/factor.c) --------------------------------- */
 
@@ -431,6 +453,9 @@ typedef struct hodge_solver_info {
 	                   * (0: direct) */
 	long iters;       /* backend iterations of the last solve, all
 	                   * columns and refinement steps (0: direct) */
+	long blocked;     /* amg: the columns of those (all refinement
+	                   * steps) solved in blocks of 8, one V-cycle
+	                   * for all (solve/amgblock.c) */
 	int steps;        /* refinement steps of the last solve */
 	double resid;     /* worst |B - L X| / |B| of the last solve */
 	int reused;       /* set up before, for the same system (cache) */
@@ -438,6 +463,8 @@ typedef struct hodge_solver_info {
 	                   * pinned system (0: another backend) */
 	int ranks;        /* petsc: the MPI ranks the system is
 	                   * distributed over (0: another backend) */
+	int aux;          /* amg, petsc: preconditioned by AMS (1) or ADS
+	                   * (2), not BoomerAMG (0) */
 	long halo[2];     /* petsc, ranks > 1: the ghost unknowns of all
 	                   * ranks (values one product sends), rows in
 	                   * contiguous blocks and as partitioned */
@@ -565,6 +592,12 @@ int hodge_orthonormalize(hodge_ctx *c, double *H, int n, int m,
  * |B - L X| / |B| per column; *steps (or NULL): refinement solves done. */
 int hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
     int q, const double *w, double *B, int m, double *resid, int *steps);
+/* The same for a vector Laplacian with its complex (aux, NULL or k = 0
+ * as hodge_solve_refined): the CG backends precondition it with AMS or
+ * ADS instead of BoomerAMG. */
+int hodge_solve_refined_aux(hodge_ctx *c, const hodge_csr *L,
+    const double *K, int q, const double *w, const hodge_auxspace *aux,
+    double *B, int m, double *resid, int *steps);
 /* The same, *resid the worst relative residual of the columns. */
 int hodge_solve_kernel(hodge_ctx *c, const hodge_csr *L, const double *K,
     int q, const double *w, double *B, int m, double *resid);

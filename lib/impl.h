@@ -198,11 +198,28 @@ int hodge_symv(hodge_ctx *c, const hodge_csr *L, const double *x,
  * instead, a fixed symmetric positive map (a preconditioner for MINRES). */
 typedef struct hodge_amg hodge_amg;
 int hodge_amg_available(void);
-hodge_amg *hodge_amg_setup(hodge_ctx *c, const hodge_csr *A, double tol);
+/* aux (NULL or k = 0: none): AMS or ADS instead of BoomerAMG for CG */
+hodge_amg *hodge_amg_setup(hodge_ctx *c, const hodge_csr *A, double tol,
+    const hodge_auxspace *aux);
+/* *blocked (may be NULL): the columns of B solved in blocks
+ * (solve/amgblock.c) */
 int hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m,
-    double tol, long *iters);
+    double tol, long *iters, long *blocked);
 int hodge_amg_vcycle(hodge_ctx *c, hodge_amg *a, double *B, int m);
 void hodge_amg_free(hodge_amg *a);
+/* CG with BoomerAMG's V-cycle on HODGE_AMG_BLOCK columns at once
+ * (solve/amgblock.c), on the hierarchy of a set-up BoomerAMG (a
+ * HYPRE_Solver, passed as void * so that no other file sees hypre):
+ * NULL without an error if it is not all on this rank.  pcg: the k <=
+ * HODGE_AMG_BLOCK columns col[] of B (n x m, by columns) in place, each
+ * to the relative residual tol, at most maxit steps; *iters += the
+ * steps of the k columns. */
+#define HODGE_AMG_BLOCK 8
+typedef struct hodge_amgblock hodge_amgblock;
+hodge_amgblock *hodge_amgblock_make(hodge_ctx *c, void *boomeramg);
+int hodge_amgblock_pcg(hodge_ctx *c, hodge_amgblock *h, double *B, int n,
+    const int *col, int k, double tol, int maxit, long *iters);
+void hodge_amgblock_free(hodge_amgblock *h);
 /* The signs E that make E L E an M-matrix pattern (solve/amg.c, also
  * without HYPRE=1), U the transpose of L: NULL when none is needed
  * (*balanced 1) or none exists (*balanced 0). */
@@ -222,7 +239,8 @@ int hodge_mpi_launched(void);
 /* MPI was started at MPI_THREAD_MULTIPLE (a singleton, mpi.c) */
 int hodge_mpi_multiple(void);
 
-/* CG preconditioned by BoomerAMG (PCGAMG where PETSc has no hypre),
+/* CG preconditioned by BoomerAMG (PCGAMG where PETSc has no hypre) or
+ * AMS or ADS,
  * through PETSc, the matrix distributed by blocks of rows over the
  * ranks of mpirun (solve/petsc.c, built with PETSC=1 as the plugin
  * hodge-petsc.so, loaded by solve/plugin.c when first needed).  Called
@@ -231,9 +249,11 @@ int hodge_mpi_multiple(void);
  * the system is distributed over; halo[2]: the ghost unknowns of all
  * ranks, with rows in rank 0's contiguous blocks and as partitioned. */
 typedef struct hodge_petsc hodge_petsc;
+/* aux (NULL or k = 0: none): CG preconditioned by hypre's AMS or ADS
+ * through PETSc, the rows left in rank 0's blocks (not partitioned) */
 typedef struct hodge_petsc_plugin {
 	hodge_petsc *(*setup)(hodge_ctx *c, const hodge_csr *A, double tol,
-	    int *ranks, long *halo);
+	    const hodge_auxspace *aux, int *ranks, long *halo);
 	int (*solve)(hodge_ctx *c, hodge_petsc *p, double *B, int m,
 	    double tol, long *iters);
 	int (*vcycle)(hodge_ctx *c, hodge_petsc *p, double *B, int m);
@@ -243,7 +263,7 @@ typedef struct hodge_petsc_plugin {
 } hodge_petsc_plugin;
 int hodge_petsc_available(void);
 hodge_petsc *hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol,
-    int *ranks, long *halo);
+    const hodge_auxspace *aux, int *ranks, long *halo);
 int hodge_petsc_solve(hodge_ctx *c, hodge_petsc *p, double *B, int m,
     double tol, long *iters);
 int hodge_petsc_vcycle(hodge_ctx *c, hodge_petsc *p, double *B, int m);

@@ -227,3 +227,36 @@ split12() {
 	[[ "$stderr" == *"hodge-split: started by mpirun on 2 ranks, but the PETSc solver that shares the work among them is not available: no hodge-petsc.so in HODGE_PLUGIN_DIR ($T/none)"* ]] ||
 		fail "$stderr"
 }
+
+@test "petsc: hodge-split -a paper at 1 and 2 ranks, its vector Laplacians on AMS and ADS, gives CHOLMOD's parts" {
+	need_petsc
+	hodge-ops -q "$MESHES/torus-cavity-11k.msh" > "$T/ops"
+	# the 1-form's beta on the 24533 faces by ADS, the 2-form's alpha
+	# on the 11048 interior edges by AMS; on 2 ranks their rows
+	# partitioned, D1's or D0's rows moved with them: the halo is a
+	# fifth of that of the blocks or less (19682 and 11048 here)
+	split12 petsc 1 -a paper
+	for r in 1 2; do
+		grep -q "solve.*; petsc+ads n 24533 .* ranks $r " "$T/err$r" ||
+		    fail "$(cat "$T/err$r")"
+		# about 18 CG iterations a solve; 55 with a G of ones
+		awk '/; petsc\+ads n/ { for (i = 1; i < NF; i++) {
+			if ($i == "iterations") it = $(i + 1)
+			if ($i == "refinement") st = $(i + 1) }
+			if (it / (st + 1) > 30) bad = 1 }
+		    END { exit bad }' "$T/err$r" || fail "$(cat "$T/err$r")"
+	done
+	awk '/; petsc\+ads n/ && match($0, /halo [0-9]+ \(blocks [0-9]+\)/) {
+		split(substr($0, RSTART, RLENGTH), a, /[ ()]+/); n++
+		if (5 * a[2] > a[4] + 0) bad = 1 }
+	    END { exit bad || !n }' "$T/err2" || fail "$(cat "$T/err2")"
+	split12 petsc 2 -a paper
+	for r in 1 2; do
+		grep -q "solve.*; petsc+ams n 11048 .* ranks $r " "$T/err$r" ||
+		    fail "$(cat "$T/err$r")"
+	done
+	awk '/; petsc\+ams n/ && match($0, /halo [0-9]+ \(blocks [0-9]+\)/) {
+		split(substr($0, RSTART, RLENGTH), a, /[ ()]+/); n++
+		if (5 * a[2] > a[4] + 0) bad = 1 }
+	    END { exit bad || !n }' "$T/err2" || fail "$(cat "$T/err2")"
+}

@@ -383,6 +383,100 @@ scipy.io.mmwrite('$T/V.mtx', V)"
 	    END { exit bad }' "$T/err" || fail "$(grep amg "$T/err")"
 }
 
+@test "hodge-split --solver amg: 6 fields at once, CG on blocks of columns with one V-cycle for all, give CHOLMOD's parts" {
+	has_solver amg || skip "built without hypre (make HYPRE=0)"
+	hodge-ops -q -s diagonal "$MESHES/torus-cavity-11k.msh" > "$T/ops"
+	for k in 1 2; do
+		field random "$T/ops" "$T/V.mtx" 6 "$k"
+		hodge-split -q --solver cholmod -F "$T/V.mtx" < "$T/ops" > "$T/out.c"
+		hodge-split --solver amg -v -r "$T/rep" -F "$T/V.mtx" \
+		    < "$T/ops" > "$T/out.a" 2> "$T/err"
+		cp "$T/err" "$T/err6.$k"
+		[ "$(grep -c max_inner "$T/rep")" = 6 ] || fail "$(cat "$T/rep")"
+		awk '$3 == "max_inner" && ($4 > 1e-12 || $8 > 1e-10 ||
+		    $10 > 1e-10) { bad = 1 } END { exit bad }' "$T/rep" ||
+		    fail "$k-form: $(cat "$T/rep")"
+		run splitcheck routes "$T/out.a" "$T/out.c" 1e-10
+		[ "$status" -eq 0 ] || fail "$k-form: $output"
+		# every system of the 6 columns took them as one block
+		# (padded to 8), in its refinement too
+		awk '/; amg.* columns 6 / { n++; if (!match($0, /\([0-9]+ columns in blocks\)/) ||
+			substr($0, RSTART + 1) + 0 < 6) bad = 1 }
+		    END { exit bad || !n }' "$T/err" || fail "$(cat "$T/err")"
+	done
+	# 3 columns: hypre's PCG, one column after the other
+	field random "$T/ops" "$T/V.mtx" 3 1
+	hodge-split --solver amg -v -N -F "$T/V.mtx" < "$T/ops" 2> "$T/err" > /dev/null
+	grep -q '; amg n' "$T/err" || fail "$(cat "$T/err")"
+	! grep -q 'in blocks' "$T/err" || fail "$(cat "$T/err")"
+	# the block's cycle is hypre's: as many CG steps a column solve
+	# (12.5 on both systems here; more with a cycle that is not)
+	awk 'function f(w) { for (i = 1; i < NF; i++) if ($i == w) return $(i + 1) }
+	    /; amg.* columns 3 / { h[f("n")] = f("iterations") / (3 * (f("refinement") + 1)) }
+	    /; amg.* columns 6 / && match($0, /\([0-9]+ columns/) {
+		b = f("iterations") / substr($0, RSTART + 1); n++
+		if (!(f("n") in h) || b > 1.15 * h[f("n")]) bad = 1 }
+	    END { exit bad || n != 2 }' "$T/err" "$T/err6.1" ||
+	    fail "$(grep 'columns [36] ' "$T/err" "$T/err6.1")"
+}
+
+@test "hodge-split -a paper --solver amg: the vector Laplacians on ADS (L2t) and AMS (L1n) give the scalar route's parts (11K tets)" {
+	has_solver amg || skip "built without hypre (make HYPRE=0)"
+	hodge-ops -q "$MESHES/torus-cavity-11k.msh" > "$T/ops"
+	for k in 1 2; do
+		hodge-field -k "$k" 'sin(3*x)*y+z' 'cos(2*y)*x' \
+		    'x*y*z+exp(z)' < "$T/ops" > "$T/in"
+		hodge-split -q < "$T/in" > "$T/out.s"
+		hodge-split -a paper --solver amg -v -r "$T/rep" < "$T/in" \
+		    > "$T/out.p" 2> "$T/err"
+		awk '$3 == "max_inner" && ($4 > 1e-12 || $8 > 1e-10 ||
+		    $10 > 1e-10) { bad = 1 } END { exit bad }' "$T/rep" ||
+		    fail "$k-form: $(cat "$T/rep")"
+		run splitcheck routes "$T/out.s" "$T/out.p" 1e-10
+		[ "$status" -eq 0 ] || fail "$k-form: $output"
+	done
+	# the 2-form's alpha on the 11048 interior edges, by AMS
+	grep -q 'solve.*; amg+ams n 11048 ' "$T/err" || fail "$(cat "$T/err")"
+	hodge-field -k 1 'sin(3*x)*y+z' 'cos(2*y)*x' 'x*y*z+exp(z)' \
+	    < "$T/ops" > "$T/in"
+	hodge-split -a paper --solver amg -v -N < "$T/in" 2> "$T/err" > /dev/null
+	# the 1-form's beta on the 24533 faces, by ADS: about 15 CG
+	# iterations a solve, where BoomerAMG took 65
+	awk '/; amg\+ads n 24533 / { n++; for (i = 1; i < NF; i++) {
+		if ($i == "iterations") it = $(i + 1)
+		if ($i == "refinement") st = $(i + 1) }
+		if (it / (st + 1) > 30) bad = 1 }
+	    END { exit bad || n != 1 }' "$T/err" || fail "$(cat "$T/err")"
+	# auto: ADS for one or two columns; for more, CHOLMOD's factor
+	# (one ADS solve a column costs about a factorization here)
+	hodge-split -a paper -v -N < "$T/in" 2> "$T/err" > /dev/null
+	grep -q 'solve.*; amg+ads n 24533 ' "$T/err" || fail "$(cat "$T/err")"
+	hodge-field -k 1 'sin(3*x)*y+z' 'cos(2*y)*x' 'x*y*z+exp(z)' x y z \
+	    y z x < "$T/ops" | hodge-split -a paper -v -N 2> "$T/err" > /dev/null
+	grep -q 'solve.*; cholmod n 24533 .* columns 3 ' "$T/err" ||
+	    fail "$(cat "$T/err")"
+	# without coordinates in the stream, BoomerAMG, the same parts
+	"$PYTHON" -c '
+import sys
+lines = open(sys.argv[1]).read().split("\n")
+out, skip, dropped = [], False, 0
+for i, l in enumerate(lines):
+    if l.startswith("%%MatrixMarket"):
+        skip = " name=vertices " in lines[i + 1] + " "
+        dropped += skip
+    if l.startswith("%hodge end "):
+        skip = False
+        l = "%hodge end " + str(int(l.split()[2]) - dropped)
+    if not skip:
+        out.append(l)
+sys.stdout.write("\n".join(out))' "$T/in" > "$T/nov"
+	hodge-split -a paper --solver amg -v < "$T/nov" 2> "$T/err" > "$T/out.b"
+	grep -q 'solve.*; amg n 24533 ' "$T/err" || fail "$(cat "$T/err")"
+	hodge-split -a paper --solver amg -q < "$T/in" > "$T/out.a"
+	run splitcheck routes "$T/out.a" "$T/out.b" 1e-10
+	[ "$status" -eq 0 ] || fail "$output"
+}
+
 @test "hodge-split, hodge-solve: the two chains at once give one thread's parts, run after run; -v shows them chain by chain" {
 	# the tangential and normal chains run on two threads (stage/
 	# chains.c).  Two threads each factoring with CHOLMOD got wrong

@@ -302,3 +302,38 @@ out:
 	free(sk);
 	return rc;
 }
+
+int
+hodge_auxspace_make(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int k, hodge_auxspace *a)
+{
+	int i, b;
+
+	memset(a, 0, sizeof *a);
+	if (!op->xyz || k < 1 || k > 2)
+		return 0;
+	if (hodge_csr_select(c, &op->D[0], r->map[1], r->n[1], r->map[0],
+	    r->n[0], &a->G) < 0 ||
+	    (k == 2 && hodge_csr_select(c, &op->D[1], r->map[2], r->n[2],
+	    r->map[1], r->n[1], &a->C) < 0) ||
+	    !(a->xyz = hodge_malloc(c, 3 * (size_t)r->n[0] + 1,
+	    sizeof *a->xyz))) {
+		hodge_auxspace_free(a);
+		return -1;
+	}
+	for (i = 0; i < r->n[0]; i++)
+		for (b = 0; b < 3; b++)
+			a->xyz[3 * (size_t)i + b] =
+			    op->xyz[3 * (size_t)r->idx[0][i] + b];
+	a->k = k;
+	return 0;
+}
+
+void
+hodge_auxspace_free(hodge_auxspace *a)
+{
+	hodge_csr_free(&a->G);
+	hodge_csr_free(&a->C);
+	free(a->xyz);
+	memset(a, 0, sizeof *a);
+}

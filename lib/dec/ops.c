@@ -26,6 +26,7 @@ hodge_ops_free(hodge_ops *op)
 	free(op->vcomp);
 	free(op->fbcomp);
 	free(op->orient);
+	free(op->xyz);
 	memset(op, 0, sizeof *op);
 }
 

@@ -144,7 +144,8 @@ hodge_amg_available(void)
 }
 
 hodge_amg *
-hodge_amg_setup(hodge_ctx *c, const hodge_csr *A, double tol)
+hodge_amg_setup(hodge_ctx *c, const hodge_csr *A, double tol,
+    const hodge_auxspace *aux)
 {
 	hodge_fail(c, HODGE_EUSAGE, "the AMG solver is not built in (it "
 	    "needs libhypre-dev; make HYPRE=0 was used)");
@@ -153,7 +154,7 @@ hodge_amg_setup(hodge_ctx *c, const hodge_csr *A, double tol)
 
 int
 hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m, double tol,
-    long *iters)
+    long *iters, long *blocked)
 {
 	return hodge_fail(c, HODGE_EUSAGE, "the AMG solver is not built in");
 }
@@ -178,6 +179,8 @@ hodge_amg_free(hodge_amg *a)
 
 struct hodge_amg {
 	int n;
+	int kind;             /* the preconditioner: 0 BoomerAMG, 1 AMS,
+	                       * 2 ADS (hodge_auxspace's k) */
 	double tol;
 	signed char *sign;    /* E: the system solved is E L E (NULL: L) */
 	int balanced;         /* E L E has no positive off-diagonal */
@@ -185,7 +188,14 @@ struct hodge_amg {
 	HYPRE_ParCSRMatrix A;
 	HYPRE_IJVector bij, xij;
 	HYPRE_ParVector b, x;
+	/* AMS, ADS: the discrete gradient and curl, the coordinates */
+	HYPRE_IJMatrix gij, cij;
+	HYPRE_IJVector xyz[3];
 	HYPRE_Solver pcg, amg;
+	/* BoomerAMG's hierarchy for blocks of columns (made at the first
+	 * solve of enough columns; noblk: it cannot be) */
+	hodge_amgblock *blk;
+	int noblk;
 };
 
 int
@@ -197,12 +207,23 @@ hodge_amg_available(void)
 void
 hodge_amg_free(hodge_amg *a)
 {
+	int i;
+
 	if (!a)
 		return;
+	hodge_amgblock_free(a->blk);
 	if (a->pcg)
 		HYPRE_ParCSRPCGDestroy(a->pcg);
 	if (a->amg)
-		HYPRE_BoomerAMGDestroy(a->amg);
+		(a->kind == 1 ? HYPRE_AMSDestroy : a->kind == 2 ?
+		    HYPRE_ADSDestroy : HYPRE_BoomerAMGDestroy)(a->amg);
+	for (i = 0; i < 3; i++)
+		if (a->xyz[i])
+			HYPRE_IJVectorDestroy(a->xyz[i]);
+	if (a->gij)
+		HYPRE_IJMatrixDestroy(a->gij);
+	if (a->cij)
+		HYPRE_IJMatrixDestroy(a->cij);
 	if (a->ij)
 		HYPRE_IJMatrixDestroy(a->ij);
 	if (a->bij)
@@ -213,11 +234,179 @@ hodge_amg_free(hodge_amg *a)
 	free(a);
 }
 
+/* A hypre matrix of n rows and ncols columns: cnt[i] entries in row i,
+ * their columns and values one row after the other. */
+static int
+ij_rows(hodge_ctx *c, int n, int ncols, int *cnt, int *cols, double *val,
+    HYPRE_IJMatrix *ij)
+{
+	int i, *rows = hodge_malloc(c, n + 1, sizeof *rows);
+
+	if (!rows)
+		return -1;
+	for (i = 0; i < n; i++)
+		rows[i] = i;
+	HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, n - 1, 0, ncols - 1, ij);
+	HYPRE_IJMatrixSetObjectType(*ij, HYPRE_PARCSR);
+	HYPRE_IJMatrixInitialize(*ij);
+	HYPRE_IJMatrixSetValues(*ij, n, cnt, rows, cols, val);
+	HYPRE_IJMatrixAssemble(*ij);
+	free(rows);
+	return 0;
+}
+
+/* A hypre matrix of the general CSR M, row i times sign[i] (NULL: 1),
+ * for AMS's and ADS's discrete gradient and curl. */
+static int
+ij_matrix(hodge_ctx *c, const hodge_csr *M, const signed char *sign,
+    HYPRE_IJMatrix *ij)
+{
+	int n = M->nrows, i, *cnt, rc = -1;
+	long t, nnz = M->p[n];
+	double *val;
+
+	cnt = hodge_malloc(c, n + 1, sizeof *cnt);
+	val = hodge_malloc(c, nnz + 1, sizeof *val);
+	if (cnt && val) {
+		for (i = 0; i < n; i++) {
+			cnt[i] = (int)(M->p[i + 1] - M->p[i]);
+			for (t = M->p[i]; t < M->p[i + 1]; t++)
+				val[t] = sign ? sign[i] * M->x[t] : M->x[t];
+		}
+		rc = ij_rows(c, n, M->ncols, cnt, M->j, val, ij);
+	}
+	free(cnt);
+	free(val);
+	return rc;
+}
+
+/* A hypre vector of n values x[i * stride] (x NULL: zeros). */
+static HYPRE_ParVector
+ij_vector(hodge_ctx *c, int n, const double *x, int stride,
+    HYPRE_IJVector *ij)
+{
+	HYPRE_ParVector v;
+	int *idx = NULL, i;
+	double *val = NULL;
+
+	HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, n - 1, ij);
+	HYPRE_IJVectorSetObjectType(*ij, HYPRE_PARCSR);
+	HYPRE_IJVectorInitialize(*ij);
+	if (x) {
+		idx = hodge_malloc(c, n + 1, sizeof *idx);
+		val = hodge_malloc(c, n + 1, sizeof *val);
+		if (!idx || !val) {
+			free(idx);
+			free(val);
+			return NULL;
+		}
+		for (i = 0; i < n; i++) {
+			idx[i] = i;
+			val[i] = x[(size_t)i * stride];
+		}
+		HYPRE_IJVectorSetValues(*ij, n, idx, val);
+		free(idx);
+		free(val);
+	}
+	HYPRE_IJVectorAssemble(*ij);
+	HYPRE_IJVectorGetObject(*ij, (void **)&v);
+	return v;
+}
+
+/* BoomerAMG as the solves of the scalar Laplacians want it. */
+static void
+boomer(HYPRE_Solver *amg)
+{
+	HYPRE_BoomerAMGCreate(amg);
+	HYPRE_BoomerAMGSetPrintLevel(*amg, 0);
+	HYPRE_BoomerAMGSetCoarsenType(*amg, 10);	/* HMIS */
+	HYPRE_BoomerAMGSetInterpType(*amg, 6);	/* extended+i */
+	HYPRE_BoomerAMGSetPMaxElmts(*amg, 4);
+	/* measured on the tet-graph Laplacian at 290K tets: threshold 0.5
+	 * or no aggressive level cost more time for the same iterations */
+	HYPRE_BoomerAMGSetAggNumLevels(*amg, 1);
+	HYPRE_BoomerAMGSetStrongThreshold(*amg, 0.25);
+	HYPRE_BoomerAMGSetRelaxType(*amg, 8);	/* symmetric l1-GS */
+	HYPRE_BoomerAMGSetNumSweeps(*amg, 1);
+	/* the coarsest level relaxed too, not solved by hypre's Gaussian
+	 * elimination: the singular systems are not pinned, and a coarse
+	 * matrix with a kernel eliminated took the Galerkin Neumann vertex
+	 * Laplacian at 954K tets from 27 to 46 CG iterations (PETSc's
+	 * BoomerAMG, set up so, showed it) */
+	HYPRE_BoomerAMGSetCycleRelaxType(*amg, 8, 3);
+	HYPRE_BoomerAMGSetTol(*amg, 0.0);
+	HYPRE_BoomerAMGSetMaxIter(*amg, 1);
+}
+
+/*
+ * AMS (aux->k = 1) or ADS (2): hypre's auxiliary-space preconditioners,
+ * one cycle.  They are made for curl-curl (div-div) plus a mass term;
+ * the Hodge Laplacians have grad-div (curl-curl) in its place, and still
+ * converge in a number of iterations that stays flat with the mesh,
+ * where BoomerAMG's grows.  Measured (PCG to 1e-10, Galerkin star,
+ * genmesh -H): L_{2,t} at 23K tets (48K faces) 23 iterations against
+ * BoomerAMG's 100, at 100K (204K) 25 against 150, 7.1 s against 13.6 s
+ * with setup; L_{1,n} at 100K (109K edges) 35 against 78, 7.3 s
+ * against 9.9 s.  Cycle 13 (subspaces first and last) and BoomerAMG's
+ * own settings for the subspaces were the best of those tried.
+ */
+static int
+auxiliary(hodge_ctx *c, hodge_amg *a, const hodge_auxspace *aux)
+{
+	HYPRE_ParCSRMatrix G, C = NULL;
+	HYPRE_ParVector x[3];
+	int i, nv = aux->G.ncols;
+
+	/* E L E's unknowns are E's: so are the rows of G (edges) or C */
+	if (ij_matrix(c, &aux->G, aux->k == 1 ? a->sign : NULL, &a->gij) < 0 ||
+	    (aux->k == 2 && ij_matrix(c, &aux->C, a->sign, &a->cij) < 0))
+		return -1;
+	HYPRE_IJMatrixGetObject(a->gij, (void **)&G);
+	if (a->cij)
+		HYPRE_IJMatrixGetObject(a->cij, (void **)&C);
+	for (i = 0; i < 3; i++)
+		if (!(x[i] = ij_vector(c, nv, aux->xyz + i, 3, &a->xyz[i])))
+			return -1;
+	a->kind = aux->k;
+	if (aux->k == 1) {
+		HYPRE_AMSCreate(&a->amg);
+		HYPRE_AMSSetDimension(a->amg, 3);
+		HYPRE_AMSSetDiscreteGradient(a->amg, G);
+		HYPRE_AMSSetCoordinateVectors(a->amg, x[0], x[1], x[2]);
+		HYPRE_AMSSetMaxIter(a->amg, 1);
+		HYPRE_AMSSetTol(a->amg, 0.0);
+		HYPRE_AMSSetCycleType(a->amg, 13);
+		HYPRE_AMSSetPrintLevel(a->amg, 0);
+		/* l1-scaled symmetric Gauss-Seidel */
+		HYPRE_AMSSetSmoothingOptions(a->amg, 2, 1, 1.0, 1.0);
+		HYPRE_AMSSetAlphaAMGOptions(a->amg, 10, 1, 8, 0.25, 6, 4);
+		HYPRE_AMSSetBetaAMGOptions(a->amg, 10, 1, 8, 0.25, 6, 4);
+		HYPRE_PCGSetPrecond(a->pcg, (HYPRE_PtrToSolverFcn)HYPRE_AMSSolve,
+		    (HYPRE_PtrToSolverFcn)HYPRE_AMSSetup, a->amg);
+	} else {
+		HYPRE_ADSCreate(&a->amg);
+		HYPRE_ADSSetDiscreteCurl(a->amg, C);
+		HYPRE_ADSSetDiscreteGradient(a->amg, G);
+		HYPRE_ADSSetCoordinateVectors(a->amg, x[0], x[1], x[2]);
+		HYPRE_ADSSetMaxIter(a->amg, 1);
+		HYPRE_ADSSetTol(a->amg, 0.0);
+		HYPRE_ADSSetCycleType(a->amg, 13);
+		HYPRE_ADSSetPrintLevel(a->amg, 0);
+		HYPRE_ADSSetSmoothingOptions(a->amg, 2, 1, 1.0, 1.0);
+		HYPRE_ADSSetAMSOptions(a->amg, 14, 10, 1, 8, 0.25, 6, 4);
+		HYPRE_ADSSetAMGOptions(a->amg, 10, 1, 8, 0.25, 6, 4);
+		HYPRE_PCGSetPrecond(a->pcg, (HYPRE_PtrToSolverFcn)HYPRE_ADSSolve,
+		    (HYPRE_PtrToSolverFcn)HYPRE_ADSSetup, a->amg);
+	}
+	return 0;
+}
+
 hodge_amg *
-hodge_amg_setup(hodge_ctx *c, const hodge_csr *L, double tol)
+hodge_amg_setup(hodge_ctx *c, const hodge_csr *L, double tol,
+    const hodge_auxspace *aux)
 {
 	hodge_amg *a;
-	int n = L->nrows, i, *cnt = NULL, *rows = NULL, *cols = NULL;
+	int n = L->nrows, *cnt = NULL, *cols = NULL;
 	int balanced;
 	double *val = NULL;
 
@@ -229,100 +418,116 @@ hodge_amg_setup(hodge_ctx *c, const hodge_csr *L, double tol)
 	    &val) < 0)
 		goto fail;
 	a->balanced = balanced;
-	if (!(rows = hodge_malloc(c, n + 1, sizeof *rows)))
+	if (ij_rows(c, n, n, cnt, cols, val, &a->ij) < 0)
 		goto fail;
-	for (i = 0; i < n; i++)
-		rows[i] = i;
-	HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, n - 1, 0, n - 1, &a->ij);
-	HYPRE_IJMatrixSetObjectType(a->ij, HYPRE_PARCSR);
-	HYPRE_IJMatrixInitialize(a->ij);
-	HYPRE_IJMatrixSetValues(a->ij, n, cnt, rows, cols, val);
-	HYPRE_IJMatrixAssemble(a->ij);
 	HYPRE_IJMatrixGetObject(a->ij, (void **)&a->A);
-	HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, n - 1, &a->bij);
-	HYPRE_IJVectorSetObjectType(a->bij, HYPRE_PARCSR);
-	HYPRE_IJVectorInitialize(a->bij);
-	HYPRE_IJVectorAssemble(a->bij);
-	HYPRE_IJVectorGetObject(a->bij, (void **)&a->b);
-	HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, n - 1, &a->xij);
-	HYPRE_IJVectorSetObjectType(a->xij, HYPRE_PARCSR);
-	HYPRE_IJVectorInitialize(a->xij);
-	HYPRE_IJVectorAssemble(a->xij);
-	HYPRE_IJVectorGetObject(a->xij, (void **)&a->x);
+	if (!(a->b = ij_vector(c, n, NULL, 1, &a->bij)) ||
+	    !(a->x = ij_vector(c, n, NULL, 1, &a->xij)))
+		goto fail;
 
-	HYPRE_BoomerAMGCreate(&a->amg);
-	HYPRE_BoomerAMGSetPrintLevel(a->amg, 0);
-	HYPRE_BoomerAMGSetCoarsenType(a->amg, 10);	/* HMIS */
-	HYPRE_BoomerAMGSetInterpType(a->amg, 6);	/* extended+i */
-	HYPRE_BoomerAMGSetPMaxElmts(a->amg, 4);
-	/* measured on the tet-graph Laplacian at 290K tets: threshold 0.5
-	 * or no aggressive level cost more time for the same iterations */
-	HYPRE_BoomerAMGSetAggNumLevels(a->amg, 1);
-	HYPRE_BoomerAMGSetStrongThreshold(a->amg, 0.25);
-	HYPRE_BoomerAMGSetRelaxType(a->amg, 8);	/* symmetric l1-GS */
-	HYPRE_BoomerAMGSetNumSweeps(a->amg, 1);
-	/* the coarsest level relaxed too, not solved by hypre's Gaussian
-	 * elimination: the singular systems are not pinned, and a coarse
-	 * matrix with a kernel eliminated took the Galerkin Neumann vertex
-	 * Laplacian at 954K tets from 27 to 46 CG iterations (PETSc's
-	 * BoomerAMG, set up so, showed it) */
-	HYPRE_BoomerAMGSetCycleRelaxType(a->amg, 8, 3);
-	HYPRE_BoomerAMGSetTol(a->amg, 0.0);
-	HYPRE_BoomerAMGSetMaxIter(a->amg, 1);
 	HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, &a->pcg);
 	HYPRE_PCGSetTol(a->pcg, tol);
 	HYPRE_PCGSetMaxIter(a->pcg, 500);
 	HYPRE_PCGSetTwoNorm(a->pcg, 1);
 	HYPRE_PCGSetRelChange(a->pcg, 0);
 	HYPRE_PCGSetPrintLevel(a->pcg, 0);
-	HYPRE_PCGSetPrecond(a->pcg, (HYPRE_PtrToSolverFcn)HYPRE_BoomerAMGSolve,
-	    (HYPRE_PtrToSolverFcn)HYPRE_BoomerAMGSetup, a->amg);
+	if (aux && aux->k) {
+		if (auxiliary(c, a, aux) < 0)
+			goto fail;
+	} else {
+		boomer(&a->amg);
+		HYPRE_PCGSetPrecond(a->pcg,
+		    (HYPRE_PtrToSolverFcn)HYPRE_BoomerAMGSolve,
+		    (HYPRE_PtrToSolverFcn)HYPRE_BoomerAMGSetup, a->amg);
+	}
 	if (HYPRE_ParCSRPCGSetup(a->pcg, a->A, a->b, a->x) != 0) {
-		hodge_fail(c, HODGE_ENUM, "hypre: AMG setup failed");
+		hodge_fail(c, HODGE_ENUM, "hypre: %s setup failed",
+		    a->kind == 1 ? "AMS" : a->kind == 2 ? "ADS" : "AMG");
 		HYPRE_ClearAllErrors();
 		goto fail;
 	}
 	free(cnt);
-	free(rows);
 	free(cols);
 	free(val);
 	return a;
 fail:
 	free(cnt);
-	free(rows);
 	free(cols);
 	free(val);
 	hodge_amg_free(a);
 	return NULL;
 }
 
-/* The m columns of B in place: PCG to the setup's tolerance (*iters
- * its steps), or (iters NULL) one V-cycle from 0, a fixed symmetric
- * linear map (relaxation type 8 is symmetric) for MINRES. */
-static int
-run(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
+/* Columns from which PCG runs on blocks of HODGE_AMG_BLOCK
+ * (solve/amgblock.c): on the vertex Laplacian at 954K tets a block of 8
+ * took 0.65-0.71 s against 1.67 s for 8 of hypre's solves (0.21 s a
+ * column).  Fewer than 8 are padded to 8 and cost as much: worth it
+ * from 4 columns, not for 3 or fewer. */
+#define HODGE_AMG_BLOCK_FROM 4
+
+/* Flip the k columns col[] of B by E (a->sign). */
+static void
+flip(const hodge_amg *a, double *B, const int *col, int k)
 {
-	int j, i, n = a->n, *idx, it;
+	int q, i;
+
+	for (q = 0; a->sign && q < k; q++)
+		for (i = 0; i < a->n; i++)
+			B[(size_t)col[q] * a->n + i] *= a->sign[i];
+}
+
+/* The m columns of B in place: PCG to the setup's tolerance (*iters
+ * its steps, *blocked += the columns solved in blocks), or (iters
+ * NULL) one V-cycle from 0, a fixed symmetric linear map (relaxation
+ * type 8 is symmetric) for MINRES. */
+static int
+run(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters, long *blocked)
+{
+	int j, i, n = a->n, *idx, *col, nc = 0, done = 0, it;
 	double zero = 0;
 
 	if (iters)
 		*iters = 0;
-	if (!(idx = hodge_malloc(c, n + 1, sizeof *idx)))
+	idx = hodge_malloc(c, n + 1, sizeof *idx);
+	col = hodge_malloc(c, m + 1, sizeof *col);
+	if (!idx || !col) {
+		free(idx);
+		free(col);
 		return -1;
+	}
 	for (i = 0; i < n; i++)
 		idx[i] = i;
+	/* a zero column (one that refinement is done with) is its own
+	 * solution */
 	for (j = 0; j < m; j++) {
-		double *bj = B + (size_t)j * n;
-
-		/* a zero column (one that refinement is done with) is its
-		 * own solution */
+		const double *bj = B + (size_t)j * n;
 		for (i = 0; i < n && bj[i] == 0; i++)
 			;
-		if (i == n)
-			continue;
-		if (a->sign)
-			for (i = 0; i < n; i++)
-				bj[i] *= a->sign[i];
+		if (i < n)
+			col[nc++] = j;
+	}
+	if (iters && a->kind == 0 && nc >= HODGE_AMG_BLOCK_FROM && !a->noblk &&
+	    !a->blk && !(a->blk = hodge_amgblock_make(c, a->amg))) {
+		if (c->status != HODGE_OK)
+			goto fail;
+		a->noblk = 1;
+	}
+	while (a->blk && iters && nc - done >= HODGE_AMG_BLOCK_FROM) {
+		int k = nc - done < HODGE_AMG_BLOCK ? nc - done :
+		    HODGE_AMG_BLOCK;
+		flip(a, B, col + done, k);
+		if (hodge_amgblock_pcg(c, a->blk, B, n, col + done, k, a->tol,
+		    500, iters) < 0)
+			goto fail;
+		flip(a, B, col + done, k);
+		done += k;
+		if (blocked)
+			*blocked += k;
+	}
+	for (; done < nc; done++) {
+		double *bj = B + (size_t)col[done] * n;
+
+		flip(a, B, col + done, 1);
 		HYPRE_IJVectorInitialize(a->bij);
 		HYPRE_IJVectorSetValues(a->bij, n, idx, bj);
 		HYPRE_IJVectorAssemble(a->bij);
@@ -333,32 +538,37 @@ run(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters)
 			HYPRE_PCGGetNumIterations(a->pcg, &it);
 			*iters += it;
 		} else
-			HYPRE_BoomerAMGSolve(a->amg, a->A, a->b, a->x);
+			(a->kind == 1 ? HYPRE_AMSSolve : a->kind == 2 ?
+			    HYPRE_ADSSolve : HYPRE_BoomerAMGSolve)(a->amg,
+			    a->A, a->b, a->x);
 		HYPRE_ClearAllErrors();	/* not converged: refinement decides */
 		HYPRE_IJVectorGetValues(a->xij, n, idx, bj);
-		if (a->sign)
-			for (i = 0; i < n; i++)
-				bj[i] *= a->sign[i];
+		flip(a, B, col + done, 1);
 	}
 	free(idx);
+	free(col);
 	return 0;
+fail:
+	free(idx);
+	free(col);
+	return -1;
 }
 
 int
 hodge_amg_solve(hodge_ctx *c, hodge_amg *a, double *B, int m, double tol,
-    long *iters)
+    long *iters, long *blocked)
 {
 	if (tol > 0 && tol != a->tol) {
 		HYPRE_PCGSetTol(a->pcg, tol);
 		a->tol = tol;
 	}
-	return run(c, a, B, m, iters);
+	return run(c, a, B, m, iters, blocked);
 }
 
 int
 hodge_amg_vcycle(hodge_ctx *c, hodge_amg *a, double *B, int m)
 {
-	return run(c, a, B, m, NULL);
+	return run(c, a, B, m, NULL, NULL);
 }
 
 #endif

@@ -5,7 +5,7 @@
  * sees PETSc.  Built with PETSC=1 (the default when Debian's
  * libpetsc-real-dev is installed) into the plugin hodge-petsc.so, not
  * into libhodge.a: solve/plugin.c loads it when a command needs it and
- * reaches it through hodge_petsc_plugin_v1 alone.
+ * reaches it through hodge_petsc_plugin_v2 alone.
  *
  * Under mpirun rank 0 runs the stage, reads the stream and writes it;
  * it alone assembles the systems.  The other ranks never touch a
@@ -45,16 +45,22 @@ enum { CMD_INIT = 1, CMD_SETUP, CMD_SOLVE, CMD_APPLY, CMD_FREE, CMD_QUIT };
 typedef struct cmd {
 	int op, id, n, status;
 	double tol;
+	int aux, ne, nv;      /* setup: AMS (1) or ADS (2), the rows of G
+	                       * and the vertices (hodge_auxspace) */
 } cmd;
 
 struct hodge_petsc {
 	int id, n, nloc;
 	int direct;           /* MUMPS's Cholesky (tol 0 at setup), not CG */
+	int aux;              /* CG with AMS (1) or ADS (2), not BoomerAMG */
 	int announced;        /* rank 0: the others set it up too */
 	double tol;
 	signed char *sign;    /* rank 0: E of hodge_amg_balance_signs */
 	int *rows, *first;    /* rank 0: each rank's row count, first row */
 	Mat A;                /* the rows as sent: contiguous blocks */
+	Mat G, C;             /* AMS, ADS: discrete gradient and curl */
+	IS perm;              /* AMS, ADS, size > 1: the block row of each
+	                       * partitioned row, to move G's or C's */
 	Vec b, x;
 	/* the rows as partitioned (size > 1): P A P^T, its vectors, and
 	 * the scatter from b's layout to theirs */
@@ -190,7 +196,7 @@ init_petsc(void)
 static int
 begin(hodge_ctx *c)
 {
-	cmd k = {CMD_INIT, 0, 0, 0, 0};
+	cmd k = {CMD_INIT, 0, 0, 0, 0, 0, 0, 0};
 
 	if (PetscInitializeCalled)
 		return 0;
@@ -213,6 +219,9 @@ destroy(hodge_petsc *p)
 	PetscCall(VecDestroy(&p->pb));
 	PetscCall(VecDestroy(&p->px));
 	PetscCall(MatDestroy(&p->A));
+	PetscCall(MatDestroy(&p->G));
+	PetscCall(MatDestroy(&p->C));
+	PetscCall(ISDestroy(&p->perm));
 	PetscCall(VecDestroy(&p->b));
 	PetscCall(VecDestroy(&p->x));
 	return 0;
@@ -269,7 +278,31 @@ partition(hodge_petsc *p)
 	PetscCall(MatSetOption(p->B, MAT_SYMMETRIC, PETSC_TRUE));
 	PetscCall(MatCreateVecs(p->B, &p->px, &p->pb));
 	PetscCall(VecScatterCreate(p->b, inv, p->pb, NULL, &p->sc));
-	PetscCall(ISDestroy(&inv));
+	if (p->aux)
+		p->perm = inv;
+	else
+		PetscCall(ISDestroy(&inv));
+	return 0;
+}
+
+/* AMS, ADS: the rows of M (G's or C's, the system's unknowns) moved as
+ * partition moved the system's, its columns kept where they are. */
+static PetscErrorCode
+moved(hodge_petsc *p, Mat *M)
+{
+	Mat T;
+	IS cols;
+	PetscInt lo, hi;
+
+	if (!p->perm)
+		return 0;
+	PetscCall(MatGetOwnershipRangeColumn(*M, &lo, &hi));
+	PetscCall(ISCreateStride(PETSC_COMM_WORLD, hi - lo, lo, 1, &cols));
+	PetscCall(MatCreateSubMatrix(*M, p->perm, cols, MAT_INITIAL_MATRIX,
+	    &T));
+	PetscCall(ISDestroy(&cols));
+	PetscCall(MatDestroy(M));
+	*M = T;
 	return 0;
 }
 
@@ -286,6 +319,194 @@ pc_failed(PC pc)
 	return 1;
 }
 
+/* AMS's and ADS's matrices and coordinates, each rank's rows: G (gn
+ * of its ne rows, columns the nv vertices), C (ADS: the system's rows,
+ * columns G's rows), xyz (vn vertices, 3 each). */
+typedef struct auxrows {
+	int ne, nv, gn, cn, vn;
+	PetscInt *gc, *gj, *cc, *cj;
+	PetscScalar *gx, *cx;
+	PetscReal *xyz;
+} auxrows;
+
+static void
+auxrows_free(auxrows *r)
+{
+	free(r->gc);
+	free(r->gj);
+	free(r->gx);
+	free(r->cc);
+	free(r->cj);
+	free(r->cx);
+	free(r->xyz);
+	memset(r, 0, sizeof *r);
+}
+
+/*
+ * Every rank: its block (share) of n rows, their counts, global columns
+ * and values; on rank 0 *cnt, *cols, *val hold all the rows, and keep
+ * them (rank 0's block is their start), elsewhere they are allocated
+ * here.  No memory on a serving rank aborts: rank 0 waits for it.
+ */
+static void
+spread_rows(int n, PetscInt **cnt, PetscInt **cols, PetscScalar **val)
+{
+	int r, i, nz = 0, nloc = share(n, rank), *rows, *first, *nzc, *nzd;
+	long t;
+
+	if (!served)
+		return;
+	if (rank == 0) {
+		rows = malloc((size_t)size * sizeof *rows);
+		first = malloc((size_t)size * sizeof *first);
+		nzc = malloc((size_t)size * sizeof *nzc);
+		nzd = malloc((size_t)size * sizeof *nzd);
+		if (!rows || !first || !nzc || !nzd)
+			MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
+		for (t = 0, r = 0; r < size; r++) {
+			rows[r] = share(n, r);
+			first[r] = first_row(n, r);
+			nzd[r] = (int)t;
+			for (i = first[r]; i < first[r] + rows[r]; i++)
+				t += (*cnt)[i];
+			nzc[r] = (int)(t - nzd[r]);
+		}
+		if (MPI_Scatterv(*cnt, rows, first, MPIU_INT, MPI_IN_PLACE,
+		    nloc, MPIU_INT, 0, MPI_COMM_WORLD) != MPI_SUCCESS ||
+		    MPI_Scatterv(*cols, nzc, nzd, MPIU_INT, MPI_IN_PLACE,
+		    nzc[0], MPIU_INT, 0, MPI_COMM_WORLD) != MPI_SUCCESS ||
+		    MPI_Scatterv(*val, nzc, nzd, MPIU_SCALAR, MPI_IN_PLACE,
+		    nzc[0], MPIU_SCALAR, 0, MPI_COMM_WORLD) != MPI_SUCCESS)
+			MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
+		free(rows);
+		free(first);
+		free(nzc);
+		free(nzd);
+		return;
+	}
+	if (!(*cnt = malloc(((size_t)nloc + 1) * sizeof **cnt)))
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
+	if (MPI_Scatterv(NULL, NULL, NULL, MPIU_INT, *cnt, nloc, MPIU_INT, 0,
+	    MPI_COMM_WORLD) != MPI_SUCCESS)
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
+	for (i = 0; i < nloc; i++)
+		nz += (int)(*cnt)[i];
+	*cols = malloc(((size_t)nz + 1) * sizeof **cols);
+	*val = malloc(((size_t)nz + 1) * sizeof **val);
+	if (!*cols || !*val)
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
+	if (MPI_Scatterv(NULL, NULL, NULL, MPIU_INT, *cols, nz, MPIU_INT, 0,
+	    MPI_COMM_WORLD) != MPI_SUCCESS || MPI_Scatterv(NULL, NULL, NULL,
+	    MPIU_SCALAR, *val, nz, MPIU_SCALAR, 0, MPI_COMM_WORLD) !=
+	    MPI_SUCCESS)
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
+}
+
+/*
+ * spread_rows of the n rows of a general CSR matrix M given on rank 0
+ * (NULL elsewhere), row i times sign[i] (NULL: 1); *nloc: this rank's
+ * rows.  Returns -1 on no memory on rank 0 alone (aborts if served).
+ */
+static int
+spread(const hodge_csr *M, const signed char *sign, int n, PetscInt **cnt,
+    PetscInt **cols, PetscScalar **val, int *nloc)
+{
+	int i;
+	long t;
+
+	*nloc = share(n, rank);
+	if (rank == 0) {
+		long all = M->p[n];
+		*cnt = malloc(((size_t)n + 1) * sizeof **cnt);
+		*cols = malloc(((size_t)all + 1) * sizeof **cols);
+		*val = malloc(((size_t)all + 1) * sizeof **val);
+		if (!*cnt || !*cols || !*val) {
+			/* the others wait for the rows */
+			if (served)
+				MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
+			return -1;
+		}
+		for (i = 0; i < n; i++) {
+			(*cnt)[i] = (PetscInt)(M->p[i + 1] - M->p[i]);
+			for (t = M->p[i]; t < M->p[i + 1]; t++) {
+				(*cols)[t] = M->j[t];
+				(*val)[t] = sign ? sign[i] * M->x[t] : M->x[t];
+			}
+		}
+	}
+	spread_rows(n, cnt, cols, val);
+	return 0;
+}
+
+/*
+ * Every rank: the rows of AMS's or ADS's G and C and the coordinates of
+ * its block of vertices; aux and sign on rank 0 (the system's E: G's
+ * rows are the system's for AMS, C's for ADS), k says which on all.
+ */
+static int
+spread_aux(const hodge_auxspace *aux, const signed char *sign, const cmd *k,
+    auxrows *r)
+{
+	int i, *cnt = NULL, *first = NULL;
+
+	memset(r, 0, sizeof *r);
+	r->ne = k->ne;
+	r->nv = k->nv;
+	if (spread(aux ? &aux->G : NULL, k->aux == 1 ? sign : NULL, k->ne,
+	    &r->gc, &r->gj, &r->gx, &r->gn) < 0 ||
+	    (k->aux == 2 && spread(aux ? &aux->C : NULL, sign, k->n, &r->cc,
+	    &r->cj, &r->cx, &r->cn) < 0))
+		return -1;
+	r->vn = share(k->nv, rank);
+	if (!(r->xyz = malloc(3 * ((size_t)(rank ? r->vn : k->nv) + 1) *
+	    sizeof *r->xyz))) {
+		if (served)
+			MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
+		return -1;
+	}
+	if (rank == 0)
+		for (i = 0; i < 3 * k->nv; i++)
+			r->xyz[i] = aux->xyz[i];
+	if (!served)
+		return 0;
+	if (rank == 0) {
+		cnt = malloc((size_t)size * sizeof *cnt);
+		first = malloc((size_t)size * sizeof *first);
+		if (!cnt || !first)
+			MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
+		for (i = 0; i < size; i++) {
+			cnt[i] = 3 * share(k->nv, i);
+			first[i] = 3 * first_row(k->nv, i);
+		}
+	}
+	if (MPI_Scatterv(r->xyz, cnt, first, MPIU_REAL, rank ? r->xyz :
+	    MPI_IN_PLACE, 3 * r->vn, MPIU_REAL, 0, MPI_COMM_WORLD) !=
+	    MPI_SUCCESS)
+		MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
+	free(cnt);
+	free(first);
+	return 0;
+}
+
+/* Every rank: nloc rows of an N x M matrix, its columns in mloc's
+ * blocks, from counts, global columns and values (copied). */
+static PetscErrorCode
+rows_mat(int nloc, int mloc, int N, int M, const PetscInt *cnt,
+    const PetscInt *cols, const PetscScalar *val, Mat *A)
+{
+	PetscInt *ia, i;
+	PetscErrorCode e;
+
+	PetscCall(PetscMalloc1(nloc + 1, &ia));
+	ia[0] = 0;
+	for (i = 0; i < nloc; i++)
+		ia[i + 1] = ia[i] + cnt[i];
+	e = MatCreateMPIAIJWithArrays(PETSC_COMM_WORLD, nloc, mloc, N, M, ia,
+	    cols, val, A);
+	PetscCall(PetscFree(ia));
+	return e;
+}
+
 /*
  * Every rank: its nloc rows (cnt entries each, global columns cols,
  * values val) as one distributed matrix, partitioned when size > 1,
@@ -294,19 +515,10 @@ pc_failed(PC pc)
  */
 static PetscErrorCode
 assemble(hodge_petsc *p, const PetscInt *cnt, const PetscInt *cols,
-    const PetscScalar *val)
+    const PetscScalar *val, const auxrows *ar)
 {
-	PetscInt *ia, i;
-	PetscErrorCode e;
-
-	PetscCall(PetscMalloc1(p->nloc + 1, &ia));
-	ia[0] = 0;
-	for (i = 0; i < p->nloc; i++)
-		ia[i + 1] = ia[i] + cnt[i];
-	e = MatCreateMPIAIJWithArrays(PETSC_COMM_WORLD, p->nloc, p->nloc,
-	    p->n, p->n, ia, cols, val, &p->A);
-	PetscCall(PetscFree(ia));
-	PetscCall(e);
+	PetscCall(rows_mat(p->nloc, p->nloc, p->n, p->n, cnt, cols, val,
+	    &p->A));
 	PetscCall(MatSetOption(p->A, MAT_SYMMETRIC, PETSC_TRUE));
 	PetscCall(MatCreateVecs(p->A, &p->x, &p->b));
 	if (size > 1) {
@@ -335,6 +547,30 @@ assemble(hodge_petsc *p, const PetscInt *cnt, const PetscInt *cols,
 	PetscCall(KSPSetTolerances(p->ksp, p->tol, PETSC_DEFAULT, PETSC_DEFAULT,
 	    500));
 	PetscCall(KSPGetPC(p->ksp, &p->pc));
+	if (p->aux) {
+		/* hypre's AMS or ADS, on the complex of the system
+		 * (hodge_auxspace), PETSc's settings for them.  The rows
+		 * that are the system's unknowns (G's for AMS, C's for
+		 * ADS) move with the partition; the vertices (and ADS's
+		 * edges) stay in blocks */
+		PetscCall(rows_mat(ar->gn, ar->vn, ar->ne, ar->nv, ar->gc,
+		    ar->gj, ar->gx, &p->G));
+		if (p->aux == 1)
+			PetscCall(moved(p, &p->G));
+		PetscCall(PCSetType(p->pc, PCHYPRE));
+		PetscCall(PCHYPRESetType(p->pc, p->aux == 1 ? "ams" : "ads"));
+		PetscCall(PCHYPRESetDiscreteGradient(p->pc, p->G));
+		if (p->aux == 2) {
+			PetscCall(rows_mat(ar->cn, ar->gn, p->n, ar->ne,
+			    ar->cc, ar->cj, ar->cx, &p->C));
+			PetscCall(moved(p, &p->C));
+			PetscCall(PCHYPRESetDiscreteCurl(p->pc, p->C));
+		}
+		PetscCall(PCSetCoordinates(p->pc, 3, ar->vn, ar->xyz));
+		PetscCall(KSPSetFromOptions(p->ksp));
+		PetscCall(KSPSetUp(p->ksp));
+		return 0;
+	}
 	/* hypre may be missing from a PETSc build: known only by trying */
 	if (PCSetType(p->pc, PCHYPRE) != 0 ||
 	    PCHYPRESetType(p->pc, "boomeramg") != 0)
@@ -420,7 +656,7 @@ column(hodge_petsc *p, double *full, double tol, long *iters)
 static void
 p_free(hodge_petsc *p)
 {
-	cmd k = {CMD_FREE, 0, 0, 0, 0};
+	cmd k = {CMD_FREE, 0, 0, 0, 0, 0, 0, 0};
 
 	if (!p)
 		return;
@@ -438,15 +674,16 @@ p_free(hodge_petsc *p)
 }
 
 static hodge_petsc *
-p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks,
-    long *halo_out)
+p_setup(hodge_ctx *c, const hodge_csr *L, double tol,
+    const hodge_auxspace *aux, int *ranks, long *halo_out)
 {
 	hodge_petsc *p;
-	int n = L->nrows, i, r, balanced, *nnzc = NULL, *nnzd = NULL;
+	auxrows ar;
+	int n = L->nrows, r, balanced;
 	PetscInt *cnt = NULL, *cols = NULL;
 	PetscScalar *val = NULL;
 	long nnz = 2 * (long)L->p[n];
-	cmd k = {CMD_SETUP, 0, n, 0, tol};
+	cmd k = {CMD_SETUP, 0, n, 0, tol, 0, 0, 0};
 
 	if (begin(c) < 0)
 		return NULL;
@@ -457,62 +694,59 @@ p_setup(hodge_ctx *c, const hodge_csr *L, double tol, int *ranks,
 	}
 	if (!(p = hodge_calloc(c, 1, sizeof *p)))
 		return NULL;
+	memset(&ar, 0, sizeof ar);
 	p->id = ++lastid;
 	p->n = n;
 	p->tol = tol;
 	p->direct = tol == 0;
 	p->nloc = share(n, 0);
+	if (aux && aux->k && !p->direct) {
+		p->aux = k.aux = aux->k;
+		k.ne = aux->G.nrows;
+		k.nv = aux->G.ncols;
+	}
 	if (hodge_amg_rows(c, L, &p->sign, &balanced, &cnt, &cols, &val) < 0)
 		goto fail;
 	p->rows = hodge_malloc(c, size, sizeof *p->rows);
 	p->first = hodge_malloc(c, size, sizeof *p->first);
-	nnzc = hodge_malloc(c, size, sizeof *nnzc);
-	nnzd = hodge_malloc(c, size, sizeof *nnzd);
-	if (!p->rows || !p->first || !nnzc || !nnzd)
+	if (!p->rows || !p->first)
 		goto fail;
 	for (r = 0; r < size; r++) {
 		p->rows[r] = share(n, r);
 		p->first[r] = first_row(n, r);
-		nnzc[r] = 0;
-		for (i = p->first[r]; i < p->first[r] + p->rows[r]; i++)
-			nnzc[r] += (int)cnt[i];
-		nnzd[r] = r ? nnzd[r - 1] + nnzc[r - 1] : 0;
 	}
 	if (served) {
 		k.id = p->id;
 		say(&k);
 		p->announced = 1;
-		if (MPI_Scatterv(cnt, p->rows, p->first, MPIU_INT,
-		    MPI_IN_PLACE, p->nloc, MPIU_INT, 0, MPI_COMM_WORLD) !=
-		    MPI_SUCCESS || MPI_Scatterv(cols, nnzc, nnzd, MPIU_INT,
-		    MPI_IN_PLACE, nnzc[0], MPIU_INT, 0, MPI_COMM_WORLD) !=
-		    MPI_SUCCESS || MPI_Scatterv(val, nnzc, nnzd, MPIU_SCALAR,
-		    MPI_IN_PLACE, nnzc[0], MPIU_SCALAR, 0, MPI_COMM_WORLD) !=
-		    MPI_SUCCESS)
-			MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
+		spread_rows(n, &cnt, &cols, &val);
 	}
-	if (agree(assemble(p, cnt, cols, val) != 0)) {
+	if (p->aux && spread_aux(aux, p->sign, &k, &ar) < 0) {
+		hodge_fail(c, HODGE_ENOMEM, "PETSc: no memory for the "
+		    "rows of %s", p->aux == 1 ? "AMS" : "ADS");
+		goto fail;
+	}
+	if (agree(assemble(p, cnt, cols, val, &ar) != 0)) {
 		hodge_fail(c, HODGE_ENUM, "PETSc: the setup of %s on the "
 		    "%d x %d system failed (%s)", p->direct ? "MUMPS's "
-		    "Cholesky factorization" : "CG with BoomerAMG", n, n,
+		    "Cholesky factorization" : p->aux == 1 ? "CG with AMS" :
+		    p->aux == 2 ? "CG with ADS" : "CG with BoomerAMG", n, n,
 		    failure ? failure : "on another rank");
 		goto fail;
 	}
+	auxrows_free(&ar);
 	free(cnt);
 	free(cols);
 	free(val);
-	free(nnzc);
-	free(nnzd);
 	*ranks = size;
 	halo_out[0] = p->halo[0];
 	halo_out[1] = p->halo[1];
 	return p;
 fail:
+	auxrows_free(&ar);
 	free(cnt);
 	free(cols);
 	free(val);
-	free(nnzc);
-	free(nnzd);
 	p_free(p);
 	return NULL;
 }
@@ -521,7 +755,8 @@ fail:
 static int
 run(hodge_ctx *c, hodge_petsc *p, double *B, int m, double tol, long *iters)
 {
-	cmd k = {iters ? CMD_SOLVE : CMD_APPLY, p->id, p->n, 0, tol};
+	cmd k = {iters ? CMD_SOLVE : CMD_APPLY, p->id, p->n, 0, tol, 0, 0,
+	    0};
 	int j, i, n = p->n;
 	long it = 0;
 
@@ -585,9 +820,10 @@ static int
 serve_setup(const cmd *k)
 {
 	hodge_petsc *p = calloc(1, sizeof *p);
-	PetscInt *cnt, *cols, i;
-	PetscScalar *val;
-	int nz = 0, bad;
+	auxrows ar;
+	PetscInt *cnt = NULL, *cols = NULL;
+	PetscScalar *val = NULL;
+	int bad;
 
 	if (!p)
 		MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
@@ -595,26 +831,16 @@ serve_setup(const cmd *k)
 	p->n = k->n;
 	p->tol = k->tol;
 	p->direct = k->tol == 0;
+	p->aux = k->aux;
 	p->nloc = share(k->n, rank);
 	p->next = systems;
 	systems = p;
-	if (!(cnt = malloc(((size_t)p->nloc + 1) * sizeof *cnt)))
+	spread_rows(k->n, &cnt, &cols, &val);
+	memset(&ar, 0, sizeof ar);
+	if (p->aux && spread_aux(NULL, NULL, k, &ar) < 0)
 		MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
-	if (MPI_Scatterv(NULL, NULL, NULL, MPIU_INT, cnt, p->nloc, MPIU_INT,
-	    0, MPI_COMM_WORLD) != MPI_SUCCESS)
-		MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
-	for (i = 0; i < p->nloc; i++)
-		nz += (int)cnt[i];
-	cols = malloc(((size_t)nz + 1) * sizeof *cols);
-	val = malloc(((size_t)nz + 1) * sizeof *val);
-	if (!cols || !val)
-		MPI_Abort(MPI_COMM_WORLD, HODGE_ENOMEM);
-	if (MPI_Scatterv(NULL, NULL, NULL, MPIU_INT, cols, nz, MPIU_INT, 0,
-	    MPI_COMM_WORLD) != MPI_SUCCESS || MPI_Scatterv(NULL, NULL, NULL,
-	    MPIU_SCALAR, val, nz, MPIU_SCALAR, 0, MPI_COMM_WORLD) !=
-	    MPI_SUCCESS)
-		MPI_Abort(MPI_COMM_WORLD, HODGE_ENUM);
-	bad = assemble(p, cnt, cols, val) != 0;
+	bad = assemble(p, cnt, cols, val, &ar) != 0;
+	auxrows_free(&ar);
 	free(cnt);
 	free(cols);
 	free(val);
@@ -692,7 +918,7 @@ static int
 p_finish(int rc)
 {
 	int on = 0, off = 0;
-	cmd k = {CMD_QUIT, 0, 0, 0, 0};
+	cmd k = {CMD_QUIT, 0, 0, 0, 0, 0, 0, 0};
 
 	MPI_Initialized(&on);
 	if (!on)
@@ -711,6 +937,6 @@ p_finish(int rc)
 }
 
 /* What solve/plugin.c looks up. */
-const hodge_petsc_plugin hodge_petsc_plugin_v1 = {
+const hodge_petsc_plugin hodge_petsc_plugin_v2 = {
 	p_setup, p_solve, p_vcycle, p_free, p_start, p_finish
 };

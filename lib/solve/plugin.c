@@ -48,9 +48,9 @@ try_dir(const char *dir, size_t len)
 		snprintf(why, sizeof why, "%s", e ? e : path);
 		return -1;
 	}
-	pl = dlsym(h, "hodge_petsc_plugin_v1");
+	pl = dlsym(h, "hodge_petsc_plugin_v2");
 	if (!pl) {
-		snprintf(why, sizeof why, "%s has no hodge_petsc_plugin_v1",
+		snprintf(why, sizeof why, "%s has no hodge_petsc_plugin_v2",
 		    path);
 		dlclose(h);
 		return -1;
@@ -105,15 +105,15 @@ hodge_petsc_available(void)
 }
 
 hodge_petsc *
-hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol, int *ranks,
-    long *halo)
+hodge_petsc_setup(hodge_ctx *c, const hodge_csr *A, double tol,
+    const hodge_auxspace *aux, int *ranks, long *halo)
 {
 	if (!load()) {
 		hodge_fail(c, HODGE_EUSAGE, "the PETSc solver is not "
 		    "available: %s", why);
 		return NULL;
 	}
-	return pl->setup(c, A, tol, ranks, halo);
+	return pl->setup(c, A, tol, aux, ranks, halo);
 }
 
 int

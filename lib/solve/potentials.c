@@ -181,17 +181,21 @@ out:
  *   L_{k-1,n} alpha = D_{k-1,int}^T P_k S_k V   (interior (k-1)-simplices),
  * which = 1 for beta,
  *   L_{k+1,t} beta = S_{k+1} D_k V              (all (k+1)-simplices);
- * L and the right-hand side (*rhs, rows x m, allocated) out.
+ * L and the right-hand side (*rhs, rows x m, allocated) out, and (sp
+ * not NULL) L's complex for AMS and ADS (hodge_auxspace_make).
  */
 static int
 potential_system(hodge_ctx *c, const hodge_ops *op, int k, int which,
-    const double *V, int m, hodge_csr *L, double **rhs, int *rows)
+    const double *V, int m, hodge_csr *L, double **rhs, int *rows,
+    hodge_auxspace *sp)
 {
 	hodge_restrict r;
 	double *sk = NULL, *full = NULL;
 	int nk = op->n[k], i, j, n, rc = -1;
 
 	memset(L, 0, sizeof *L);
+	if (sp)
+		memset(sp, 0, sizeof *sp);
 	*rhs = NULL;
 	if (hodge_restrict_make(c, op, which ? HODGE_BC_TANGENTIAL :
 	    HODGE_BC_NORMAL, NULL, &r) < 0)
@@ -227,7 +231,9 @@ potential_system(hodge_ctx *c, const hodge_ops *op, int k, int which,
 				    full[(size_t)j * op->n[k - 1] +
 				    r.idx[k - 1][i]];
 	}
-	if (n > 0 && hodge_laplacian(c, op, &r, which ? k + 1 : k - 1, L) < 0)
+	if (n > 0 && (hodge_laplacian(c, op, &r, which ? k + 1 : k - 1,
+	    L) < 0 || (sp && hodge_auxspace_make(c, op, &r, which ? k + 1 :
+	    k - 1, sp) < 0)))
 		goto out;
 	rc = 0;
 out:
@@ -235,6 +241,8 @@ out:
 		free(*rhs);
 		*rhs = NULL;
 		hodge_csr_free(L);
+		if (sp)
+			hodge_auxspace_free(sp);
 	}
 	hodge_restrict_free(&r);
 	free(sk);
@@ -400,10 +408,12 @@ hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, const double *Hker, int q, hodge_potentials *p)
 {
 	hodge_csr L;
+	hodge_auxspace sp;
 	double *rhs = NULL, *wk = NULL;
 	int which, rows, rc = -1;
 
 	memset(p, 0, sizeof *p);
+	memset(&sp, 0, sizeof sp);
 	if (sparse_guard(c, op, k) < 0)
 		return -1;
 	p->k = k;
@@ -431,7 +441,8 @@ hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
 			rhs = NULL;
 			continue;
 		}
-		if (potential_system(c, op, k, which, V, m, &L, &rhs, &rows) < 0)
+		if (potential_system(c, op, k, which, V, m, &L, &rhs, &rows,
+		    &sp) < 0)
 			goto out;
 		if (sing && kq > 0) {
 			hodge_restrict rn;
@@ -448,11 +459,13 @@ hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
 				goto fail;
 		}
 		hodge_progress_step(c, p->name[which]);
-		if (rows > 0 && hodge_solve_refined(c, &L, Hker, kq, wk, rhs, m,
-		    p->resid + (size_t)which * m, &p->steps[which]) < 0)
+		if (rows > 0 && hodge_solve_refined_aux(c, &L, Hker, kq, wk,
+		    &sp, rhs, m, p->resid + (size_t)which * m,
+		    &p->steps[which]) < 0)
 			goto fail;
 		hodge_progress_step(c, NULL);
 		hodge_csr_free(&L);
+		hodge_auxspace_free(&sp);
 		if (which) {
 			p->nb = rows;
 			p->beta = rhs;
@@ -466,6 +479,7 @@ hodge_potentials_solve(hodge_ctx *c, const hodge_ops *op, int k,
 	goto out;
 fail:
 	hodge_csr_free(&L);
+	hodge_auxspace_free(&sp);
 out:
 	free(rhs);
 	free(wk);
@@ -511,7 +525,7 @@ hodge_potentials_resid(hodge_ctx *c, const hodge_ops *op, int k,
 		}
 		if ((aux ? aux_system(c, op, k, V, m, &L, &rhs, &rows) :
 		    potential_system(c, op, k, which, V, m, &L, &rhs,
-		    &rows)) < 0)
+		    &rows, NULL)) < 0)
 			return -1;
 		if (rows != got) {
 			hodge_csr_free(&L);
@@ -657,7 +671,7 @@ hodge_potentials_scalar_one(hodge_ctx *c, const hodge_ops *op, int k,
 	if (which == (k == 1 ? 0 : 1)) {
 		/* the definite system of the paper's route, as it is */
 		if (potential_system(c, op, k, which, V, m, &L, &rhs,
-		    &rows) < 0)
+		    &rows, NULL) < 0)
 			goto out;
 		hodge_phase(c, "assemble", NULL);
 		if (rows > 0 && hodge_solve_refined(c, &L, NULL, 0, NULL, rhs,

@@ -38,16 +38,35 @@ const char *const hodge_solver_name[HODGE_NSOLVERS] = {
 #endif
 /* ... and up to this many columns, or one per this many unknowns if
  * more: a CHOLMOD factorization costs about n^2 in 3D, AMG about n per
- * column.  16 columns of the 1-form's vertex Laplacians (a split) took
- * 3.1-4.0 s with CHOLMOD against 4.2-4.3 s with AMG at 290K tets (50K
- * unknowns), 15.2 against 12.5 s and 5.0 against 3.9 GiB at 954K (170K
- * and 148K); the crossing is near 11 columns at 50K unknowns and 19 at
- * 170K (2026-12-22, by hand). */
+ * column, less in blocks of columns (solve/amgblock.c).  With blocks, a
+ * 1-form split of 16 fields (the vertex Laplacians) took 0.70 s with
+ * AMG against 0.78 s with CHOLMOD at 100K tets (19K unknowns), 2.1
+ * against 2.7-3.5 s at 290K (53K), 6.9 against 15.2 s at 954K (170K);
+ * of 48 fields at 100K, 1.5-1.8 against 1.7-1.9 s, about even
+ * (2026-12-22, by hand; before the blocks the crossing was near 11
+ * columns at 50K unknowns). */
 #ifndef HODGE_AMG_MAXCOLS
 #define HODGE_AMG_MAXCOLS 4
 #endif
 #ifndef HODGE_AMG_COLUNKNOWNS
-#define HODGE_AMG_COLUNKNOWNS 9000
+#define HODGE_AMG_COLUNKNOWNS 1000
+#endif
+/* The vector Laplacians of the paper route (AMS, ADS: one column at a
+ * time, no blocks): AMG up to this many columns, or one per this many
+ * unknowns, and always from the last.  The Galerkin 1-form's L_{2,t},
+ * one column: 48K faces (23K tets) 2.8 s with ADS against 4.7 s with
+ * CHOLMOD, 204K 16.5 against 45.6 s and 4.4 GB, 591K (290K tets) 37 s
+ * and 3 GB against 314 s and 19 GB; an ADS solve costs 1.9 s a column
+ * at 48K, 11 s at 204K, so a factorization pays from about 3 columns
+ * at 48K and 4 at 204K (2026-12-22, by hand). */
+#ifndef HODGE_AMG_AUX_MAXCOLS
+#define HODGE_AMG_AUX_MAXCOLS 2
+#endif
+#ifndef HODGE_AMG_AUX_COLUNKNOWNS
+#define HODGE_AMG_AUX_COLUNKNOWNS 50000
+#endif
+#ifndef HODGE_AMG_AUX_ALWAYS
+#define HODGE_AMG_AUX_ALWAYS 400000
 #endif
 /* ... and from this many as a preconditioner (one V-cycle a MINRES step
  * in solve/saddle.c): per tet-graph solve of a Galerkin 2-form split,
@@ -187,19 +206,33 @@ hodge_solver_free(hodge_solver *s)
  * with few columns (each column is a CG solve, a CHOLMOD solve is
  * cheap). */
 static hodge_solver_method
-pick(const hodge_ctx *c, int n, int ncols, int from)
+pick(const hodge_ctx *c, int n, int ncols, int from, int aux)
 {
+	int many;
+
 	if (c->solver != HODGE_SOLVER_AUTO)
 		return (hodge_solver_method)c->solver;
 	if (c->indefinite)
 		return HODGE_SOLVER_UMFPACK;
-	return n >= from && (ncols <= HODGE_AMG_MAXCOLS ||
-	    ncols <= n / HODGE_AMG_COLUNKNOWNS) && hodge_amg_available() ?
+	many = aux ? ncols > HODGE_AMG_AUX_MAXCOLS &&
+	    ncols > n / HODGE_AMG_AUX_COLUNKNOWNS && n < HODGE_AMG_AUX_ALWAYS :
+	    ncols > HODGE_AMG_MAXCOLS && ncols > n / HODGE_AMG_COLUNKNOWNS;
+	return n >= from && !many && hodge_amg_available() ?
 	    HODGE_SOLVER_AMG : HODGE_SOLVER_CHOLMOD;
 }
 
+/* AMS (1) or ADS (2) if backend m takes aux: the CG ones, hypre
+ * directly or through PETSc; 0 for BoomerAMG or a direct solver. */
+static int
+aux_kind(const hodge_auxspace *aux, hodge_solver_method m)
+{
+	return aux && (m == HODGE_SOLVER_AMG || m == HODGE_SOLVER_PETSC) ?
+	    aux->k : 0;
+}
+
 static hodge_solver *setup(hodge_ctx *c, const hodge_csr *L,
-    const double *K, int q, const double *w, hodge_solver_method m);
+    const double *K, int q, const double *w, hodge_solver_method m,
+    const hodge_auxspace *aux);
 
 /*
  * AMG's interpolation keeps constants, so it converges best where the
@@ -248,18 +281,20 @@ hodge_solver *
 hodge_solver_setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
     const double *w, int ncols)
 {
-	return setup(c, L, K, q, w, pick(c, L->nrows, ncols, HODGE_AMG_FROM));
+	return setup(c, L, K, q, w, pick(c, L->nrows, ncols, HODGE_AMG_FROM, 0),
+	    NULL);
 }
 
 static hodge_solver *
 setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
-    const double *w, hodge_solver_method m)
+    const double *w, hodge_solver_method m, const hodge_auxspace *aux)
 {
 	hodge_solver *s;
 	double cond;
 	int i, a, n = L->nrows;
 	/* the CG backends: a tolerance, no pins, AMG's scaling */
 	int cg = m == HODGE_SOLVER_AMG || m == HODGE_SOLVER_PETSC;
+	int auxk = aux_kind(aux, m);
 
 	if (m == HODGE_SOLVER_AMG && !hodge_amg_available()) {
 		hodge_fail(c, HODGE_EUSAGE, "the AMG solver is not built in "
@@ -285,6 +320,7 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	s->info.n = n;
 	s->info.q = q;
 	s->info.tol = cg ? HODGE_AMG_TOL : 0;
+	s->info.aux = auxk;
 	s->idx = hodge_malloc(c, q + 1, sizeof *s->idx);
 	s->map = hodge_malloc(c, n + 1, sizeof *s->map);
 	s->K = hodge_malloc(c, (size_t)n * q + 1, sizeof *s->K);
@@ -319,14 +355,17 @@ setup(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 	if (s->nr > 0 && m == HODGE_SOLVER_CHOLMOD &&
 	    !(s->F = hodge_factor_chol(c, &s->Lr, 0, NULL)))
 		goto fail;
-	if (s->nr > 0 && cg && amg_scale(c, s) < 0)
+	/* the scaling is for BoomerAMG's constant near-kernel; AMS and ADS
+	 * take their near-kernels from the complex, unscaled */
+	if (s->nr > 0 && cg && !auxk && amg_scale(c, s) < 0)
 		goto fail;
 	if (s->nr > 0 && m == HODGE_SOLVER_AMG &&
-	    !(s->A = hodge_amg_setup(c, &s->Lr, HODGE_AMG_TOL)))
+	    !(s->A = hodge_amg_setup(c, &s->Lr, HODGE_AMG_TOL,
+	    auxk ? aux : NULL)))
 		goto fail;
 	if (s->nr > 0 && (m == HODGE_SOLVER_PETSC || m == HODGE_SOLVER_MUMPS) &&
 	    !(s->P = hodge_petsc_setup(c, &s->Lr, cg ? HODGE_AMG_TOL : 0,
-	    &s->info.ranks, s->info.halo)))
+	    auxk ? aux : NULL, &s->info.ranks, s->info.halo)))
 		goto fail;
 	/* the pinned system is non-singular exactly when ker L has the q
 	 * dimensions of K: a singular LU is a kernel the Betti numbers do
@@ -371,7 +410,7 @@ inner(hodge_ctx *c, hodge_solver *s, double *B, int m, double tol)
 		return hodge_lu_solve(c, s->U, B, m);
 	dscale(s, B, m);
 	if (s->P ? hodge_petsc_solve(c, s->P, B, m, tol, &it) < 0 :
-	    hodge_amg_solve(c, s->A, B, m, tol, &it) < 0)
+	    hodge_amg_solve(c, s->A, B, m, tol, &it, &s->info.blocked) < 0)
 		return -1;
 	dscale(s, B, m);
 	s->info.iters += it;
@@ -416,6 +455,7 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 	s->info.steps = 0;
 	s->info.resid = 0;
 	s->info.iters = 0;
+	s->info.blocked = 0;
 	if (n == 0 || m == 0)
 		return 0;
 	B0 = hodge_malloc(c, nm, sizeof *B0);
@@ -672,8 +712,8 @@ hodge_cache_adopt(hodge_ctx *c, hodge_ctx *d)
 int
 hodge_solver_may_use_hypre(const hodge_ctx *c, int n, int m)
 {
-	return pick(c, n, m, HODGE_AMG_FROM) == HODGE_SOLVER_AMG ||
-	    pick(c, n, 1, HODGE_AMG_PRECOND_FROM) == HODGE_SOLVER_AMG;
+	return pick(c, n, m, HODGE_AMG_FROM, 0) == HODGE_SOLVER_AMG ||
+	    pick(c, n, 1, HODGE_AMG_PRECOND_FROM, 0) == HODGE_SOLVER_AMG;
 }
 
 static int
@@ -687,14 +727,15 @@ same(const void *a, const void *b, size_t n)
  * orthonormalized: the copies of equal inputs are equal. */
 static hodge_solver *
 cache_find(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
-    const double *w, hodge_solver_method m)
+    const double *w, hodge_solver_method m, const hodge_auxspace *aux)
 {
+	int auxk = aux_kind(aux, m);
 	hodge_solver *s;
 	size_t n = (size_t)L->nrows, nnz = (size_t)L->p[L->nrows];
 
 	for (s = c->cache; s; s = s->next)
 		if (s->own.nrows == L->nrows && s->own.ncols == L->ncols &&
-		    s->q == q && s->info.method == m &&
+		    s->q == q && s->info.method == m && s->info.aux == auxk &&
 		    (size_t)s->own.p[n] == nnz &&
 		    same(s->own.p, L->p, (n + 1) * sizeof *L->p) &&
 		    same(s->own.j, L->j, nnz * sizeof *L->j) &&
@@ -709,7 +750,7 @@ cache_find(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
  * put it in the cache. */
 static hodge_solver *
 cache_add(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
-    const double *w, hodge_solver_method m)
+    const double *w, hodge_solver_method m, const hodge_auxspace *aux)
 {
 	hodge_solver *s;
 	hodge_csr own;
@@ -739,7 +780,7 @@ cache_add(hodge_ctx *c, const hodge_csr *L, const double *K, int q,
 		memcpy(K0, K, n * q * sizeof *K0);
 		memcpy(w0, w, n * sizeof *w0);
 	}
-	if (!(s = setup(c, &own, K, q, w, m))) {
+	if (!(s = setup(c, &own, K, q, w, m, aux))) {
 		hodge_csr_free(&own);
 		free(K0);
 		free(w0);
@@ -763,15 +804,16 @@ hodge_solver_setup_precond(hodge_ctx *c, const hodge_csr *L, const double *K,
     int q, const double *w)
 {
 	hodge_solver *s;
-	hodge_solver_method m = pick(c, L->nrows, 1, HODGE_AMG_PRECOND_FROM);
+	hodge_solver_method m = pick(c, L->nrows, 1, HODGE_AMG_PRECOND_FROM,
+	    0);
 
 	if (!c->caching)
-		return setup(c, L, K, q, w, m);
-	if ((s = cache_find(c, L, K, q, w, m))) {
+		return setup(c, L, K, q, w, m, NULL);
+	if ((s = cache_find(c, L, K, q, w, m, NULL))) {
 		s->info.reused = 1;
 		return s;
 	}
-	return cache_add(c, L, K, q, w, m);
+	return cache_add(c, L, K, q, w, m, NULL);
 }
 
 /* Free s unless the cache owns it. */
@@ -788,19 +830,29 @@ int
 hodge_solve_refined(hodge_ctx *c, const hodge_csr *L, const double *K,
     int q, const double *w, double *B, int m, double *resid, int *steps)
 {
+	return hodge_solve_refined_aux(c, L, K, q, w, NULL, B, m, resid,
+	    steps);
+}
+
+int
+hodge_solve_refined_aux(hodge_ctx *c, const hodge_csr *L, const double *K,
+    int q, const double *w, const hodge_auxspace *aux, double *B, int m,
+    double *resid, int *steps)
+{
 	hodge_solver *s = NULL;
-	hodge_solver_method meth = pick(c, L->nrows, m, HODGE_AMG_FROM);
+	hodge_solver_method meth = pick(c, L->nrows, m, HODGE_AMG_FROM,
+	    aux ? aux->k : 0);
 	int rc;
 
 	if (steps)
 		*steps = 0;
 	if (L->nrows == 0 || m == 0)
 		return 0;
-	if (c->caching && (s = cache_find(c, L, K, q, w, meth)))
+	if (c->caching && (s = cache_find(c, L, K, q, w, meth, aux)))
 		s->info.reused = 1;
 	else {
-		if (!(s = c->caching ? cache_add(c, L, K, q, w, meth) :
-		    setup(c, L, K, q, w, meth)))
+		if (!(s = c->caching ? cache_add(c, L, K, q, w, meth, aux) :
+		    setup(c, L, K, q, w, meth, aux)))
 			return -1;
 		hodge_phase(c, "factor", NULL);
 	}

@@ -224,6 +224,38 @@ out:
 	return rc;
 }
 
+/* The coordinates, for AMS and ADS (hodge_aux): optional, since only
+ * the vector Laplacians' AMG uses them; when there, an nv x 3 array of
+ * finite numbers. */
+static int
+vertices(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
+{
+	hodge_obj *o = hodge_set_find(s, "vertices");
+	long i, n = op->n[0];
+	int a;
+
+	if (!o)
+		return 0;
+	if (o->layout != HODGE_MM_ARRAY || o->nrows != n || o->ncols != 3)
+		return hodge_fail(c, HODGE_EDATA, "%s: object 'vertices' (line "
+		    "%ld): expected an array of %ld x 3, got %ld x %ld", from,
+		    o->line, n, o->nrows, o->ncols);
+	if (!(op->xyz = hodge_malloc(c, 3 * (size_t)n + 1, sizeof *op->xyz)))
+		return -1;
+	/* arrays are stored by columns */
+	for (a = 0; a < 3; a++)
+		for (i = 0; i < n; i++) {
+			double v = o->v[(size_t)a * n + i];
+			if (!isfinite(v))
+				return hodge_fail(c, HODGE_EDATA, "%s: object "
+				    "'vertices' (line %ld): vertex %ld's "
+				    "coordinate %d is %g", from, o->line,
+				    i + 1, a + 1, v);
+			op->xyz[3 * i + a] = v;
+		}
+	return 0;
+}
+
 int
 hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 {
@@ -314,6 +346,8 @@ hodge_ops_load(hodge_ctx *c, hodge_set *s, const char *from, hodge_ops *op)
 		    op->nbcomp);
 		goto fail;
 	}
+	if (vertices(c, s, from, op) < 0)
+		goto fail;
 	snprintf(op->mesh, sizeof op->mesh, "%s", s->mesh);
 	return 0;
 fail:

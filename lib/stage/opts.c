@@ -24,7 +24,7 @@ static const hodge_opt common[] = {
 	    "peak memory, and what each solver did"},
 	{HODGE_OPT_SOLVER_KEY, "solver", "name", "the scalar solves: auto "
 	    "(default: umfpack for an indefinite star, else amg from 10000 "
-	    "unknowns and up to 4 columns or one per 9000 unknowns), "
+	    "unknowns and up to 4 columns or one per 1000 unknowns), "
 	    "cholmod, amg, umfpack, petsc, mumps (the last two distributed "
 	    "under mpirun)"},
 	{HODGE_OPT_BINARY_KEY, "binary", NULL, "write the stream's objects "

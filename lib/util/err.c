@@ -224,12 +224,16 @@ hodge_phase(hodge_ctx *c, const char *name, const struct hodge_solver *what)
 		    name, now - c->t0, hodge_peak_mib());
 		if (what) {
 			const hodge_solver_info *i = hodge_solver_report(what);
-			fprintf(c->log, "; %s%s n %d kernel %d columns %d",
-			    hodge_solver_name[i->method], i->reused ?
+			fprintf(c->log, "; %s%s%s n %d kernel %d columns %d",
+			    hodge_solver_name[i->method], i->aux == 1 ?
+			    "+ams" : i->aux == 2 ? "+ads" : "", i->reused ?
 			    " (factored before)" : "", i->n, i->q, i->m);
 			if (i->tol > 0)
 				fprintf(c->log, " tol %.0e iterations %ld",
 				    i->tol, i->iters);
+			if (i->blocked > 0)
+				fprintf(c->log, " (%ld columns in blocks)",
+				    i->blocked);
 			if (i->method == HODGE_SOLVER_UMFPACK)
 				fprintf(c->log, " rcond %.3g", i->rcond);
 			if (i->method == HODGE_SOLVER_PETSC ||
