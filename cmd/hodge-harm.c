@@ -20,11 +20,8 @@ static const hodge_opt table[] = {
 	    "eigensolve)"},
 	{'S', "spectrum", "N", "write the N lowest eigenpairs of each L_kX "
 	    "instead"},
-	{'b', "boundary", "X=tags", "mixed conditions: the boundary faces with "
-	    "these tags (comma-separated, or 'rest') are X = t (tangential), "
-	    "n (normal) or u (unconstrained); once per region"},
-	{'B', "boundary-object", "object", "the regions from an object: per "
-	    "face 1 = T, 2 = N, 3 = U on boundary faces, 0 inside"},
+	HODGE_OPT_BOUNDARY,
+	HODGE_OPT_BOUNDARY_OBJECT,
 	{'r', NULL, "route", "", "the route is -a now (-r is a report file "
 	    "everywhere)"},
 	{'s', NULL, "N", "", "the spectrum is -S now (-s is the star "
@@ -49,19 +46,16 @@ parse(int argc, char **argv, hodge_harm_args *o)
 	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
 		if (hodge_cli_stream(ch, arg, &o->input, &o->only_new))
 			continue;
+		if ((i = hodge_cli_regions(&cl, ch, arg, &o->reg)) < 0)
+			return HODGE_EUSAGE;
+		if (i)
+			continue;
 		switch (ch) {
 		case 'a':
 		case 'r':
 			if ((i = hodge_cli_word(&cl, "-a", arg, routes, 2)) < 0)
 				return HODGE_EUSAGE;
 			o->route = i ? HODGE_HARM_FREE : HODGE_HARM_EIGEN;
-			break;
-		case 'b':
-			if (hodge_regions_add(&cl, &o->reg, arg) < 0)
-				return HODGE_EUSAGE;
-			break;
-		case 'B':
-			o->reg.object = arg;
 			break;
 		case 'S':
 		case 's':
@@ -93,9 +87,8 @@ parse(int argc, char **argv, hodge_harm_args *o)
 	}
 	if (o->spectrum && o->route == HODGE_HARM_FREE)
 		return hodge_cli_usage(&cl, "-S needs the eigen route");
-	if (o->reg.object && (o->reg.tags[0] || o->reg.tags[1] ||
-	    o->reg.tags[2]))
-		return hodge_cli_usage(&cl, "-B and -b exclude each other");
+	if (hodge_cli_regions_end(&cl, &o->reg) < 0)
+		return HODGE_EUSAGE;
 	if (hodge_regions_any(&o->reg) && o->spectrum)
 		return hodge_cli_usage(&cl, "-S and mixed regions exclude "
 		    "each other");

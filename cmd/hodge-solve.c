@@ -17,11 +17,8 @@ static const hodge_opt table[] = {
 	    "(scalar) and h_t (vector)"},
 	{'w', "newton", "t|n", "also the Newtonian potential of a tangential "
 	    "or normal input (paper Sec. 5.2)"},
-	{'b', "boundary", "X=tags", "mixed conditions: the boundary faces with "
-	    "these tags (comma-separated, or 'rest') are X = t (tangential), "
-	    "n (normal) or u (unconstrained); once per region"},
-	{'B', "boundary-object", "object", "the regions from an object: per "
-	    "face 1 = T, 2 = N, 3 = U on boundary faces, 0 inside"},
+	HODGE_OPT_BOUNDARY,
+	HODGE_OPT_BOUNDARY_OBJECT,
 	HODGE_OPT_FIELD,
 	HODGE_OPT_FIELD_FILE,
 	HODGE_OPT_DEGREE,
@@ -43,7 +40,8 @@ parse(int argc, char **argv, hodge_solve_args *o)
 	memset(o, 0, sizeof *o);
 	o->co.field = "V";
 	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
-		if ((r = hodge_cli_common(&cl, ch, arg, &o->co)) < 0)
+		if ((r = hodge_cli_common(&cl, ch, arg, &o->co)) < 0 ||
+		    (!r && (r = hodge_cli_regions(&cl, ch, arg, &o->reg)) < 0))
 			return HODGE_EUSAGE;
 		switch (r ? 0 : ch) {
 		case 'a':
@@ -51,13 +49,6 @@ parse(int argc, char **argv, hodge_solve_args *o)
 			    hodge_route_name, 2)) < 0)
 				return HODGE_EUSAGE;
 			o->route = (hodge_route)r;
-			break;
-		case 'b':
-			if (hodge_regions_add(&cl, &o->reg, arg) < 0)
-				return HODGE_EUSAGE;
-			break;
-		case 'B':
-			o->reg.object = arg;
 			break;
 		case 'e':
 			o->eta = 1;
@@ -80,9 +71,8 @@ parse(int argc, char **argv, hodge_solve_args *o)
 	o->solver = cl.solver;
 	o->binary = cl.binary;
 	o->output = cl.output;
-	if (o->reg.object && (o->reg.tags[0] || o->reg.tags[1] ||
-	    o->reg.tags[2]))
-		return hodge_cli_usage(&cl, "-B and -b exclude each other");
+	if (hodge_cli_regions_end(&cl, &o->reg) < 0)
+		return HODGE_EUSAGE;
 	if (hodge_regions_any(&o->reg) && (o->eta || o->harm || o->newton))
 		return hodge_cli_usage(&cl, "-e, -p and -w are of the standard "
 		    "conditions, not of mixed regions");

@@ -15,11 +15,8 @@ static const hodge_opt table[] = {
 	{'m', "mode", "mode", "five (default), helmholtz-grad, helmholtz-curl, "
 	    "friedrichs-t, friedrichs-n; tangential, normal for inputs known "
 	    "to be so (three parts)"},
-	{'b', "boundary", "X=tags", "mixed conditions: the boundary faces with "
-	    "these tags (comma-separated, or 'rest') are X = t (tangential), "
-	    "n (normal) or u (unconstrained); once per region"},
-	{'B', "boundary-object", "object", "the regions from an object: per "
-	    "face 1 = T, 2 = N, 3 = U on boundary faces, 0 inside"},
+	HODGE_OPT_BOUNDARY,
+	HODGE_OPT_BOUNDARY_OBJECT,
 	HODGE_OPT_ROUTE,
 	{'r', "report", "file", "write the report to file instead of stderr"},
 	HODGE_OPT_INPUT,
@@ -93,9 +90,8 @@ parse(int argc, char **argv, hodge_split_args *o)
 	o->solver = cl.solver;
 	o->binary = cl.binary;
 	o->output = cl.output;
-	if (o->reg.object && (o->reg.tags[0] || o->reg.tags[1] ||
-	    o->reg.tags[2]))
-		return hodge_cli_usage(&cl, "-B and -b exclude each other");
+	if (hodge_cli_regions_end(&cl, &o->reg) < 0)
+		return HODGE_EUSAGE;
 	if (o->co.file && !o->co.input && strcmp(o->co.file, "-") == 0)
 		return hodge_cli_usage(&cl, "the stream and the field cannot "
 		    "both be stdin");

@@ -346,6 +346,15 @@ int hodge_cli_laplacian(const hodge_cli *cl, const char *spec,
 	"the field from a Matrix Market file (e.g. scipy's)"}
 #define HODGE_OPT_DEGREE {'k', "degree", "1|2", \
 	"the degree of the field, when its rows do not tell"}
+/* -b and -B: mixed conditions (hodge_regions), in hodge-harm,
+ * hodge-solve and hodge-split. */
+#define HODGE_OPT_BOUNDARY {'b', "boundary", "X=tags", \
+	"mixed conditions: the boundary faces with these tags " \
+	"(comma-separated, or 'rest') are X = t (tangential), n (normal) " \
+	"or u (unconstrained); once per region"}
+#define HODGE_OPT_BOUNDARY_OBJECT {'B', "boundary-object", "object", \
+	"the regions from an object: per face 1 = T, 2 = N, 3 = U on " \
+	"boundary faces, 0 inside"}
 
 /* What those options set. */
 typedef struct hodge_common {
@@ -415,6 +424,13 @@ typedef struct hodge_regions {
 /* Take one -b argument ("t=1,2"); -1 after a usage message. */
 int hodge_regions_add(const hodge_cli *cl, hodge_regions *r,
     const char *spec);
+/* Take option ch if it is -b or -B: 1 taken, 0 not one of them, -1
+ * after a usage message. */
+int hodge_cli_regions(const hodge_cli *cl, int ch, const char *arg,
+    hodge_regions *r);
+/* After the options: -b and -B exclude each other (0, or -1 after a
+ * usage message). */
+int hodge_cli_regions_end(const hodge_cli *cl, const hodge_regions *r);
 int hodge_regions_any(const hodge_regions *r);
 /* The region of every face (reg[f], HODGE_REGION_*; 255 inside):
  * every boundary face in exactly one region.  Faces that no list names

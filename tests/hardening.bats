@@ -163,6 +163,18 @@ scipy.io.mmwrite(sys.argv[2], numpy.ones((n, 1)))" \
 		hodge-lap -i "$T/d2" 1t
 }
 
+@test "hardening: a vertices object of the wrong shape is named, not used" {
+	hodge-ops -q "$MESHES/torus.msh" | hodge-field -q 1 0 0 > "$T/s"
+	# the same 3 nv numbers as one column of 3 nv rows
+	awk '/name=vertices/ { v = 1; print; next }
+		v && !done { $0 = $1 * 3 " 1"; done = 1 } { print }' "$T/s" > "$T/x"
+	hodge-split -q -N < "$T/s" > /dev/null
+	fails_one_line 1 "^hodge-split: $T/x: object 'vertices' \\(line 8\\): expected an array of 640 x 3, got 1920 x 1$" \
+		hodge-split -q -i "$T/x"
+	fails_one_line 1 "object 'vertices' \\(line 8\\): expected an array of 640 x 3" \
+		hodge-split -q -a paper -i "$T/x"
+}
+
 @test "hardening: hex floats and other non-decimal numbers in a mesh" {
 	for tok in 0x1p0 0x10 1e 1.5f ".e5" "1_0"; do
 		awk -v t="$tok" 'NR == 3 { $2 = t } { print }' "$MESHES/one-tet.node" > "$T/m.node"

@@ -440,7 +440,14 @@ hodge_amg_setup(hodge_ctx *c, const hodge_csr *L, double tol,
 		    (HYPRE_PtrToSolverFcn)HYPRE_BoomerAMGSolve,
 		    (HYPRE_PtrToSolverFcn)HYPRE_BoomerAMGSetup, a->amg);
 	}
-	if (HYPRE_ParCSRPCGSetup(a->pcg, a->A, a->b, a->x) != 0) {
+	/* hypre's error flag is one global (hypre__global_error), which the
+	 * other chain's thread (stage/chains.c) sets when a solve stops
+	 * short of its tolerance (HYPRE_ERROR_CONV, which refinement
+	 * handles) and clears after it: only the other bits are a setup's
+	 * failure.  A failure cleared by the other thread is caught by the
+	 * true residual after the solve. */
+	if ((HYPRE_ParCSRPCGSetup(a->pcg, a->A, a->b, a->x) &
+	    ~HYPRE_ERROR_CONV) != 0) {
 		hodge_fail(c, HODGE_ENUM, "hypre: %s setup failed",
 		    a->kind == 1 ? "AMS" : a->kind == 2 ? "ADS" : "AMG");
 		HYPRE_ClearAllErrors();

@@ -32,6 +32,28 @@ hodge_regions_add(const hodge_cli *cl, hodge_regions *r, const char *spec)
 }
 
 int
+hodge_cli_regions(const hodge_cli *cl, int ch, const char *arg,
+    hodge_regions *r)
+{
+	if (ch == 'b')
+		return hodge_regions_add(cl, r, arg) < 0 ? -1 : 1;
+	if (ch != 'B')
+		return 0;
+	r->object = arg;
+	return 1;
+}
+
+int
+hodge_cli_regions_end(const hodge_cli *cl, const hodge_regions *r)
+{
+	if (r->object && (r->tags[0] || r->tags[1] || r->tags[2])) {
+		hodge_cli_usage(cl, "-B and -b exclude each other");
+		return -1;
+	}
+	return 0;
+}
+
+int
 hodge_regions_any(const hodge_regions *r)
 {
 	return r->tags[0] || r->tags[1] || r->tags[2] || r->object;
