@@ -140,6 +140,23 @@ ops() { hodge-ops -q -s circumcentric "$MESHES/$1" > "$T/ops"; }
 	done
 }
 
+@test "indefinite: hodge-solve -w t|n, 1- and 2-forms, equal to scipy's Newtonian potential (the harmonic part off in S_k)" {
+	# torus: kernels of L1t and L2n (b = 1 1 0); torus-cavity: all four
+	for m in torus.msh torus-cavity.msh; do
+		ops "$m"
+		for k in 1 2; do
+			field random "$T/ops" "$T/V.mtx" 2 $k
+			for w in t n; do
+				hodge-solve -q -N -w $w -k $k -F "$T/V.mtx" \
+				    -i "$T/ops" > "$T/w"
+				run indef newton "$T/ops" "$T/V.mtx" "$T/w" $w 1e-10
+				echo "$m k=$k -w $w: $output" >&3
+				assert_success
+			done
+		done
+	done
+}
+
 @test "indefinite: a kernel the Betti numbers do not account for is a singular LU, refused naming the system" {
 	# one interior vertex (a tet split at a point inside): L0n is 1 x 1,
 	# the sum of S1 over its 4 edges, which +1 -1 +1 -1 makes 0

@@ -25,6 +25,13 @@ of magnitudes), every inner product in S_k itself.
       harmonic parts as S_k-projections H G^{-1} H^T S_k V with the Gram
       matrix G = H^T S_k H; every part of STREAM agrees to TOL of
       |V|_{|S_k|}; prints the largest difference
+  check_indef.py newton STREAM FIELD.mtx W-STREAM t|n TOL
+      hodge-solve -w's Newtonian potential w (W-STREAM) against scipy's:
+      L_{k,X} w = S_{k,X} (x - h), h the S_k-projection of x (the kept
+      rows of the field) on ker L_{k,X}, by sparse LU of L_{k,X}
+      bordered by |S_{k,X}| H, so that w is |S_k|-orthogonal to the
+      kernel as hodge-solve(1) says (S_k can vanish on a kernel vector);
+      the two agree to TOL of |w|_{|S_k|}; prints the difference
 """
 import sys
 
@@ -229,9 +236,37 @@ def scipy_split(path, field, tol):
                                           for n in PARTS)))
 
 
+def newton(path, field, wpath, bc, tol):
+    o, op, V, k = load(path, field)
+    b0, b1, b2, _ = o["betti"][1].ravel().astype(int)
+    # dim ker L_{k,X}: beta_k for t, beta_{3-k} for n
+    q = (b1 if k == 1 else b2) if bc == "t" else (b2 if k == 1 else b1)
+    L, kept = op.lap(k, bc)
+    H, _ = harmonic(op, k, bc, q)
+    w = op.S[k][kept]
+    W = np.asarray(hodgeio.load(wpath)["w"][1], float)
+    if W.ndim == 1:
+        W = W[:, None]
+    if W.shape != (len(kept), V.shape[1]):
+        die("w is %s, expected %d x %d" % (W.shape, len(kept), V.shape[1]))
+    worst = 0
+    for j in range(V.shape[1]):
+        x = V[kept, j]
+        h = project(H, w, x)
+        ws = bordered(L, w * (x - h), abs(w)[:, None] * H)
+        e = np.sqrt((W[:, j] - ws) @ (abs(w) * (W[:, j] - ws))) / \
+            np.sqrt(ws @ (abs(w) * ws))
+        worst = max(worst, e)
+        if not e <= float(tol):
+            die("column %d: w differs from scipy's by %.3g of |w|"
+                % (j + 1, e))
+    print("%.3g" % worst)
+
+
 cmd = sys.argv[1]
 {"negative": lambda: negative(*sys.argv[2:]),
  "inner": lambda: inner(*sys.argv[2:]),
  "energy": lambda: energy(*sys.argv[2:]),
  "singular": lambda: singular(*sys.argv[2:]),
- "scipy": lambda: scipy_split(*sys.argv[2:])}[cmd]()
+ "scipy": lambda: scipy_split(*sys.argv[2:]),
+ "newton": lambda: newton(*sys.argv[2:])}[cmd]()
