@@ -265,9 +265,10 @@ static char *
 fmt_real(char *p, double v)
 {
 	char d17[20], d[20], out[40];
-	char *end;
-	int neg, x17, x, prec, n, k;
+	char *end = out;
+	int neg, x17, x, prec, n, k, pow2;
 	double back;
+	uint64_t bits;
 
 	if (v == 0) {
 		if (signbit(v))
@@ -290,6 +291,8 @@ fmt_real(char *p, double v)
 		goto done;
 	}
 #endif
+	memcpy(&bits, &v, sizeof bits);
+	pow2 = (bits & ((1ULL << 52) - 1)) == 0;
 	/* 17 digits in 128-bit arithmetic, or from printf if too near a
 	 * half to tell */
 	{
@@ -310,7 +313,22 @@ fmt_real(char *p, double v)
 		else if (prec < 17) {
 			int half = d17[prec] == '5' &&
 			    (prec == 16 || d17[16] == '0');
+			int unit = prec == 15 ? 100 : 10;
+			int tail = prec == 15 ? (d17[15] - '0') * 10 +
+			    d17[16] - '0' : d17[16] - '0';
+			int dist = d17[prec] >= '5' ? unit - tail : tail;
 
+			/*
+			 * Too far to read back, no read needed: in units of
+			 * the 17th digit the rounded digits are dist - 1/2
+			 * from v at least (d17 is v rounded), and half an ulp
+			 * of a normal v is at most v 2^-53 < (L + 1) 10^15
+			 * 2^-53 = (L + 1) 0.111..., L v's two leading digits.
+			 * At 15 digits that skips most reads.
+			 */
+			if (!half && !pow2 && v >= DBL_MIN && dist - 0.5 >
+			    ((d17[0] - '0') * 10 + d17[1] - '0' + 1) * 0.1111)
+				continue;
 			if (half)
 				sci_digits(v, prec, d, &x);
 			else if (d17[prec] >= '5') {
@@ -325,8 +343,17 @@ fmt_real(char *p, double v)
 			}
 		}
 		/* the rounded digits, then their two neighbours in the last
-		 * place: the shortest form that reads back is among them */
-		for (int side = 0; side < 3; side++) {
+		 * place: the shortest form that reads back is among them.
+		 * The rounded ones are the nearest at this precision, so a
+		 * neighbour can read back where they do not only when v's
+		 * rounding interval is lopsided, at a power of two (the gap
+		 * below half the gap above); elsewhere the neighbours'
+		 * reads are skipped.  With the skip above: h_n of 16 fields
+		 * at 954K tets (values mostly below 1e-6) written in 2.1 s
+		 * against 3.8-4.2 s, the same bytes (and on 12M test values:
+		 * random bits, subnormals, powers of two and of ten and
+		 * their neighbours, doubles near 15- and 16-digit decimals) */
+		for (int side = 0; side < (pow2 ? 3 : 1); side++) {
 			char e[20];
 			int ex = x;
 
