@@ -20,7 +20,8 @@ usage: check_get.py CHECK args
         symarr.mtx (array real symmetric); and doubles.mtx, a one-object
         stream (name x, array real) of doubles hard to print shortest:
         every power of two and its neighbours, subnormals, random bit
-        patterns, each as %.17e; and decimals.mtx (name x, array real),
+        patterns, doubles a few ulps from 15- and 16-digit decimals at
+        every scale, each as %.17e; and decimals.mtx (name x, array real),
         decimals hard to read: 16 to 19 digits at every scale, exact
         ties between two doubles, near ties, 20 to 40 digits, leading
         and trailing zeros
@@ -217,6 +218,16 @@ def doubles(path):
     while len(vals) < 12000:
         v = struct.unpack("<d", struct.pack("<Q", rnd.getrandbits(63)))[0]
         if math.isfinite(v):
+            vals.append(v)
+    # doubles up to 6 ulps from 15- and 16-digit decimals, every decimal
+    # exponent: where the writer decides by reading back whether 15 or 16
+    # digits do (or may skip the read)
+    for e in range(-307, 308):
+        for n in (15, 16):
+            d = str(rnd.randrange(10 ** (n - 1), 10 ** n))
+            v = float("%s.%se%d" % (d[0], d[1:], e))
+            for _ in range(abs(rnd.randrange(-6, 7))):
+                v = math.nextafter(v, rnd.choice([0.0, math.inf]))
             vals.append(v)
     vals += [-v for v in vals[:50]] + [-0.0, 0.1, 1e23, 5e-324,
                                         2.2250738585072014e-308,
