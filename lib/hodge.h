@@ -275,12 +275,6 @@ void hodge_csr_mulv(const hodge_csr *A, int m, const double *const *x,
     double *const *y);
 void hodge_csr_tmulv(const hodge_csr *A, int m, const double *const *x,
     double *const *y);
-/* Y = A X for b <= HODGE_CSR_BLOCK vectors stored by rows (X ncols x b,
- * Y nrows x b, both row-major): a row's b values in one cache line where
- * b vectors apart would take b; each sum in the order of one product,
- * as above. */
-void hodge_csr_mul_rows(const hodge_csr *A, int b, const double *X,
-    double *Y);
 /* d[i] = A(i, i) (0 where row i has none); the sum of them. */
 void hodge_csr_diag(const hodge_csr *A, double *d);
 double hodge_csr_trace(const hodge_csr *A);

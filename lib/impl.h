@@ -95,8 +95,9 @@ typedef struct hodge_wt {
 	const double *w;  /* diagonal, or NULL */
 	hodge_csr M;      /* sparse (M.p NULL when diagonal) */
 	double *own;      /* w when allocated here */
+	int view;         /* M is op's own (not freed) */
 } hodge_wt;
-/* r NULL: all simplices. */
+/* r NULL: all simplices, and W a view of op's star (no copy). */
 int hodge_wt_make(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
     int d, hodge_wt *W);
 /* A diagonal weight on an array the caller keeps. */
@@ -190,6 +191,11 @@ int hodge_pick_pins(hodge_ctx *c, const double *K, int n, int q, int *idx,
  * accumulated in long double (solve/solver.c). */
 int hodge_symv(hodge_ctx *c, const hodge_csr *L, const double *x,
     const double *b, int m, double *y);
+/* X <- X - W K K^T X (left = 1: Euclidean-orthogonal to K) or
+ * X <- X - K K^T W X (left = 0: w-orthogonal to K), m columns of n; K
+ * has q columns, w the weights W (solve/solver.c). */
+void hodge_kproject(const double *K, int n, int q, const double *w,
+    double *X, int m, int left);
 
 /* BoomerAMG-preconditioned CG on a definite lower-CSR matrix (solve/amg.c,
  * hypre; stubs unless built with HYPRE=1).  B (n x m) in place, each

@@ -112,6 +112,7 @@ hodge_star_apply(const hodge_ops *op, int d, const double *x, int m,
 	W.n = op->n[d];
 	W.w = op->S[d];
 	W.M = op->M[d];
+	W.view = 1;
 	hodge_wt_mul(&W, x, m, y);
 }
 
@@ -123,11 +124,15 @@ hodge_wt_make(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 
 	memset(W, 0, sizeof *W);
 	W->n = r ? r->n[d] : op->n[d];
-	if (hodge_star_sparse(op, d)) {
-		const int *map = r ? r->map[d] : NULL;
-		return hodge_csr_select(c, &op->M[d], map, W->n, map, W->n,
-		    &W->M);
+	if (hodge_star_sparse(op, d) && !r) {
+		/* a copy of S_k would be 0.2 GB at 1M tets */
+		W->M = op->M[d];
+		W->view = 1;
+		return 0;
 	}
+	if (hodge_star_sparse(op, d))
+		return hodge_csr_select(c, &op->M[d], r->map[d], W->n,
+		    r->map[d], W->n, &W->M);
 	if (!r) {
 		W->w = op->S[d];
 		return 0;
@@ -151,7 +156,8 @@ hodge_wt_diag(hodge_wt *W, const double *w, int n)
 void
 hodge_wt_free(hodge_wt *W)
 {
-	hodge_csr_free(&W->M);
+	if (!W->view)
+		hodge_csr_free(&W->M);
 	free(W->own);
 	memset(W, 0, sizeof *W);
 }

@@ -330,29 +330,6 @@ hodge_csr_mulv(const hodge_csr *A, int m, const double *const *x,
 	}
 }
 
-void
-hodge_csr_mul_rows(const hodge_csr *A, int b, const double *X, double *Y)
-{
-	int r;
-
-#pragma omp parallel for schedule(static)
-	for (r = 0; r < A->nrows; r++) {
-		double s[HODGE_CSR_BLOCK] = { 0 };
-		long q;
-		int t;
-
-		for (q = A->p[r]; q < A->p[r + 1]; q++) {
-			const double *x = X + (size_t)A->j[q] * b;
-			double a = A->x[q];
-
-			for (t = 0; t < b; t++)
-				s[t] += a * x[t];
-		}
-		for (t = 0; t < b; t++)
-			Y[(size_t)r * b + t] = s[t];
-	}
-}
-
 /* The m columns of x and y as vectors, a block at a time, to A x
  * (trans 0) or A^T x. */
 static void

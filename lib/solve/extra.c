@@ -338,34 +338,6 @@ out:
 	return rc;
 }
 
-/*
- * The Newtonian right-hand side B = S_k x (n x m, kept rows) less S_k h,
- * h = K K^T S_k x the harmonic part of x in S_k itself (K S_k-orthonormal,
- * signed weights w): B -= W K K^T B.  The solver's own projection makes
- * B compatible with |S_k| (solve/solver.c), which for an indefinite star
- * takes off S_k^{-1} |S_k| K c, not a harmonic vector: -w t of a 1-form
- * on tests/meshes/torus.msh with -s circumcentric solved its system to
- * a relative residual of 5e-5 only.  After this, that projection finds
- * nothing to take off.
- */
-static void
-newton_off_kernel(const double *K, int n, int q, const double *w, double *B,
-    int m)
-{
-	int j, a, i;
-
-	for (j = 0; j < m; j++)
-		for (a = 0; a < q; a++) {
-			const double *ka = K + (size_t)a * n;
-			double *b = B + (size_t)j * n, d = 0;
-
-			for (i = 0; i < n; i++)
-				d += ka[i] * b[i];
-			for (i = 0; i < n; i++)
-				b[i] -= d * w[i] * ka[i];
-		}
-}
-
 int
 hodge_potential_extra(hodge_ctx *c, const hodge_ops *op, int k,
     hodge_extra which, const double *x, int m, const double *Kin, int qin,
@@ -456,8 +428,18 @@ hodge_potential_extra(hodge_ctx *c, const hodge_ops *op, int k,
 		hodge_harm_info_free(&info);
 	} else
 		q = qin;
+	/*
+	 * The Newtonian right-hand side B = S_k x less S_k h, h = K K^T
+	 * S_k x the harmonic part of x in S_k itself (K S_k-orthonormal,
+	 * signed weights w): B -= W K K^T B.  The solver's own projection
+	 * makes B compatible with |S_k| (solve/solver.c), which for an
+	 * indefinite star takes off S_k^{-1} |S_k| K c, not a harmonic
+	 * vector: -w t of a 1-form on tests/meshes/torus.msh with -s
+	 * circumcentric solved its system to a relative residual of 5e-5
+	 * only.  After this, that projection finds nothing to take off.
+	 */
 	if (dd == k)
-		newton_off_kernel(Kin ? Kin : K, n, q, w, *out, m);
+		hodge_kproject(Kin ? Kin : K, n, q, w, *out, m, 1);
 	if (hodge_laplacian(c, op, &r, dd, &L) < 0 ||
 	    hodge_solve_kernel(c, &L, Kin ? Kin : K, q, w, *out, m,
 	    &resid) < 0)

@@ -140,13 +140,20 @@ hodge_symv(hodge_ctx *c, const hodge_csr *L, const double *x, const double *b,
 		const double *xj = x + (size_t)j * n;
 		for (r = 0; r < n; r++)
 			acc[r] = b ? -(long double)b[(size_t)j * n + r] : 0;
-		for (r = 0; r < n; r++)
+		/* row r's own sum in a register: no row before r adds to
+		 * acc[r] (L is lower), so the order of the sums is the same */
+		for (r = 0; r < n; r++) {
+			long double s = acc[r];
+			double xr = xj[r];
+
 			for (t = L->p[r]; t < L->p[r + 1]; t++) {
 				int cc = L->j[t];
-				acc[r] += (long double)L->x[t] * xj[cc];
+				s += (long double)L->x[t] * xj[cc];
 				if (cc != r)
-					acc[cc] += (long double)L->x[t] * xj[r];
+					acc[cc] += (long double)L->x[t] * xr;
 			}
+			acc[r] = s;
+		}
 		for (r = 0; r < n; r++)
 			y[(size_t)j * n + r] = (double)(b ? -acc[r] : acc[r]);
 	}
@@ -154,11 +161,9 @@ hodge_symv(hodge_ctx *c, const hodge_csr *L, const double *x, const double *b,
 	return 0;
 }
 
-/* X <- X - W K K^T X (left = 1: Euclidean-orthogonal to K) or
- * X <- X - K K^T W X (left = 0: w-orthogonal to K), m columns. */
-static void
-kproject(const double *K, int n, int q, const double *w, double *X, int m,
-    int left)
+void
+hodge_kproject(const double *K, int n, int q, const double *w, double *X,
+    int m, int left)
 {
 	int j, a, i;
 
@@ -495,7 +500,7 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 			    -ex[j]);
 	}
 	memcpy(B0, B, nm * sizeof *B0);
-	kproject(s->K, n, q, s->w, B0, m, 1);
+	hodge_kproject(s->K, n, q, s->w, B0, m, 1);
 	memcpy(R, B0, nm * sizeof *R);
 	for (j = 0; j < m; j++) {
 		nb[j] = hodge_norm2(B0 + (size_t)j * n, n);
@@ -539,7 +544,7 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 			for (i = 0; i < n; i++)
 				R[(size_t)j * n + i] = map[i] >= 0 ?
 				    Br[(size_t)j * nr + map[i]] : 0;
-		kproject(s->K, n, q, s->w, R, m, 0);
+		hodge_kproject(s->K, n, q, s->w, R, m, 0);
 		/* X + correction in B, its residual in R */
 		for (j = 0; j < m; j++)
 			for (i = 0; i < n; i++) {
@@ -548,7 +553,7 @@ hodge_solver_solve(hodge_ctx *c, hodge_solver *s, double *B, int m,
 			}
 		if (hodge_symv(c, s->L, B, B0, m, R) < 0)
 			goto out;
-		kproject(s->K, n, q, s->w, R, m, 1);
+		hodge_kproject(s->K, n, q, s->w, R, m, 1);
 		for (more = 0, j = 0; j < m; j++) {
 			double r = hodge_norm2(R + (size_t)j * n, n);
 			if (done[j])
@@ -653,7 +658,7 @@ hodge_solver_apply(hodge_ctx *c, hodge_solver *s, double *B, int m)
 		return 0;
 	if (!(Br = hodge_malloc(c, (size_t)nr * m + 1, sizeof *Br)))
 		return -1;
-	kproject(s->K, n, s->q, s->w, B, m, 1);
+	hodge_kproject(s->K, n, s->q, s->w, B, m, 1);
 	for (j = 0; j < m; j++)
 		for (i = 0; i < n; i++)
 			if (s->map[i] >= 0)
@@ -672,7 +677,7 @@ hodge_solver_apply(hodge_ctx *c, hodge_solver *s, double *B, int m)
 			B[(size_t)j * n + i] = s->map[i] >= 0 ?
 			    Br[(size_t)j * nr + s->map[i]] : 0;
 	if (rc == 0)
-		kproject(s->K, n, s->q, s->w, B, m, 0);
+		hodge_kproject(s->K, n, s->q, s->w, B, m, 0);
 	free(Br);
 	return rc;
 }

@@ -37,14 +37,16 @@ hodge_split_free(hodge_split *s)
 	memset(s, 0, sizeof *s);
 }
 
-/* H H^T S x for the m columns of x (n rows), into y (n x m).  The
- * coefficient h^T S x is (S^T h) . x: one product with a sparse S per
- * basis vector, not one per column (16 fields at 1M tets: 32 products
- * with S1 before).  For a diagonal S the products are those of
- * h_i w_i x_i as before. */
+/* H H^T S x for the m columns of x (n rows), into y (n x m); H has nh
+ * rows, those idx names (idx NULL: nh = n, all of them), and W is S on
+ * them.  The coefficient h^T S x is (S^T h) . x: one product with a
+ * sparse S per basis vector, not one per column (16 fields at 1M tets:
+ * 32 products with S1 before).  For a diagonal S the products are those
+ * of h_i w_i x_i as before; with idx, x and y are read and written in
+ * place (no copies of the interior rows: 0.27 GB for 16 fields at 1M). */
 static int
-project(hodge_ctx *c, const double *H, int n, int q, const hodge_wt *W,
-    const double *x, int m, double *y)
+project(hodge_ctx *c, const double *H, int nh, const int *idx, int n, int q,
+    const hodge_wt *W, const double *x, int m, double *y)
 {
 	double *Sh;
 	int j, a, i;
@@ -52,25 +54,34 @@ project(hodge_ctx *c, const double *H, int n, int q, const hodge_wt *W,
 	memset(y, 0, (size_t)n * m * sizeof *y);
 	if (q == 0)
 		return 0;
-	if (!(Sh = hodge_malloc(c, (size_t)n * q, sizeof *Sh)))
+	if (!(Sh = hodge_malloc(c, (size_t)nh * q, sizeof *Sh)))
 		return -1;
 	for (a = 0; a < q; a++) {
-		const double *h = H + (size_t)a * n;
-		double *sh = Sh + (size_t)a * n;
+		const double *h = H + (size_t)a * nh;
+		double *sh = Sh + (size_t)a * nh;
 
 		if (W->M.p)
 			hodge_csr_tmul(&W->M, h, 1, sh);
 		else
-			for (i = 0; i < n; i++)
+			for (i = 0; i < nh; i++)
 				sh[i] = h[i] * W->w[i];
 	}
 	for (j = 0; j < m; j++)
 		for (a = 0; a < q; a++) {
-			const double *h = H + (size_t)a * n;
-			double s = hodge_dot(Sh + (size_t)a * n, x + (size_t)j *
-			    n, n);
-			for (i = 0; i < n; i++)
-				y[(size_t)j * n + i] += s * h[i];
+			const double *h = H + (size_t)a * nh, *sh = Sh +
+			    (size_t)a * nh, *xj = x + (size_t)j * n;
+			double *yj = y + (size_t)j * n, d = 0;
+
+			if (!idx) {
+				d = hodge_dot(sh, xj, nh);
+				for (i = 0; i < nh; i++)
+					yj[i] += d * h[i];
+				continue;
+			}
+			for (i = 0; i < nh; i++)
+				d += sh[i] * xj[idx[i]];
+			for (i = 0; i < nh; i++)
+				yj[idx[i]] += d * h[i];
 		}
 	free(Sh);
 	return 0;
@@ -166,20 +177,17 @@ scalar_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	if (!p->scal || p->ns != op->n[k == 1 ? 0 : 3])
 		return hodge_fail(c, HODGE_EDATA, "scalar potentials of %d "
 		    "rows, expected %d", p->ns, op->n[k == 1 ? 0 : 3]);
-	if (!(g = hodge_malloc(c, (size_t)n * m + 1, sizeof *g)))
-		return -1;
 	if (k == 1) {
-		hodge_csr_mul(&op->D[0], p->scal, m, g);	/* D0 alpha_t */
-		for (j = 0; j < m; j++)
-			for (i = 0; i < n; i++) {
-				x = (size_t)j * n + i;
-				s->part[1][x] = V[x] - g[x] - s->part[2][x];
-			}
+		/* D0 alpha_t, in place */
+		hodge_csr_mul(&op->D[0], p->scal, m, s->part[1]);
+		for (x = 0; x < (size_t)n * m; x++)
+			s->part[1][x] = V[x] - s->part[1][x] - s->part[2][x];
 		/* eta = V - d alpha - delta beta - h_t - h_n, which is
 		 * D0 alpha_t - d alpha - h_n: the caller's sum */
-		free(g);
 		return 0;
 	}
+	if (!(g = hodge_malloc(c, (size_t)n * m + 1, sizeof *g)))
+		return -1;
 	if (hodge_star_diagonal(c, op, 3, "the scalar route's d alpha of a "
 	    "2-form") < 0) {
 		free(g);
@@ -217,8 +225,9 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
     int m, const hodge_potentials *p, const double *Ht, int qt,
     const double *Hn, int qn, hodge_split *s)
 {
-	int n = op->n[k], nkm = op->n[k - 1], j, i, rc = -1;
-	double *full = NULL, *xi = NULL, *yi = NULL;
+	int n = op->n[k], nkm = op->n[k - 1], j, i, rc = -1, bad = 0;
+	int sparse = hodge_star_sparse(op, k);
+	double *full = NULL;
 	hodge_restrict rn;
 	hodge_wt W, Wi;
 
@@ -227,8 +236,9 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 	memset(&Wi, 0, sizeof Wi);
 	if (hodge_restrict_make(c, op, HODGE_BC_NORMAL, NULL, &rn) < 0)
 		return -1;
+	/* S_k itself, and for h_n of a diagonal S_k its interior entries */
 	if (hodge_wt_make(c, op, NULL, k, &W) < 0 ||
-	    hodge_wt_make(c, op, &rn, k, &Wi) < 0)
+	    (!sparse && hodge_wt_make(c, op, &rn, k, &Wi) < 0))
 		goto out;
 	s->k = k;
 	s->n = n;
@@ -239,9 +249,7 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			goto out;
 	full = hodge_calloc(c, (size_t)(nkm > op->n[k + 1] ? nkm :
 	    op->n[k + 1]) * m + 1, sizeof *full);
-	xi = hodge_calloc(c, (size_t)rn.n[k] * m + 1, sizeof *xi);
-	yi = hodge_calloc(c, (size_t)rn.n[k] * m + 1, sizeof *yi);
-	if (!full || !xi || !yi)
+	if (!full)
 		goto out;
 
 	/* d alpha: alpha scattered to all (k-1)-simplices, then D_{k-1} */
@@ -256,7 +264,7 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 		hodge_star_apply(op, k + 1, p->beta, m, full);
 		hodge_csr_tmul(&op->D[k], full, m, s->part[1]);
 	}
-	if (p->beta && hodge_star_sparse(op, k)) {
+	if (p->beta && sparse) {
 		/* S_k^{-1} of a sparse star: Jacobi-CG (solve/masscg.c) */
 		int r;
 
@@ -271,14 +279,11 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 				s->part[1][(size_t)j * n + i] /= op->S[k][i];
 	/* h_t on all simplices, h_n on the interior ones, each the
 	 * S_k-orthogonal projection (S_{k,int} = P_k S_k P_k^T for h_n) */
-	if (project(c, Ht, n, qt, &W, V, m, s->part[2]) < 0)
+	if (project(c, Ht, n, NULL, n, qt, &W, V, m, s->part[2]) < 0)
 		goto out;
-	for (j = 0; j < m; j++)
-		for (i = 0; i < rn.n[k]; i++)
-			xi[(size_t)j * rn.n[k] + i] =
-			    V[(size_t)j * n + rn.idx[k][i]];
-	if (!Wi.M.p) {
-		if (project(c, Hn, rn.n[k], qn, &Wi, xi, m, yi) < 0)
+	if (!sparse) {
+		if (project(c, Hn, rn.n[k], rn.idx[k], n, qn, &Wi, V, m,
+		    s->part[3]) < 0)
 			goto out;
 	} else if (qn > 0) {
 		/* a sparse S_k couples interior and boundary simplices:
@@ -290,27 +295,25 @@ hodge_split_parts(hodge_ctx *c, const hodge_ops *op, int k, const double *V,
 			for (i = 0; i < rn.n[k]; i++)
 				he[(size_t)j * n + rn.idx[k][i]] =
 				    Hn[(size_t)j * rn.n[k] + i];
-		j = project(c, he, n, qn, &W, V, m, s->part[3]);
+		j = project(c, he, n, NULL, n, qn, &W, V, m, s->part[3]);
 		free(he);
 		if (j < 0)
 			goto out;
 	}
-	for (j = 0; !Wi.M.p && j < m; j++)
-		for (i = 0; i < rn.n[k]; i++)
-			s->part[3][(size_t)j * n + rn.idx[k][i]] =
-			    yi[(size_t)j * rn.n[k] + i];
 	if (p->route == HODGE_ROUTE_SCALAR && scalar_parts(c, op, k, V, m, p,
 	    s) < 0)
 		goto out;
-	for (j = 0; j < m; j++)
-		for (i = 0; i < n; i++) {
-			size_t x = (size_t)j * n + i;
-			s->part[4][x] = V[x] - s->part[0][x] - s->part[1][x] -
-			    s->part[2][x] - s->part[3][x];
-		}
+	/* eta; and a field near the top of the range can overflow in the
+	 * sums: a finite value times 0 is 0, any other is NaN */
+	for (size_t x = 0; x < (size_t)n * m; x++) {
+		double e = V[x] - s->part[0][x] - s->part[1][x] -
+		    s->part[2][x] - s->part[3][x];
 
-	/* a field near the top of the range can overflow in the sums */
-	for (i = 0; i < HODGE_NPARTS; i++)
+		s->part[4][x] = e;
+		bad |= !(0 * (e + s->part[0][x] + s->part[1][x] +
+		    s->part[2][x] + s->part[3][x]) == 0);
+	}
+	for (i = 0; bad && i < HODGE_NPARTS; i++)
 		for (size_t x = 0; x < (size_t)n * m; x++)
 			if (!isfinite(s->part[i][x])) {
 				hodge_fail(c, HODGE_ENUM, "the parts (column %d, "
@@ -331,71 +334,177 @@ out:
 	hodge_wt_free(&W);
 	hodge_wt_free(&Wi);
 	free(full);
-	free(xi);
-	free(yi);
 	if (rc < 0)
 		hodge_split_free(s);
 	return rc;
 }
 
-/* The report of column j (see hodge_split_measure); buf holds
- * MEASURE_BUF(n, nk1, nkm) doubles.  The five parts and V go through S_k
- * side by side, a row's six values together (X, then S_k X in Y): one
- * pass over S_k, one cache line fetched where six were. */
+/*
+ * The report of a column, a block of MEASURE_ROWS rows at a time: the
+ * blocks are summed in parallel and then in order, so the report does
+ * not depend on the number of threads.  Each row's five parts and V go
+ * through S_k together (X holds them side by side: one cache line
+ * fetched where six were), and the sums are taken as the row's S_k X
+ * comes out, with no copy of S_k X but the two that D_{k-1}^T needs.
+ */
 #define NV (HODGE_NPARTS + 1)
-#define MEASURE_BUF(n, nk1, nkm) ((size_t)(2 * NV + 2) * (n) + \
-	2 * (size_t)(nk1) + 2 * (size_t)(nkm))
+#define MEASURE_ROWS 8192	/* X and S_k X of a block stay in cache */
+/* The sums of a block: the Gram matrix of the parts (upper triangle,
+ * by rows: G[0][0], G[0][1], ..., G[4][4]), V's energy, its square and
+ * that of S_k V.  In long double, whose range holds the square of any
+ * double: the report of a field of 1e300 or 1e-300 neither overflows
+ * nor vanishes. */
+#define NSUM (HODGE_NPARTS * (HODGE_NPARTS + 1) / 2 + 3)
+typedef struct msum {
+	long double s[NSUM];
+} msum;
+typedef char nsum_by_threes[NSUM % 3 == 0 ? 1 : -1];	/* (sum3) */
+
+/* Three of a block's sums, s[t] = sum of x_t[i NV] y_t[i NV]: three
+ * chains at once keep the x87 adds busy, and none is stored between
+ * rows (all 18 of a row at once went through memory, 80 bits each: most
+ * of the report's time). */
+static void
+sum3(const double *const *x, const double *const *y, int n, long double *s)
+{
+	long double s0 = 0, s1 = 0, s2 = 0;
+	size_t i;
+
+	for (i = 0; i < (size_t)n * NV; i += NV) {
+		s0 += (long double)x[0][i] * y[0][i];
+		s1 += (long double)x[1][i] * y[1][i];
+		s2 += (long double)x[2][i] * y[2][i];
+	}
+	s[0] = s0;
+	s[1] = s1;
+	s[2] = s2;
+}
+
+/* Rows [r0, r1) of a column: S_k X into Y (the block's rows), then the
+ * sums of t. */
+static void
+measure_rows(const hodge_ops *op, int k, const double *X, int r0, int r1,
+    double *Y, double *Sv, double *Sp4, msum *t)
+{
+	const hodge_csr *M = &op->M[k];
+	const double *x = X + (size_t)r0 * NV, *xs[NSUM], *ys[NSUM];
+	int sparse = hodge_star_sparse(op, k), i, a, b, u, z = 0;
+
+	for (i = r0; i < r1; i++) {
+		double *y = Y + (size_t)(i - r0) * NV, r[NV] = { 0 };
+
+		if (sparse) {
+			long q;
+
+			/* in r, not y: y might alias X for the compiler */
+			for (q = M->p[i]; q < M->p[i + 1]; q++) {
+				const double *xq = X + (size_t)M->j[q] * NV;
+				double w = M->x[q];
+
+				for (u = 0; u < NV; u++)
+					r[u] += w * xq[u];
+			}
+		} else
+			for (u = 0; u < NV; u++)
+				r[u] = op->S[k][i] * X[(size_t)i * NV + u];
+		for (u = 0; u < NV; u++)
+			y[u] = r[u];
+		Sv[i] = r[HODGE_NPARTS];
+		Sp4[i] = r[4];
+	}
+	for (a = 0; a < HODGE_NPARTS; a++)
+		for (b = a; b < HODGE_NPARTS; b++, z++) {
+			xs[z] = x + a;
+			ys[z] = Y + b;
+		}
+	xs[z] = x + HODGE_NPARTS;	/* e */
+	ys[z++] = Y + HODGE_NPARTS;
+	xs[z] = x + HODGE_NPARTS;	/* vv */
+	ys[z++] = x + HODGE_NPARTS;
+	xs[z] = Y + HODGE_NPARTS;	/* svv */
+	ys[z++] = Y + HODGE_NPARTS;
+	for (z = 0; z < NSUM; z += 3)
+		sum3(xs + z, ys + z, r1 - r0, t->s + z);
+}
+
+/* Sums of squares of D_k v and D_k eta over rows [r0, r1) of D_k. */
+static void
+closed_rows(const hodge_csr *D, const double *v, const double *eta, int r0,
+    int r1, long double *sv, long double *se)
+{
+	int r;
+
+	*sv = *se = 0;
+	for (r = r0; r < r1; r++) {
+		double a = 0, b = 0;
+		long q;
+
+		for (q = D->p[r]; q < D->p[r + 1]; q++) {
+			a += D->x[q] * v[D->j[q]];
+			b += D->x[q] * eta[D->j[q]];
+		}
+		*sv += (long double)a * a;
+		*se += (long double)b * b;
+	}
+}
+
+/* The buffers of the report, one column's worth (the columns go one
+ * after the other, each in parallel by blocks of rows). */
+typedef struct mbuf {
+	double *X, *Sv, *Sp4, *gv, *ge;
+	double *Y;		/* a block's S_k X, one a thread */
+	msum *blk;
+	long double *cl;
+	int nb, nbd;
+} mbuf;
+
 static void
 measure_column(const hodge_ops *op, int k, const double *V, int j,
-    hodge_split *s, double *buf)
+    hodge_split *s, mbuf *B)
 {
 	int n = op->n[k], nkm = op->n[k - 1], nk1 = op->n[k + 1], a, b, i;
 	const double *v = V + (size_t)j * n, *p[HODGE_NPARTS];
-	double *X = buf, *Y = X + (size_t)NV * n, *Sv = Y + (size_t)NV * n;
-	double *Sp4 = Sv + n, *dv = Sp4 + n, *de = dv + nk1, *gv = de + nk1;
-	double *ge = gv + nkm;
 	long double e = 0, G[HODGE_NPARTS][HODGE_NPARTS], nrm[HODGE_NPARTS];
 	long double nsq[HODGE_NPARTS];
 	int indef = !hodge_star_sparse(op, k) && hodge_ops_nonpos(op, k,
 	    NULL) >= 0;
-	long double a1, a2, b1, b2, vv = 0, svv = 0, fl;
+	long double a1 = 0, a2 = 0, b1, b2, vv = 0, svv = 0, fl;
 	const double *xs[2];
 	double *ys[2];
 
-	/* S_k (diagonal or sparse) applied to each part and to V; then the
-	 * Gram matrix of the parts, its upper triangle, each entry summed
-	 * in row order as a dot product of its own, in long double, whose
-	 * range holds the square of any double: the report of a field of
-	 * 1e300 or 1e-300 neither overflows nor vanishes.  A diagonal S_k
-	 * with negative entries: hodge-split.1, "Indefinite stars" */
 	for (a = 0; a < HODGE_NPARTS; a++)
 		p[a] = s->part[a] + (size_t)j * n;
+#pragma omp parallel for schedule(static)
 	for (i = 0; i < n; i++) {
 		for (a = 0; a < HODGE_NPARTS; a++)
-			X[(size_t)i * NV + a] = p[a][i];
-		X[(size_t)i * NV + HODGE_NPARTS] = v[i];
+			B->X[(size_t)i * NV + a] = p[a][i];
+		B->X[(size_t)i * NV + HODGE_NPARTS] = v[i];
 	}
-	if (hodge_star_sparse(op, k))
-		hodge_csr_mul_rows(&op->M[k], NV, X, Y);
-	else
-		for (i = 0; i < n; i++)
-			for (a = 0; a < NV; a++)
-				Y[(size_t)i * NV + a] = op->S[k][i] *
-				    X[(size_t)i * NV + a];
+	/* S_k (diagonal or sparse) applied to each part and to V; the
+	 * Gram matrix of the parts, its upper triangle.  A diagonal S_k
+	 * with negative entries: hodge-split.1, "Indefinite stars" */
+#pragma omp parallel for schedule(dynamic, 1)
+	for (b = 0; b < B->nb; b++) {
+		int r1 = (b + 1) * MEASURE_ROWS, t = 0;
+#ifdef _OPENMP
+		t = omp_get_thread_num();
+#endif
+		measure_rows(op, k, B->X, b * MEASURE_ROWS, r1 < n ? r1 : n,
+		    B->Y + (size_t)t * MEASURE_ROWS * NV, B->Sv, B->Sp4,
+		    &B->blk[b]);
+	}
 	for (a = 0; a < HODGE_NPARTS; a++)
 		for (b = a; b < HODGE_NPARTS; b++)
 			G[a][b] = 0;
-	for (i = 0; i < n; i++) {
-		const double *x = X + (size_t)i * NV, *y = Y + (size_t)i * NV;
+	for (i = 0; i < B->nb; i++) {
+		const long double *t = B->blk[i].s;
 
 		for (a = 0; a < HODGE_NPARTS; a++)
 			for (b = a; b < HODGE_NPARTS; b++)
-				G[a][b] += (long double)x[a] * y[b];
-		e += (long double)x[HODGE_NPARTS] * y[HODGE_NPARTS];
-		vv += (long double)x[HODGE_NPARTS] * x[HODGE_NPARTS];
-		svv += (long double)y[HODGE_NPARTS] * y[HODGE_NPARTS];
-		Sv[i] = y[HODGE_NPARTS];
-		Sp4[i] = y[4];
+				G[a][b] += *t++;
+		e += t[0];
+		vv += t[1];
+		svv += t[2];
 	}
 	for (a = 0; a < HODGE_NPARTS; a++)
 		for (b = a; b < HODGE_NPARTS; b++)
@@ -430,20 +539,24 @@ measure_column(const hodge_ops *op, int k, const double *V, int j,
 
 	/* eta is closed (D_k eta = 0) and coclosed at the interior:
 	 * sizes relative to the same operators applied to V */
-	xs[0] = v;
-	xs[1] = p[4];
-	ys[0] = dv;
-	ys[1] = de;
-	hodge_csr_mulv(&op->D[k], 2, xs, ys);
-	xs[0] = Sv;
-	xs[1] = Sp4;
-	ys[0] = gv;
-	ys[1] = ge;
+#pragma omp parallel for schedule(dynamic, 1)
+	for (b = 0; b < B->nbd; b++) {
+		int r1 = (b + 1) * MEASURE_ROWS;
+
+		closed_rows(&op->D[k], v, p[4], b * MEASURE_ROWS,
+		    r1 < nk1 ? r1 : nk1, &B->cl[2 * b], &B->cl[2 * b + 1]);
+	}
+	for (b = 0; b < B->nbd; b++) {
+		a1 += B->cl[2 * b];
+		a2 += B->cl[2 * b + 1];
+	}
+	xs[0] = B->Sv;
+	xs[1] = B->Sp4;
+	ys[0] = B->gv;
+	ys[1] = B->ge;
 	hodge_csr_tmulv(&op->D[k - 1], 2, xs, ys);
-	a1 = sumsq(dv, nk1, NULL);
-	a2 = sumsq(de, nk1, NULL);
-	b1 = sumsq(gv, nkm, op->bnd[k - 1]);
-	b2 = sumsq(ge, nkm, op->bnd[k - 1]);
+	b1 = sumsq(B->gv, nkm, op->bnd[k - 1]);
+	b2 = sumsq(B->ge, nkm, op->bnd[k - 1]);
 	/* relative to D V, but no less than the round-off of V: a field
 	 * without curl has D V at round-off, and the ratio of two
 	 * round-offs means nothing */
@@ -459,47 +572,55 @@ measure_column(const hodge_ops *op, int k, const double *V, int j,
  * parts, so every variant reports alike.  s->resid is left 0: the sum of
  * the parts is V by construction (eta is the rest), the figure that
  * means something is the residual of the potentials' systems, which the
- * caller has.  Column by column, in parallel over columns: temporaries
- * of one column a thread, not of all m (16 fields at 1M tets: 11 s and
- * 1.6 GB of temporaries before).
+ * caller has.  Temporaries of one column, not of all m: 16 fields at
+ * 954K tets took 11 s and 1.6 GB of temporaries with all m at once,
+ * 1.35 s and 0.32 GB with a column a thread, 0.73 s and 0.08 GB so.
  */
 int
 hodge_split_measure(hodge_ctx *c, const hodge_ops *op, int k,
     const double *V, int m, hodge_split *s)
 {
-	int n = op->n[k], nkm = op->n[k - 1], nk1 = op->n[k + 1], j, nth = 1;
-	size_t per = MEASURE_BUF(n, nk1, nkm);
-	double *buf;
+	int n = op->n[k], nkm = op->n[k - 1], nk1 = op->n[k + 1], j, rc = -1;
+	int nth = 1;
+	mbuf B;
 
-#ifdef _OPENMP
-	nth = omp_get_max_threads();
-	if (nth > m)
-		nth = m;
-	if (nth < 1)
-		nth = 1;
-#endif
+	memset(&B, 0, sizeof B);
+	B.nb = (n + MEASURE_ROWS - 1) / MEASURE_ROWS;
+	B.nbd = (nk1 + MEASURE_ROWS - 1) / MEASURE_ROWS;
 	s->energy = hodge_calloc(c, (size_t)m * HODGE_NPARTS, sizeof *s->energy);
 	s->inner = hodge_calloc(c, (size_t)m * HODGE_NPARTS * HODGE_NPARTS,
 	    sizeof *s->inner);
 	s->eta_curl = hodge_calloc(c, m, sizeof *s->eta_curl);
 	s->eta_div = hodge_calloc(c, m, sizeof *s->eta_div);
 	s->resid = hodge_calloc(c, m, sizeof *s->resid);
-	buf = hodge_malloc(c, per * nth + 1, sizeof *buf);
-	if (!buf || !s->energy || !s->inner || !s->eta_curl || !s->eta_div ||
-	    !s->resid) {
-		free(buf);
-		return -1;
-	}
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nth) if (nth > 1)
-	for (j = 0; j < m; j++) {
-		int t = 0;
 #ifdef _OPENMP
-		t = omp_get_thread_num();
+	nth = omp_get_max_threads();
 #endif
-		measure_column(op, k, V, j, s, buf + per * t);
-	}
-	free(buf);
-	return 0;
+	B.X = hodge_malloc(c, (size_t)NV * n + 1, sizeof *B.X);
+	B.Y = hodge_malloc(c, (size_t)nth * MEASURE_ROWS * NV, sizeof *B.Y);
+	B.Sv = hodge_malloc(c, (size_t)n + 1, sizeof *B.Sv);
+	B.Sp4 = hodge_malloc(c, (size_t)n + 1, sizeof *B.Sp4);
+	B.gv = hodge_malloc(c, (size_t)nkm + 1, sizeof *B.gv);
+	B.ge = hodge_malloc(c, (size_t)nkm + 1, sizeof *B.ge);
+	B.blk = hodge_malloc(c, (size_t)B.nb + 1, sizeof *B.blk);
+	B.cl = hodge_malloc(c, 2 * (size_t)B.nbd + 1, sizeof *B.cl);
+	if (!B.X || !B.Y || !B.Sv || !B.Sp4 || !B.gv || !B.ge || !B.blk ||
+	    !B.cl || !s->energy || !s->inner || !s->eta_curl ||
+	    !s->eta_div || !s->resid)
+		goto out;
+	for (j = 0; j < m; j++)
+		measure_column(op, k, V, j, s, &B);
+	rc = 0;
+out:
+	free(B.X);
+	free(B.Y);
+	free(B.Sv);
+	free(B.Sp4);
+	free(B.gv);
+	free(B.ge);
+	free(B.blk);
+	free(B.cl);
+	return rc;
 }
 
 /*

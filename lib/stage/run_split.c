@@ -331,10 +331,14 @@ hodge_run_split(const char *progname, const hodge_split_args *args)
 		ob.nrows = op.n[k];
 		ob.ncols = m;
 		ob.nnz = (long)op.n[k] * m;
-		if (hodge_obj_alloc(&c, &ob) < 0)
-			goto out;
-		memset(ob.v, 0, (size_t)ob.nnz * sizeof *ob.v);
-		for (p = 0; p < HODGE_NPARTS; p++)
+		/* the groups are disjoint: the first part's array becomes
+		 * the object's, the others added to it in place (a copy
+		 * of 16 fields at 1M tets was 0.7 GB of fresh memory) */
+		for (p = 0; !(masks[i] & 1u << p); p++)
+			;
+		ob.v = sp.part[p];
+		sp.part[p] = NULL;
+		for (p++; p < HODGE_NPARTS; p++)
 			if (masks[i] & 1u << p)
 				for (j = 0; j < ob.nnz; j++)
 					ob.v[j] += sp.part[p][j];
