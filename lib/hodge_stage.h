@@ -15,6 +15,10 @@ typedef enum { HODGE_MM_COORD, HODGE_MM_ARRAY } hodge_mm_layout;
 typedef enum { HODGE_MM_REAL, HODGE_MM_INTEGER } hodge_mm_field;
 typedef enum { HODGE_MM_GENERAL, HODGE_MM_SYMMETRIC } hodge_mm_symmetry;
 
+/* A regular file that objects' entry lines are left in (stream/
+ * rawsrc.c), shared by them and counted. */
+typedef struct hodge_rawsrc hodge_rawsrc;
+
 /*
  * One named object of the stream.  Coordinate objects hold nnz triplets
  * (0-based i[], j[], values v[]); symmetric ones hold the lower triangle
@@ -38,10 +42,14 @@ typedef struct hodge_obj {
 	long line;                 /* line of the banner in its input */
 	/* The entry lines as read, written back as they are while the
 	 * object's sum (hodge_obj_sum) is the one it had when read: a stage
-	 * passes the objects it does not change without formatting them. */
+	 * passes the objects it does not change without formatting them.
+	 * Read from a regular file, they are left there: raw is NULL and
+	 * the rawlen bytes at offset rawoff of rawsrc are the lines. */
 	char *raw;
 	size_t rawlen;
 	unsigned long long rawsum;
+	hodge_rawsrc *rawsrc;
+	long long rawoff;
 } hodge_obj;
 
 void hodge_obj_init(hodge_obj *o);
@@ -80,6 +88,16 @@ int hodge_reader_next(hodge_reader *r, hodge_obj *o);
  * saves their memory: at 1M tets, 1.2 GB of fresh pages. */
 void hodge_reader_keep_text(hodge_reader *r, int keep);
 void hodge_reader_close(hodge_reader *r);
+
+/* The file f reads, if it is a regular one (else NULL), its count at 1;
+ * a reference more, or less (closed at none); the len bytes at off
+ * copied to out: 0, 1 if the file changed since the open (nothing
+ * written), or -1 with HODGE_EIO recorded. */
+hodge_rawsrc *hodge_rawsrc_open(FILE *f);
+hodge_rawsrc *hodge_rawsrc_ref(hodge_rawsrc *s);
+void hodge_rawsrc_unref(hodge_rawsrc *s);
+int hodge_rawsrc_copy(hodge_ctx *c, const hodge_rawsrc *s, long long off,
+    size_t len, FILE *out);
 
 /* A set of objects read from one or more inputs, all of one mesh. */
 typedef struct hodge_set {

@@ -149,6 +149,26 @@ fails_quick() {
 	hodge-get -i "$f" $(names_of "$f") | cmp - "$f"
 }
 
+@test "hodge-lap, hodge-field: objects read from a file go on as from a pipe, from any offset, past the read buffer" {
+	# read from a regular file, the objects a stage writes on unchanged
+	# are copied from the file, found by their offset (stream/rawsrc.c):
+	# 11 MB, past the reader's 4 MB buffer, from offset 0 and from the
+	# offset a command before left the file at
+	hodge-ops -q "$MESHES/torus-cavity-11k.msh" > "$T/big"
+	[ "$(wc -c < "$T/big")" -gt 8388608 ] || fail "the stream is too small"
+	cat "$T/big" | hodge-lap 1t > "$T/pipe"
+	hodge-lap 1t < "$T/big" > "$T/file"
+	cmp "$T/pipe" "$T/file"
+	hodge-lap -i "$T/big" 1t | cmp - "$T/pipe"
+	n=$(wc -c < "$S")
+	cat "$S" "$T/big" > "$T/two"
+	{ dd bs="$n" count=1 of=/dev/null status=none; hodge-lap 1t; } \
+	    < "$T/two" > "$T/off"
+	cmp "$T/pipe" "$T/off"
+	cat "$T/big" | hodge-field 'y' 'z' 'x' > "$T/fpipe"
+	hodge-field 'y' 'z' 'x' < "$T/big" | cmp - "$T/fpipe"
+}
+
 @test "hodge-get: a name twice in the stream refers to its last object" {
 	cat > "$T/s" <<'EOF'
 %%MatrixMarket matrix array real general

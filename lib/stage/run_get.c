@@ -49,6 +49,7 @@ meta_add(hodge_ctx *c, struct meta *m, const hodge_obj *o)
 	p->v = NULL;
 	p->raw = NULL;
 	p->rawlen = 0;
+	p->rawsrc = NULL;
 	return 0;
 }
 

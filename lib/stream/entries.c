@@ -217,11 +217,21 @@ hodge_rd_reserve(hodge_reader *r, hodge_obj *o, long *cap, long n, long lines)
 }
 
 /* Append the lines [from, to) of the buffer to the object's raw text
- * (hodge_obj.raw), which grows by doubling. */
+ * (hodge_obj.raw), which grows by doubling; from a regular file, only
+ * where they lie (an object's lines follow each other). */
 static int
 keep_raw(hodge_reader *r, hodge_obj *o, size_t *cap, size_t from, size_t to)
 {
 	size_t n = to > r->len ? r->len - from : to - from;
+
+	if (r->src) {
+		if (!o->rawsrc) {
+			o->rawsrc = hodge_rawsrc_ref(r->src);
+			o->rawoff = r->bufoff + (long long)from;
+		}
+		o->rawlen += n;
+		return 0;
+	}
 
 	if (o->rawlen + n > *cap) {
 		size_t c = *cap ? 2 * *cap : (size_t)1 << 16;
@@ -385,6 +395,8 @@ hodge_rd_read_entries(hodge_reader *r, hodge_obj *o, long lines)
 		if (!canon || !o->mesh[0] || r->notext) {
 			free(o->raw);
 			o->raw = NULL;
+			hodge_rawsrc_unref(o->rawsrc);
+			o->rawsrc = NULL;
 			o->rawlen = rawcap = 0;
 			keep = 0;
 		}

@@ -80,6 +80,7 @@ hodge_rd_fill(hodge_reader *r)
 	if (r->pos > 0) {
 		memmove(r->buf, r->buf + r->pos, r->len - r->pos);
 		r->len -= r->pos;
+		r->bufoff += (long long)r->pos;
 		r->pos = 0;
 	}
 	if (r->len == BUFSIZE)

@@ -21,6 +21,7 @@ hodge_obj_free(hodge_obj *o)
 	free(o->j);
 	free(o->v);
 	free(o->raw);
+	hodge_rawsrc_unref(o->rawsrc);
 	hodge_obj_init(o);
 }
 

@@ -37,6 +37,10 @@ hodge_reader_open(hodge_ctx *c, FILE *f, const char *name)
 		if (fstat(fileno(f), &st) == 0 && S_ISREG(st.st_mode))
 			r->size = (double)st.st_size;
 	}
+	/* entry lines left in a regular file (stream/rawsrc.c), found by
+	 * their offset: where f stands now, then what fill consumes */
+	if (r->size > 0 && (r->bufoff = ftello(f)) >= 0)
+		r->src = hodge_rawsrc_open(f);
 	r->buf[0] = '\0';
 	return r;
 }
@@ -54,6 +58,7 @@ hodge_reader_close(hodge_reader *r)
 		return;
 	free(r->name);
 	free(r->buf);
+	hodge_rawsrc_unref(r->src);
 	free(r);
 }
 
@@ -159,7 +164,7 @@ read_object(hodge_reader *r, hodge_obj *o)
 	if (o->layout == HODGE_MM_ARRAY && o->symmetry == HODGE_MM_SYMMETRIC &&
 	    hodge_rd_unpack_symmetric(r, o) < 0)
 		return -1;
-	if (o->raw)	/* what hodge_obj_write compares, only for the text */
+	if (o->raw || o->rawsrc)	/* what hodge_obj_write compares */
 		o->rawsum = hodge_obj_sum(o);
 	return 1;
 }

@@ -42,6 +42,8 @@ struct hodge_reader {
 	int firstmeshed;       /* the first of them with one (-1: none) */
 	long markline;         /* line of the last one */
 	double bytes, size;    /* read so far, of the file's size (0: a pipe) */
+	hodge_rawsrc *src;     /* a regular file: the text stays there */
+	long long bufoff;      /* the file's offset of buf[0] */
 };
 
 /* The last line of every stage's stream: "%hodge end N", N the number
