@@ -16,8 +16,8 @@ static const hodge_opt table[] = {
 	HODGE_OPT_INPUT,
 	HODGE_OPT_NEW,
 	HODGE_OPT_OUTPUT,
-	{'a', "route", "route", "eigen (ARPACK, default) or free (no "
-	    "eigensolve)"},
+	{'a', "route", "route", "auto (default: eigen up to 30000 rows, free "
+	    "above), eigen (ARPACK) or free (no eigensolve)"},
 	{'S', "spectrum", "N", "write the N lowest eigenpairs of each L_kX "
 	    "instead"},
 	HODGE_OPT_BOUNDARY,
@@ -32,8 +32,8 @@ static const hodge_opt table[] = {
 static int
 parse(int argc, char **argv, hodge_harm_args *o)
 {
-	static const char *const routes[] = {"eigen", "free"};
-	hodge_cli cl = {prog, "[-Nq] [-a eigen|free] [-S N] "
+	static const char *const routes[] = {"eigen", "free", "auto"};
+	hodge_cli cl = {prog, "[-Nq] [-a auto|eigen|free] [-S N] "
 	    "[-b X=tags ... | -B object]\n       [-i file] [-o file] "
 	    "[spec ...]",
 	    "  spec  kX, k = 0..3, X = t or n; default: 1t 1n 2t 2n; with "
@@ -43,6 +43,7 @@ parse(int argc, char **argv, hodge_harm_args *o)
 	int ch, i, k, x;
 
 	memset(o, 0, sizeof *o);
+	o->route = HODGE_HARM_AUTO;
 	while ((ch = hodge_cli_next(&cl, argc, argv, &arg)) > 0) {
 		if (hodge_cli_stream(ch, arg, &o->input, &o->only_new))
 			continue;
@@ -53,9 +54,10 @@ parse(int argc, char **argv, hodge_harm_args *o)
 		switch (ch) {
 		case 'a':
 		case 'r':
-			if ((i = hodge_cli_word(&cl, "-a", arg, routes, 2)) < 0)
+			if ((i = hodge_cli_word(&cl, "-a", arg, routes, 3)) < 0)
 				return HODGE_EUSAGE;
-			o->route = i ? HODGE_HARM_FREE : HODGE_HARM_EIGEN;
+			o->route = i == 2 ? HODGE_HARM_AUTO : i ?
+			    HODGE_HARM_FREE : HODGE_HARM_EIGEN;
 			break;
 		case 'S':
 		case 's':
@@ -87,6 +89,8 @@ parse(int argc, char **argv, hodge_harm_args *o)
 	}
 	if (o->spectrum && o->route == HODGE_HARM_FREE)
 		return hodge_cli_usage(&cl, "-S needs the eigen route");
+	if (o->spectrum)	/* a spectrum is the eigen route's, at any size */
+		o->route = HODGE_HARM_EIGEN;
 	if (hodge_cli_regions_end(&cl, &o->reg) < 0)
 		return HODGE_EUSAGE;
 	if (hodge_regions_any(&o->reg) && o->spectrum)

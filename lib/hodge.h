@@ -536,7 +536,20 @@ double hodge_eig_shift(double trl, double trs);
 
 /* ---- harmonic bases (solve/harm.c) ----------------------------------- */
 
-typedef enum { HODGE_HARM_EIGEN = 0, HODGE_HARM_FREE } hodge_harm_route;
+typedef enum {
+	HODGE_HARM_EIGEN = 0, HODGE_HARM_FREE,
+	HODGE_HARM_AUTO    /* eigen up to HODGE_HARM_EIGEN_MAX rows, free above */
+} hodge_harm_route;
+
+/* The largest space (rows of its L_k) auto gives the eigen route: its
+ * shift-invert ARPACK took 8.7 s (diagonal star) and 40 s (Galerkin)
+ * for the bases of a 30K-tet box, the eigen-free route 0.2 and 0.45 s;
+ * every bundled mesh is below. */
+#define HODGE_HARM_EIGEN_MAX 30000
+
+/* The route that route (AUTO or not) takes for ker L_{k,*}. */
+hodge_harm_route hodge_harm_pick(const hodge_ops *op, int k,
+    hodge_harm_route route);
 
 /* Eigenvalues computed beyond the kernel, to show the gap. */
 #define HODGE_HARM_EXTRA 4

@@ -35,6 +35,25 @@ H2n	4790x1
 H2n_rows	4790x1"
 }
 
+@test "hodge-harm: -a auto (the default) is the eigen route on a bundled mesh, the free route above 30,000 rows" {
+	"$TOP/scripts/genmesh" -H -n 30000 -o "$T/m" 2>/dev/null
+	hodge-ops -q "$T/m.node" > "$T/ops"
+	n=$(hodge-get -i "$T/ops" -l | awk '$1 == "edges" { split($5, a, "x"); print a[1] }')
+	[ "$n" -gt 30000 ] || fail "$n edges"
+	hodge-harm -N -q -i "$T/ops" > "$T/auto"
+	hodge-harm -N -q -a free -i "$T/ops" | cmp - "$T/auto"
+	run grep -c '^%hodge name=H[12][tn] .*kind=free$' "$T/auto"
+	assert_output 4
+	hodge-ops -q "$MESHES/torus-cavity.msh" > "$T/small"
+	hodge-harm -N -q -i "$T/small" > "$T/auto"
+	hodge-harm -N -q -a eigen -i "$T/small" | cmp - "$T/auto"
+	run grep -c '^%hodge name=H[12][tn] .*kind=eigen$' "$T/auto"
+	assert_output 4
+	# -S is the eigen route's whatever the size
+	hodge-harm -N -q -S 3 -i "$T/small" 1t | hodge-get -l | grep -q '^spec1t_values' ||
+		fail "no spectrum"
+}
+
 @test "hodge-harm: a wrong Betti number is caught by both routes" {
 	# claim beta1 = 2 on a solid torus (beta0 and beta2 stay consistent)
 	hodge-ops -q "$MESHES/torus.msh" |

@@ -512,6 +512,15 @@ hodge_harm_dim(const hodge_ops *op, int k, hodge_bc bc)
 /* Near-zero test of the eigen route, relative to the largest found. */
 #define HODGE_ZERO_TOL 1e-8
 
+hodge_harm_route
+hodge_harm_pick(const hodge_ops *op, int k, hodge_harm_route route)
+{
+	if (route != HODGE_HARM_AUTO)
+		return route;
+	return k >= 0 && k <= 3 && op->n[k] > HODGE_HARM_EIGEN_MAX ?
+	    HODGE_HARM_FREE : HODGE_HARM_EIGEN;
+}
+
 int
 hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
     hodge_harm_route route, hodge_harm_info *info, double **Hout)
@@ -526,6 +535,7 @@ hodge_harm_basis(hodge_ctx *c, const hodge_ops *op, int k, hodge_bc bc,
 	memset(&L, 0, sizeof L);
 	memset(&W, 0, sizeof W);
 	*Hout = NULL;
+	route = hodge_harm_pick(op, k, route);
 	if (dim < 0)
 		return hodge_fail(c, HODGE_EUSAGE, "no harmonic basis for "
 		    "mixed boundary conditions yet");

@@ -357,7 +357,7 @@ hodge_harm_mixed(hodge_ctx *c, const hodge_ops *op, int k,
 	    hodge_region_restrict(c, op, faces, &r) < 0)
 		return -1;
 	q = betti[k];
-	if (route == HODGE_HARM_EIGEN) {
+	if (hodge_harm_pick(op, k, route) == HODGE_HARM_EIGEN) {
 		rc = hodge_kernel_basis_exact(c, op, &r, k, q, what, H);
 	} else if ((*H = hodge_calloc(c, (size_t)r.n[k] * q + 1,
 	    sizeof **H))) {

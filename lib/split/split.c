@@ -341,8 +341,8 @@ out:
 
 /*
  * The report of a column, a block of MEASURE_ROWS rows at a time: the
- * blocks are summed in parallel and then in order, so the report does
- * not depend on the number of threads.  Each row's five parts and V go
+ * blocks are summed in parallel and then in order, so the report of
+ * given parts does not depend on the number of threads.  Each row's five parts and V go
  * through S_k together (X holds them side by side: one cache line
  * fetched where six were), and the sums are taken as the row's S_k X
  * comes out, with no copy of S_k X but the two that D_{k-1}^T needs.

@@ -36,7 +36,8 @@ check_stars(hodge_ctx *c, const hodge_harm_args *o, const hodge_ops *op,
     int k, hodge_bc bc, const char *from, int mixed)
 {
 	char why[256];
-	int free_ok = o->route == HODGE_HARM_FREE && !o->spectrum && !mixed;
+	int free_ok = hodge_harm_pick(op, k, o->route) == HODGE_HARM_FREE &&
+	    !o->spectrum && !mixed;
 
 	snprintf(why, sizeof why, "L%d%c would be indefinite, and %s needs a "
 	    "definite mass S%d (shift-invert): %s", k, bc ==
@@ -211,6 +212,7 @@ mixed(hodge_ctx *c, const hodge_harm_args *o, hodge_set *set,
 	for (i = 0; i < o->sp.n; i++) {
 		int k = o->sp.k[i], nrm = o->sp.bc[i] == HODGE_BC_NORMAL;
 		int betti[4];
+		hodge_harm_route rt = hodge_harm_pick(op, k, o->route);
 		double t0 = now();
 		char name[32];
 
@@ -218,18 +220,17 @@ mixed(hodge_ctx *c, const hodge_harm_args *o, hodge_set *set,
 		if (check_stars(c, o, op, k, o->sp.bc[i], o->input ?
 		    o->input : "<stdin>", 1) < 0 ||
 		    hodge_harm_mixed(c, op, k, nrm ? nuf : nf, nrm ? "N+U" :
-		    "N", o->route, &H, &dim, betti) < 0)
+		    "N", rt, &H, &dim, betti) < 0)
 			goto out;
-		hodge_phase(c, o->route == HODGE_HARM_FREE ? "harmonic" :
+		hodge_phase(c, rt == HODGE_HARM_FREE ? "harmonic" :
 		    "eigen", NULL);
 		if (!o->quiet)
 			hodge_warn(c, "%s: ker L_{%d,%s}, dim %d (beta_%d(M, %s) "
 			    "exact), %s; %.2f s", name, k, nrm ? "N+U" : "N",
-			    dim, k, nrm ? "N+U" : "N", o->route ==
-			    HODGE_HARM_FREE ? "eigen-free" : "eigen count "
+			    dim, k, nrm ? "N+U" : "N", rt == HODGE_HARM_FREE ? "eigen-free" : "eigen count "
 			    "agrees", now() - t0);
 		if (hodge_mixed_basis_add(c, &o->reg, op, k, nrm, nrm ? nuf :
-		    nf, o->route == HODGE_HARM_FREE ? "free" : "eigen", H,
+		    nf, rt == HODGE_HARM_FREE ? "free" : "eigen", H,
 		    dim, &out) < 0)
 			goto out;
 		free(H);
@@ -284,6 +285,7 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 		char bcl = o.sp.bc[i] == HODGE_BC_TANGENTIAL ? 't' : 'n';
 		char name[16];
 		double t0 = now();
+		hodge_harm_route rt = hodge_harm_pick(&op, o.sp.k[i], o.route);
 
 		if (o.spectrum) {
 			if (spectrum(&c, &o, &op, o.sp.k[i], o.sp.bc[i]) < 0)
@@ -291,10 +293,10 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 			continue;
 		}
 		snprintf(name, sizeof name, "H%d%c", o.sp.k[i], bcl);
-		if (hodge_harm_basis(&c, &op, o.sp.k[i], o.sp.bc[i], o.route, &info,
+		if (hodge_harm_basis(&c, &op, o.sp.k[i], o.sp.bc[i], rt, &info,
 		    &H) < 0)
 			goto out;
-		hodge_phase(&c, o.route == HODGE_HARM_FREE || o.sp.k[i] == 0 ||
+		hodge_phase(&c, rt == HODGE_HARM_FREE || o.sp.k[i] == 0 ||
 		    o.sp.k[i] == 3 ? "harmonic" : "eigen", NULL);
 		if (!o.quiet) {
 			if (info.nev)
@@ -307,7 +309,7 @@ hodge_run_harm(const char *progname, const hodge_harm_args *args)
 		}
 		if (emit(&c, &op, name, o.sp.k[i], o.sp.bc[i], info.n, info.dim, H,
 		    o.sp.k[i] == 0 || o.sp.k[i] == 3 ? "constants" :
-		    o.route == HODGE_HARM_FREE ? "free" : "eigen",
+		    rt == HODGE_HARM_FREE ? "free" : "eigen",
 		    "harmonic") < 0)
 			goto out;
 		free(H);
