@@ -89,7 +89,8 @@ parse(int argc, char **argv, hodge_harm_args *o)
 	}
 	if (o->spectrum && o->route == HODGE_HARM_FREE)
 		return hodge_cli_usage(&cl, "-S needs the eigen route");
-	if (o->spectrum)	/* a spectrum is the eigen route's, at any size */
+	/* a spectrum is the eigen route's, at any size */
+	if (o->spectrum)
 		o->route = HODGE_HARM_EIGEN;
 	if (hodge_cli_regions_end(&cl, &o->reg) < 0)
 		return HODGE_EUSAGE;

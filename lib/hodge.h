@@ -538,7 +538,7 @@ double hodge_eig_shift(double trl, double trs);
 
 typedef enum {
 	HODGE_HARM_EIGEN = 0, HODGE_HARM_FREE,
-	HODGE_HARM_AUTO    /* eigen up to HODGE_HARM_EIGEN_MAX rows, free above */
+	HODGE_HARM_AUTO	/* eigen to HODGE_HARM_EIGEN_MAX rows, free above */
 } hodge_harm_route;
 
 /* The largest space (rows of its L_k) auto gives the eigen route: its

@@ -342,10 +342,11 @@ out:
 /*
  * The report of a column, a block of MEASURE_ROWS rows at a time: the
  * blocks are summed in parallel and then in order, so the report of
- * given parts does not depend on the number of threads.  Each row's five parts and V go
- * through S_k together (X holds them side by side: one cache line
- * fetched where six were), and the sums are taken as the row's S_k X
- * comes out, with no copy of S_k X but the two that D_{k-1}^T needs.
+ * given parts does not depend on the number of threads.  Each row's
+ * five parts and V go through S_k together (X holds them side by side:
+ * one cache line fetched where six were), and the sums are taken as
+ * the row's S_k X comes out, with no copy of S_k X but the two that
+ * D_{k-1}^T needs.
  */
 #define NV (HODGE_NPARTS + 1)
 #define MEASURE_ROWS 8192	/* X and S_k X of a block stay in cache */

@@ -227,8 +227,8 @@ mixed(hodge_ctx *c, const hodge_harm_args *o, hodge_set *set,
 		if (!o->quiet)
 			hodge_warn(c, "%s: ker L_{%d,%s}, dim %d (beta_%d(M, %s) "
 			    "exact), %s; %.2f s", name, k, nrm ? "N+U" : "N",
-			    dim, k, nrm ? "N+U" : "N", rt == HODGE_HARM_FREE ? "eigen-free" : "eigen count "
-			    "agrees", now() - t0);
+			    dim, k, nrm ? "N+U" : "N", rt == HODGE_HARM_FREE ?
+			    "eigen-free" : "eigen count agrees", now() - t0);
 		if (hodge_mixed_basis_add(c, &o->reg, op, k, nrm, nrm ? nuf :
 		    nf, rt == HODGE_HARM_FREE ? "free" : "eigen", H,
 		    dim, &out) < 0)
