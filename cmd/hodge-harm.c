@@ -16,8 +16,8 @@ static const hodge_opt table[] = {
 	HODGE_OPT_INPUT,
 	HODGE_OPT_NEW,
 	HODGE_OPT_OUTPUT,
-	{'a', "route", "route", "auto (default: eigen up to 30000 rows, free "
-	    "above), eigen (ARPACK) or free (no eigensolve)"},
+	{'a', "route", "route", "auto (default: eigen up to 30000 k-simplices, "
+	    "free above), eigen (ARPACK) or free (no eigensolve)"},
 	{'S', "spectrum", "N", "write the N lowest eigenpairs of each L_kX "
 	    "instead"},
 	HODGE_OPT_BOUNDARY,

@@ -538,13 +538,13 @@ double hodge_eig_shift(double trl, double trs);
 
 typedef enum {
 	HODGE_HARM_EIGEN = 0, HODGE_HARM_FREE,
-	HODGE_HARM_AUTO	/* eigen to HODGE_HARM_EIGEN_MAX rows, free above */
+	HODGE_HARM_AUTO	/* eigen to HODGE_HARM_EIGEN_MAX k-simplices */
 } hodge_harm_route;
 
-/* The largest space (rows of its L_k) auto gives the eigen route: its
- * shift-invert ARPACK took 8.7 s (diagonal star) and 40 s (Galerkin)
- * for the bases of a 30K-tet box, the eigen-free route 0.2 and 0.45 s;
- * every bundled mesh is below. */
+/* The most k-simplices for which auto gives ker L_{k,*} the eigen
+ * route, free above: its shift-invert ARPACK took 8.7 s (diagonal star)
+ * and 40 s (Galerkin) for the bases of a 30K-tet box, the eigen-free
+ * route 0.2 and 0.45 s; every bundled mesh is below. */
 #define HODGE_HARM_EIGEN_MAX 30000
 
 /* The route that route (AUTO or not) takes for ker L_{k,*}. */

@@ -35,7 +35,7 @@ H2n	4790x1
 H2n_rows	4790x1"
 }
 
-@test "hodge-harm: -a auto (the default) is the eigen route on a bundled mesh, the free route above 30,000 rows" {
+@test "hodge-harm: -a auto (the default) is the eigen route on a bundled mesh, the free route above 30,000 k-simplices" {
 	"$TOP/scripts/genmesh" -H -n 30000 -o "$T/m" 2>/dev/null
 	hodge-ops -q "$T/m.node" > "$T/ops"
 	n=$(hodge-get -i "$T/ops" -l | awk '$1 == "edges" { split($5, a, "x"); print a[1] }')

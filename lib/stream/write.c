@@ -517,17 +517,14 @@ hodge_obj_write(hodge_ctx *c, FILE *f, const hodge_obj *o)
 		return hodge_bin_write_entries(c, f, o);
 	/* read and not changed since: its entry lines as they came (from
 	 * its file, unless that changed: then formatted) */
-	if ((o->raw || o->rawsrc) && hodge_obj_sum(o) == o->rawsum) {
-		if (o->rawsrc) {
-			if ((rc = hodge_rawsrc_copy(c, o->rawsrc, o->rawoff,
-			    o->rawlen, f)) <= 0)
-				return rc;
-			rc = 0;
-		} else if (fwrite(o->raw, 1, o->rawlen, f) != o->rawlen)
-			return write_error(c, errno ? errno : EIO);
-		else
-			return 0;
-	}
+	if (o->raw && hodge_obj_sum(o) == o->rawsum)
+		return fwrite(o->raw, 1, o->rawlen, f) != o->rawlen ?
+		    write_error(c, errno ? errno : EIO) : 0;
+	if (o->rawsrc && hodge_obj_sum(o) == o->rawsum &&
+	    (rc = hodge_rawsrc_copy(c, o->rawsrc, o->rawoff, o->rawlen,
+	    f)) <= 0)
+		return rc;
+	rc = 0;
 	/* An array holds all its values, whatever nnz says. */
 	n = o->layout == HODGE_MM_ARRAY ? o->nrows * o->ncols : o->nnz;
 	nchunk = (n + CHUNK - 1) / CHUNK;
