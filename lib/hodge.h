@@ -59,6 +59,8 @@ typedef struct hodge_ctx {
 	double t0;        /* wall clock of the last phase mark */
 	int caching;      /* hodge_cache_begin: keep solvers for reuse */
 	struct hodge_solver *cache; /* those kept, newest first */
+	struct hodge_lapkeep *laps; /* the Laplacians assembled meanwhile
+	                   * (dec/lap.c), newest first */
 	/* the status line of hodge_progress: 0 not yet decided, 1 shown
 	 * (the log is a terminal, not quiet), -1 never */
 	int progress;
@@ -358,7 +360,9 @@ void hodge_restrict_free(hodge_restrict *r);
 /* L_{k,X}, lower triangle, indexed by the kept k-simplices of r.  With
  * a sparse S_{k-1}, its inverse is the diagonal substitute of Sec. 5.5
  * (1 / the row sums of |S_{k-1}|): the kernel is the true one, and so
- * are the eigenpairs with D_{k-1,X}^T S_{k,X} h = 0 (dec/lap.c). */
+ * are the eigenpairs with D_{k-1,X}^T S_{k,X} h = 0 (dec/lap.c).
+ * While c caches (hodge_cache_begin), L_0 and L_3 come as copies of
+ * the one assembled before under the same restriction. */
 int hodge_laplacian(hodge_ctx *c, const hodge_ops *op,
     const hodge_restrict *r, int k, hodge_csr *L);
 
@@ -487,11 +491,14 @@ void hodge_solver_free(hodge_solver *s);
  * keeps every solver it sets up and reuses it when the same system
  * comes again (equal L, kernel basis and weights, compared exactly): a
  * stage that computes the harmonic bases and the potentials factors
- * each scalar Laplacian once.  hodge_cache_end frees them.
+ * each scalar Laplacian once.  hodge_laplacian likewise keeps what it
+ * assembles and hands out copies, so it assembles each once.
+ * hodge_cache_end frees them.
  */
 void hodge_cache_begin(hodge_ctx *c);
 void hodge_cache_end(hodge_ctx *c);
-/* d's cached solvers moved to c's cache, or freed if c does not cache. */
+/* d's cached solvers moved to c's cache, or freed if c does not cache;
+ * d's Laplacians freed. */
 void hodge_cache_adopt(hodge_ctx *c, hodge_ctx *d);
 /* Whether the solves of a scalar Laplacian of n unknowns and m columns
  * may run hypre (AMG as solver or preconditioner), which needs MPI. */

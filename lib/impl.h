@@ -157,6 +157,8 @@ int hodge_csr_lower(hodge_ctx *c, const hodge_csr *M, double s,
 /* C = A + B, same shape. */
 int hodge_csr_add(hodge_ctx *c, const hodge_csr *A, const hodge_csr *B,
     hodge_csr *C);
+/* The Laplacians hodge_laplacian kept in c while caching, freed. */
+void hodge_laplacian_forget(hodge_ctx *c);
 
 /*
  * Spanning forest of a graph: nodes 0..nnodes-1, edge e joins ends[2e]

@@ -254,9 +254,9 @@ out:
 	return rc;
 }
 
-int
-hodge_laplacian(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
-    int k, hodge_csr *L)
+static int
+assemble(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r, int k,
+    hodge_csr *L)
 {
 	hodge_csr b1, b2, t2;
 	const hodge_csr *b[2];
@@ -301,6 +301,118 @@ out:
 	free(w2);
 	free(sk);
 	return rc;
+}
+
+/*
+ * A scalar Laplacian kept while caching (hodge_cache_begin): a split
+ * that computes its bases assembles each of them twice, for the
+ * basis and for the potential, and D0^T S1 D0 took 0.7-1.3 s at 743K
+ * tets (a Gmsh mesh, Galerkin star), as long as its AMG setup.  Its
+ * key: the complex, the degree and the kept (k-1)-, k- and
+ * (k+1)-simplices of the restriction, compared exactly (they, the
+ * complex and its stars decide L).
+ */
+typedef struct hodge_lapkeep {
+	const hodge_ops *op;
+	int k;
+	int n[4];		/* and map: those of k-1..k+1 kept */
+	int *map[4];
+	hodge_csr L;
+	struct hodge_lapkeep *next;
+} lapkeep;
+
+static void
+keep_free(lapkeep *e)
+{
+	int d;
+
+	for (d = 0; d < 4; d++)
+		free(e->map[d]);
+	hodge_csr_free(&e->L);
+	free(e);
+}
+
+void
+hodge_laplacian_forget(hodge_ctx *c)
+{
+	while (c->laps) {
+		lapkeep *e = c->laps;
+		c->laps = e->next;
+		keep_free(e);
+	}
+}
+
+/* b a copy of a, by malloc: -1 (no error recorded) if there is no room. */
+static int
+csr_copy(const hodge_csr *a, hodge_csr *b)
+{
+	size_t n = (size_t)a->nrows, nnz = (size_t)a->p[a->nrows];
+
+	memset(b, 0, sizeof *b);
+	b->nrows = a->nrows;
+	b->ncols = a->ncols;
+	b->p = malloc((n + 1) * sizeof *b->p);
+	b->j = malloc((nnz + 1) * sizeof *b->j);
+	b->x = malloc((nnz + 1) * sizeof *b->x);
+	if (!b->p || !b->j || !b->x) {
+		hodge_csr_free(b);
+		return -1;
+	}
+	memcpy(b->p, a->p, (n + 1) * sizeof *b->p);
+	memcpy(b->j, a->j, nnz * sizeof *b->j);
+	memcpy(b->x, a->x, nnz * sizeof *b->x);
+	return 0;
+}
+
+int
+hodge_laplacian(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
+    int k, hodge_csr *L)
+{
+	int lo = k > 0 ? k - 1 : 0, hi = k < 3 ? k + 1 : 3, d;
+	lapkeep *e;
+
+	/* the scalar ones only: a vector Laplacian (the paper's route)
+	 * is assembled once, and its copy would be memory for nothing */
+	if (!c->caching || (k != 0 && k != 3))
+		return assemble(c, op, r, k, L);
+	for (e = c->laps; e; e = e->next) {
+		for (d = lo; d <= hi && e->op == op && e->k == k; d++)
+			if (e->n[d] != r->n[d] || memcmp(e->map[d], r->map[d],
+			    (size_t)op->n[d] * sizeof *r->map[d]))
+				break;
+		if (e->op == op && e->k == k && d > hi) {
+			if (csr_copy(&e->L, L) < 0) {
+				memset(L, 0, sizeof *L);
+				return hodge_fail(c, HODGE_ENOMEM, "out of "
+				    "memory (a copy of L_%d)", k);
+			}
+			return 0;
+		}
+	}
+	if (assemble(c, op, r, k, L) < 0)
+		return -1;
+	/* kept if there is room; if not, only the next call is slower */
+	if (!(e = calloc(1, sizeof *e)))
+		return 0;
+	e->op = op;
+	e->k = k;
+	for (d = lo; d <= hi; d++) {
+		e->n[d] = r->n[d];
+		if (!(e->map[d] = malloc(((size_t)op->n[d] + 1) *
+		    sizeof *e->map[d]))) {
+			keep_free(e);
+			return 0;
+		}
+		memcpy(e->map[d], r->map[d], (size_t)op->n[d] *
+		    sizeof *e->map[d]);
+	}
+	if (csr_copy(L, &e->L) < 0) {
+		keep_free(e);
+		return 0;
+	}
+	e->next = c->laps;
+	c->laps = e;
+	return 0;
 }
 
 int

@@ -696,6 +696,7 @@ hodge_cache_end(hodge_ctx *c)
 		c->cache = s->next;
 		hodge_solver_free(s);
 	}
+	hodge_laplacian_forget(c);
 	c->caching = 0;
 }
 
@@ -704,6 +705,8 @@ hodge_cache_adopt(hodge_ctx *c, hodge_ctx *d)
 {
 	hodge_solver **end = &c->cache;
 
+	/* no later step of a stage assembles a chain's Laplacians */
+	hodge_laplacian_forget(d);
 	if (!c->caching) {
 		hodge_cache_end(d);
 		return;

@@ -186,6 +186,7 @@ hodge_ctx_child(hodge_ctx *d, hodge_ctx *c)
 	d->status = HODGE_OK;
 	d->msg[0] = '\0';
 	d->cache = NULL;
+	d->laps = NULL;
 	d->progress = -1;
 	d->pshare = draw ? c : NULL;
 	d->plen = 0;
