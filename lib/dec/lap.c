@@ -376,18 +376,18 @@ hodge_laplacian(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	if (!c->caching || (k != 0 && k != 3))
 		return assemble(c, op, r, k, L);
 	for (e = c->laps; e; e = e->next) {
-		for (d = lo; d <= hi && e->op == op && e->k == k; d++)
+		if (e->op != op || e->k != k)
+			continue;
+		for (d = lo; d <= hi; d++)
 			if (e->n[d] != r->n[d] || memcmp(e->map[d], r->map[d],
 			    (size_t)op->n[d] * sizeof *r->map[d]))
 				break;
-		if (e->op == op && e->k == k && d > hi) {
-			if (csr_copy(&e->L, L) < 0) {
-				memset(L, 0, sizeof *L);
-				return hodge_fail(c, HODGE_ENOMEM, "out of "
-				    "memory (a copy of L_%d)", k);
-			}
-			return 0;
-		}
+		if (d <= hi)
+			continue;
+		if (csr_copy(&e->L, L) < 0)
+			return hodge_fail(c, HODGE_ENOMEM, "out of memory (a "
+			    "copy of L_%d)", k);
+		return 0;
 	}
 	if (assemble(c, op, r, k, L) < 0)
 		return -1;
