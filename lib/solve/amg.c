@@ -326,13 +326,22 @@ boomer(HYPRE_Solver *amg)
 	 * or no aggressive level cost more time for the same iterations */
 	HYPRE_BoomerAMGSetAggNumLevels(*amg, 1);
 	HYPRE_BoomerAMGSetStrongThreshold(*amg, 0.25);
-	HYPRE_BoomerAMGSetRelaxType(*amg, 8);	/* symmetric l1-GS */
+	/* V(1,1) with one l1-Gauss-Seidel sweep forward down and one
+	 * backward up (13, 14: a symmetric cycle, as CG and MINRES need).
+	 * One symmetric sweep (8) each way took 11% fewer iterations but
+	 * twice the smoothing: the Galerkin vertex Laplacians' solves of a
+	 * 1-form split at 743K tets (Gmsh) 0.43-0.49 s against 0.53-0.62 s
+	 * (split 3.3 s against 3.5-4.2 s), the 2-form's MINRES at 23K tets
+	 * 187 steps against 168 and the split 0.85 s against 0.92 s. */
+	HYPRE_BoomerAMGSetRelaxType(*amg, 8);
 	HYPRE_BoomerAMGSetNumSweeps(*amg, 1);
-	/* the coarsest level relaxed too, not solved by hypre's Gaussian
-	 * elimination: the singular systems are not pinned, and a coarse
-	 * matrix with a kernel eliminated took the Galerkin Neumann vertex
-	 * Laplacian at 954K tets from 27 to 46 CG iterations (PETSc's
-	 * BoomerAMG, set up so, showed it) */
+	HYPRE_BoomerAMGSetCycleRelaxType(*amg, 13, 1);
+	HYPRE_BoomerAMGSetCycleRelaxType(*amg, 14, 2);
+	/* the coarsest level relaxed too (symmetric l1-GS), not solved by
+	 * hypre's Gaussian elimination: the singular systems are not
+	 * pinned, and a coarse matrix with a kernel eliminated took the
+	 * Galerkin Neumann vertex Laplacian at 954K tets from 27 to 46 CG
+	 * iterations (PETSc's BoomerAMG, set up so, showed it) */
 	HYPRE_BoomerAMGSetCycleRelaxType(*amg, 8, 3);
 	HYPRE_BoomerAMGSetTol(*amg, 0.0);
 	HYPRE_BoomerAMGSetMaxIter(*amg, 1);
@@ -485,8 +494,8 @@ flip(const hodge_amg *a, double *B, const int *col, int k)
 
 /* The m columns of B in place: PCG to the setup's tolerance (*iters
  * its steps, *blocked += the columns solved in blocks), or (iters
- * NULL) one V-cycle from 0, a fixed symmetric linear map (relaxation
- * type 8 is symmetric) for MINRES. */
+ * NULL) one V-cycle from 0, a fixed symmetric linear map (boomer()'s
+ * cycle is symmetric) for MINRES. */
 static int
 run(hodge_ctx *c, hodge_amg *a, double *B, int m, long *iters, long *blocked)
 {

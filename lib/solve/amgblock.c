@@ -5,11 +5,13 @@
  * each column reads every level's matrices again; memory traffic is
  * what a V-cycle costs, so here HODGE_AMG_BLOCK columns, interleaved
  * row by row, share each pass over a matrix.  The cycle is hypre's as
- * amg.c sets it up, on the same matrices: V(1,1) with one symmetric
- * Gauss-Seidel sweep (relaxation 8, which on one rank has the plain
- * diagonal as its l1 norm) down, up and on the coarsest level.  On the
- * Neumann vertex Laplacian at 954K tets (170K unknowns) CG took the same
- * 221 iterations for 16 columns as hypre's, in 1.2 s against 3.5 s.
+ * amg.c sets it up, on the same matrices: V(1,1) with one Gauss-Seidel
+ * sweep forward down and one backward up, one of each on the coarsest
+ * level (relaxations 13, 14 and 8, which on one rank have the plain
+ * diagonal as their l1 norm).  On the Neumann vertex Laplacian at 954K
+ * tets (170K unknowns) CG took the same 221 iterations for 16 columns as
+ * hypre's, in 1.2 s against 3.5 s (with symmetric sweeps both ways, as
+ * hypre's cycle then was).
  */
 #include <math.h>
 #include <stdlib.h>
@@ -197,9 +199,10 @@ vcycle(hodge_amgblock *h, int l)
 
 	memset(v->x, 0, nn * sizeof *v->x);
 	sweep(v, v->b, v->x, 1);
-	sweep(v, v->b, v->x, -1);
-	if (l + 1 == h->nlv)
+	if (l + 1 == h->nlv) {
+		sweep(v, v->b, v->x, -1);
 		return;
+	}
 	w = &h->lv[l + 1];
 	spmm(v, v->x, v->r);
 	for (i = 0; i < nn; i++)
@@ -224,7 +227,6 @@ vcycle(hodge_amgblock *h, int l)
 				xi[c] += a * xj[c];
 		}
 	}
-	sweep(v, v->b, v->x, 1);
 	sweep(v, v->b, v->x, -1);
 }
 
