@@ -121,6 +121,10 @@ int hodge_orthonormalize_wt(hodge_ctx *c, double *H, int m,
 typedef struct hodge_mass hodge_mass;
 hodge_mass *hodge_mass_setup(hodge_ctx *c, const hodge_csr *M);
 int hodge_mass_solve(hodge_ctx *c, hodge_mass *s, double *B, int m);
+/* the same from the initial guesses X0 (NULL: 0): the same tolerance,
+ * relative to B, in fewer steps from a close guess */
+int hodge_mass_solve_from(hodge_ctx *c, hodge_mass *s, double *B,
+    const double *X0, int m);
 void hodge_mass_report(const hodge_mass *s, long *iters, int *fallbacks);
 /* 1 / diag M, the Jacobi preconditioner (n entries, owned by s). */
 const double *hodge_mass_jacobi(const hodge_mass *s);

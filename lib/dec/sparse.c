@@ -423,7 +423,9 @@ hodge_csr_tmul(const hodge_csr *A, const double *x, int m, double *y)
 }
 
 /* y = A x, one column, in one thread: inside an iteration a parallel
- * product loses (solve/masscg.c, solve/saddle.c say by how much). */
+ * product loses (solve/masscg.c, solve/saddle.c say by how much).  Two
+ * sums a row, and four in hodge_dot, so that each add does not wait on
+ * the one before. */
 void
 hodge_csr_mv1(const hodge_csr *A, const double *x, double *y)
 {
@@ -431,22 +433,33 @@ hodge_csr_mv1(const hodge_csr *A, const double *x, double *y)
 	long q;
 
 	for (r = 0; r < A->nrows; r++) {
-		double a = 0;
-		for (q = A->p[r]; q < A->p[r + 1]; q++)
+		double a = 0, b = 0;
+		long e = A->p[r + 1];
+		for (q = A->p[r]; q + 1 < e; q += 2) {
 			a += A->x[q] * x[A->j[q]];
-		y[r] = a;
+			b += A->x[q + 1] * x[A->j[q + 1]];
+		}
+		if (q < e)
+			a += A->x[q] * x[A->j[q]];
+		y[r] = a + b;
 	}
 }
 
 double
 hodge_dot(const double *a, const double *b, int n)
 {
-	double s = 0;
+	double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
 	int i;
 
-	for (i = 0; i < n; i++)
-		s += a[i] * b[i];
-	return s;
+	for (i = 0; i + 3 < n; i += 4) {
+		s0 += a[i] * b[i];
+		s1 += a[i + 1] * b[i + 1];
+		s2 += a[i + 2] * b[i + 2];
+		s3 += a[i + 3] * b[i + 3];
+	}
+	for (; i < n; i++)
+		s0 += a[i] * b[i];
+	return (s0 + s1) + (s2 + s3);
 }
 
 double

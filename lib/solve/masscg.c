@@ -97,36 +97,61 @@ hodge_mass_free(hodge_mass *s)
  * 2-form split) 24.4 s wall and 35.7 s CPU against 27.2 s and 27.0 s
  * in one thread. */
 
-/* One column in place by PCG; returns the true relative residual, not
- * the recurrence's. */
+/* One column in place by PCG, from x0 (NULL: 0); returns the true
+ * relative residual, not the recurrence's.  Each step is two passes
+ * besides the product: x, r, z and the dots r.r and r.z in one, p in
+ * the other (p.q is summed with the product). */
 static double
-cg1(hodge_mass *s, double *b)
+cg1(hodge_mass *s, double *b, const double *x0)
 {
+	const hodge_csr *M = s->M;
 	int n = s->n, i, it, since = 0;
 	double *r = s->r, *z = s->z, *p = s->p, *q = s->q, *x = s->x;
-	double nb = hodge_norm2(b, n), rz, best, nr;
+	double nb = hodge_norm2(b, n), rz = 0, best, nr = 0;
+	long t;
 
-	if (nb == 0)
+	if (nb == 0) {
+		memset(b, 0, n * sizeof *b);
 		return 0;
-	memcpy(r, b, n * sizeof *r);
+	}
+	if (x0) {
+		memcpy(x, x0, n * sizeof *x);
+		hodge_csr_mv1(M, x, r);
+		for (i = 0; i < n; i++)
+			r[i] = b[i] - r[i];
+	} else {
+		memset(x, 0, n * sizeof *x);
+		memcpy(r, b, n * sizeof *r);
+	}
 	for (i = 0; i < n; i++) {
 		z[i] = r[i] * s->dinv[i];
 		p[i] = z[i];
-		x[i] = 0;
+		rz += r[i] * z[i];
+		nr += r[i] * r[i];
 	}
-	rz = hodge_dot(r, z, n);
-	best = nb;
-	for (it = 0; it < MASS_MAXIT; it++) {
-		double a, rz1;
+	nr = sqrt(nr);
+	best = nr;
+	for (it = 0; it < MASS_MAXIT && nr > MASS_TOL * nb; it++) {
+		double a, pq = 0, rz1 = 0;
 
-		hodge_csr_mv1(s->M, p, q);
-		a = rz / hodge_dot(p, q, n);
+		for (i = 0; i < n; i++) {
+			double v = 0;
+			for (t = M->p[i]; t < M->p[i + 1]; t++)
+				v += M->x[t] * p[M->j[t]];
+			q[i] = v;
+			pq += p[i] * v;
+		}
+		a = rz / pq;
+		nr = 0;
 		for (i = 0; i < n; i++) {
 			x[i] += a * p[i];
 			r[i] -= a * q[i];
+			z[i] = r[i] * s->dinv[i];
+			nr += r[i] * r[i];
+			rz1 += r[i] * z[i];
 		}
 		s->iters++;
-		nr = sqrt(hodge_dot(r, r, n));
+		nr = sqrt(nr);
 		if (nr <= MASS_TOL * nb)
 			break;
 		if (nr < best) {
@@ -135,13 +160,10 @@ cg1(hodge_mass *s, double *b)
 		} else if (++since >= MASS_STALL)
 			break;
 		for (i = 0; i < n; i++)
-			z[i] = r[i] * s->dinv[i];
-		rz1 = hodge_dot(r, z, n);
-		for (i = 0; i < n; i++)
 			p[i] = z[i] + rz1 / rz * p[i];
 		rz = rz1;
 	}
-	hodge_csr_mv1(s->M, x, q);
+	hodge_csr_mv1(M, x, q);
 	for (i = 0; i < n; i++) {
 		r[i] = b[i] - q[i];
 		b[i] = x[i];
@@ -150,7 +172,8 @@ cg1(hodge_mass *s, double *b)
 }
 
 int
-hodge_mass_solve(hodge_ctx *c, hodge_mass *s, double *B, int m)
+hodge_mass_solve_from(hodge_ctx *c, hodge_mass *s, double *B,
+    const double *X0, int m)
 {
 	int n = s->n, j;
 
@@ -158,7 +181,7 @@ hodge_mass_solve(hodge_ctx *c, hodge_mass *s, double *B, int m)
 		double *bj = B + (size_t)j * n;
 
 		memcpy(s->b0, bj, n * sizeof *s->b0);
-		if (cg1(s, bj) <= MASS_ACCEPT)
+		if (cg1(s, bj, X0 ? X0 + (size_t)j * n : NULL) <= MASS_ACCEPT)
 			continue;
 		/* CG stalled (tets of poor shape): the factorization */
 		if (!s->F && (hodge_csr_lower(c, s->M, 1, &s->Ml) < 0 ||
@@ -170,6 +193,12 @@ hodge_mass_solve(hodge_ctx *c, hodge_mass *s, double *B, int m)
 		s->nfall++;
 	}
 	return 0;
+}
+
+int
+hodge_mass_solve(hodge_ctx *c, hodge_mass *s, double *B, int m)
+{
+	return hodge_mass_solve_from(c, s, B, NULL, m);
 }
 
 void

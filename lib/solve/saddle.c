@@ -82,28 +82,26 @@ typedef struct {
 	unsigned char *kern;   /* components where K has a kernel */
 	const double *dinv;    /* 1 / diag S2_X (the mass solve's) */
 	double *u;             /* nf scratch */
+	/* S2_X^{-1} D2_X^T g of the current g (t) and of the next (t1),
+	 * and S2_X^{-1} f of the current column: each mass solve starts
+	 * from what the last one left (the next true residual's from t,
+	 * y's from sf - t) */
+	double *t, *t1, *sf;
 	double tol;            /* SADDLE_TOL or SADDLE_TOL_Y */
 	long its;              /* MINRES steps, all rounds and columns */
 	int rounds;            /* refinement rounds, all columns */
 } saddle;
 
-/* y = K g = D2_X S2_X^{-1} D2_X^T g */
+/* y = K g = D2_X S2_X^{-1} D2_X^T g, with S->t1 = S2_X^{-1} D2_X^T g
+ * from S->t (that of a g close by) */
 static int
 kmul(hodge_ctx *c, saddle *S, const double *g, double *y)
 {
-	hodge_csr_tmul(&S->Dx, g, 1, S->u);
-	if (hodge_mass_solve(c, S->M, S->u, 1) < 0)
+	hodge_csr_tmul(&S->Dx, g, 1, S->t1);
+	if (hodge_mass_solve_from(c, S->M, S->t1, S->t, 1) < 0)
 		return -1;
-	hodge_csr_mul(&S->Dx, S->u, 1, y);
+	hodge_csr_mul(&S->Dx, S->t1, 1, y);
 	return 0;
-}
-
-/* z = K~^+ r */
-static int
-precond(hodge_ctx *c, saddle *S, const double *r, double *z)
-{
-	memcpy(z, r, S->nt * sizeof *z);
-	return hodge_solver_apply(c, S->P, z, 1);
 }
 
 /* Off the oriented constants of the components with a kernel. */
@@ -170,44 +168,68 @@ out:
 	return rc;
 }
 
-/* The loops of MINRES run in one thread (comb, hodge_dot,
- * hodge_csr_mv1).  On 2 threads they took 4.0 and 7.3 s for the two
- * solves at 290K tets against 4.6 and 8.1 s, on a quiet machine; but
- * with one core busy elsewhere the ten parallel regions of each step
- * wait on each other: a 23K-tet split took 27 to 35 s against 2.2 s in
- * one thread.  y = a x + b y + c z: */
-static void
-comb(int n, double a, const double *x, double b, double *y, double c,
-    const double *z)
+/* The loops of MINRES run in one thread (its own, hodge_csr_mv1).
+ * On 2 threads they took 4.0 and 7.3 s for the two solves at 290K
+ * tets against 4.6 and 8.1 s, on a quiet machine; but with one core
+ * busy elsewhere the ten parallel regions of each step wait on each
+ * other: a 23K-tet split took 27 to 35 s against 2.2 s in one thread.
+ * Each step makes four passes over its vectors, not the plain
+ * recurrence's ten: each pass does all that one element needs (with the
+ * warm-started mass solves and the cycle of solve/amg.c, the 2-form
+ * split at 25K tets went from 1.03 to 0.84 s). */
+
+/* y = A v - c r, A = [S2_X D2_X^T; D2_X 0], v, r and y (faces, then
+ * tets); returns v . y. */
+static double
+amul(const saddle *S, const double *v, double c, const double *r, double *y)
 {
+	const hodge_csr *M = &S->Mx, *T = &S->DxT, *D = &S->Dx;
+	const double *g = v + S->nf;
+	double dot = 0;
+	long q;
 	int i;
 
-	for (i = 0; i < n; i++)
-		y[i] = a * x[i] + b * y[i] + c * z[i];
+	for (i = 0; i < S->nf; i++) {
+		double a = 0, b = 0;
+		for (q = M->p[i]; q < M->p[i + 1]; q++)
+			a += M->x[q] * v[M->j[q]];
+		for (q = T->p[i]; q < T->p[i + 1]; q++)
+			b += T->x[q] * g[T->j[q]];
+		y[i] = (a + b) - c * r[i];
+		dot += v[i] * y[i];
+	}
+	for (i = 0; i < S->nt; i++) {
+		double a = 0;
+		for (q = D->p[i]; q < D->p[i + 1]; q++)
+			a += D->x[q] * v[D->j[q]];
+		y[S->nf + i] = a - c * r[S->nf + i];
+		dot += g[i] * y[S->nf + i];
+	}
+	return dot;
 }
 
-/* y = A v, A = [S2_X D2_X^T; D2_X 0], v and y (faces, then tets). */
-static void
-amul(saddle *S, const double *v, double *y)
-{
-	int i;
-
-	hodge_csr_mv1(&S->Mx, v, y);
-	hodge_csr_mv1(&S->DxT, v + S->nf, S->u);
-	for (i = 0; i < S->nf; i++)
-		y[i] += S->u[i];
-	hodge_csr_mv1(&S->Dx, v, y + S->nf);
-}
-
-/* z = P^{-1} r: Jacobi on the faces, K~^+ on the tets. */
+/* y -= a r, then z = P^{-1} y, P = diag(diag S2_X, K~) (Jacobi on the
+ * faces, K~^+ on the tets); *yz = y . z. */
 static int
-pmul(hodge_ctx *c, saddle *S, const double *r, double *z)
+pmul(hodge_ctx *c, saddle *S, double a, const double *r, double *y,
+    double *z, double *yz)
 {
-	int i;
+	int i, nf = S->nf;
+	double d = 0;
 
-	for (i = 0; i < S->nf; i++)
-		z[i] = r[i] * S->dinv[i];
-	return precond(c, S, r + S->nf, z + S->nf);
+	for (i = 0; i < nf; i++) {
+		y[i] -= a * r[i];
+		z[i] = y[i] * S->dinv[i];
+		d += y[i] * z[i];
+	}
+	for (i = nf; i < nf + S->nt; i++) {
+		y[i] -= a * r[i];
+		z[i] = y[i];
+	}
+	if (hodge_solver_apply(c, S->P, z + nf, 1) < 0)
+		return -1;
+	*yz = d + hodge_dot(y + nf, z + nf, S->nt);
+	return 0;
 }
 
 /*
@@ -220,10 +242,10 @@ static int
 minres(hodge_ctx *c, saddle *S, const double *R, double *dg, double tol)
 {
 	int nf = S->nf, nt = S->nt, n = nf + nt, i, it, rc = -1;
-	/* zeroed: the first steps take 0 times w1 and v */
+	/* zeroed: the first steps take 0 times w1, w2 and r1 */
 	double *buf = hodge_calloc(c, (size_t)7 * n + 1, sizeof *buf);
 	double *r1, *r2, *y, *v, *w, *w1, *w2, *t;
-	double beta1, beta, oldb = 0, dbar = 0, epsln = 0, phibar, cs = -1;
+	double beta1, beta, oldb = 1, dbar = 0, epsln = 0, phibar, cs = -1;
 	double sn = 0;
 
 	if (!buf)
@@ -236,15 +258,11 @@ minres(hodge_ctx *c, saddle *S, const double *R, double *dg, double tol)
 	w1 = buf + 5 * (size_t)n;
 	w2 = buf + 6 * (size_t)n;
 	memset(dg, 0, nt * sizeof *dg);
-	memset(r1, 0, nf * sizeof *r1);
 	for (i = 0; i < nt; i++)
-		r1[nf + i] = -R[i];
-	memcpy(r2, r1, n * sizeof *r2);
-	memset(w, 0, n * sizeof *w);
-	memset(w2, 0, n * sizeof *w2);
-	if (pmul(c, S, r1, y) < 0)
+		r2[nf + i] = -R[i];
+	/* r1 is 0: y = P^{-1} r2 */
+	if (pmul(c, S, 0, r1, r2, y, &beta1) < 0)
 		goto out;
-	beta1 = hodge_dot(r1, y, n);
 	if (!(beta1 > 0)) {
 		/* R = 0, or R in the null space of P (it is deflated) */
 		rc = 0;
@@ -252,23 +270,21 @@ minres(hodge_ctx *c, saddle *S, const double *R, double *dg, double tol)
 	}
 	beta1 = beta = sqrt(beta1);
 	phibar = beta1;
+	for (i = 0; i < n; i++)
+		v[i] = y[i] / beta;
 	for (it = 1; it <= SADDLE_MAXIT; it++) {
-		double alfa, oldeps, delta, gbar, gamma, phi, b2;
+		double alfa, oldeps, delta, gbar, gamma, phi, b2, ig;
 
-		comb(n, 1 / beta, y, 0, v, 0, y);
-		amul(S, v, y);
-		if (it >= 2)
-			comb(n, -beta / oldb, r1, 1, y, 0, y);
-		alfa = hodge_dot(v, y, n);
-		comb(n, -alfa / beta, r2, 1, y, 0, y);
+		/* y = A v - (beta / oldb) r1 (r1 = 0 in the first step) */
+		alfa = amul(S, v, beta / oldb, r1, y);
+		/* r1 <- r2, r2 <- y - (alfa / beta) r2, y <- P^{-1} r2 */
 		t = r1;
 		r1 = r2;
 		r2 = y;
 		y = t;
-		if (pmul(c, S, r2, y) < 0)
+		if (pmul(c, S, alfa / beta, r1, r2, y, &b2) < 0)
 			goto out;
 		oldb = beta;
-		b2 = hodge_dot(r2, y, n);
 		if (b2 < 0) {
 			hodge_fail(c, HODGE_ENUM, "the mixed tet-graph solve's "
 			    "preconditioner is not positive (%.3g)", b2);
@@ -291,10 +307,15 @@ minres(hodge_ctx *c, saddle *S, const double *R, double *dg, double tol)
 		w1 = w2;
 		w2 = w;
 		w = t;
-		/* w = (v - oldeps w1 - delta w2) / gamma */
-		comb(n, -oldeps / gamma, w1, 0, w, -delta / gamma, w2);
-		comb(n, 1 / gamma, v, 1, w, 0, w);
-		comb(nt, phi, w + nf, 1, dg, 0, dg);
+		/* w = (v - oldeps w1 - delta w2) / gamma, dg += phi w, and
+		 * the next v = y / beta */
+		ig = 1 / gamma;
+		for (i = 0; i < n; i++) {
+			w[i] = (v[i] - oldeps * w1[i] - delta * w2[i]) * ig;
+			v[i] = beta > 0 ? y[i] / beta : 0;
+		}
+		for (i = 0; i < nt; i++)
+			dg[i] += phi * w[nf + i];
 		S->its++;
 		hodge_progress_update(c, "mixed: %ld MINRES steps, residual "
 		    "%.2g", S->its, phibar / beta1);
@@ -316,11 +337,12 @@ solve(hodge_ctx *c, saddle *S, const double *b, double *g, double *rel)
 	double *R = hodge_malloc(c, nt + 1, sizeof *R);
 	double *dg = hodge_malloc(c, nt + 1, sizeof *dg);
 	double *q = hodge_malloc(c, nt + 1, sizeof *q);
-	double nb, best, tol;
+	double nb, best, tol, *sw;
 
 	if (!R || !dg || !q)
 		goto out;
 	memset(g, 0, nt * sizeof *g);
+	memset(S->t, 0, S->nf * sizeof *S->t);
 	memcpy(R, b, nt * sizeof *R);
 	nb = hodge_norm2(b, nt);
 	*rel = 0;
@@ -349,12 +371,15 @@ solve(hodge_ctx *c, saddle *S, const double *b, double *g, double *rel)
 		deflate(S, R);
 		*rel = hodge_norm2(R, nt) / nb;
 		if (*rel > best) {
-			/* worse: the last round is undone */
+			/* worse: the last round is undone (S->t stays g's) */
 			for (t = 0; t < nt; t++)
 				g[t] -= dg[t];
 			*rel = best;
 			break;
 		}
+		sw = S->t;
+		S->t = S->t1;
+		S->t1 = sw;
 		if (*rel <= S->tol || *rel > best / 2)
 			break;
 		best = *rel;
@@ -398,9 +423,12 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 	S.nf = r->n[2];
 	S.nt = op->n[3];
 	S.u = hodge_malloc(c, (size_t)S.nf + 1, sizeof *S.u);
+	S.t = hodge_malloc(c, (size_t)S.nf + 1, sizeof *S.t);
+	S.t1 = hodge_malloc(c, (size_t)S.nf + 1, sizeof *S.t1);
+	S.sf = hodge_calloc(c, (size_t)S.nf + 1, sizeof *S.sf);
 	b = hodge_malloc(c, (size_t)S.nt + 1, sizeof *b);
 	gg = hodge_malloc(c, (size_t)S.nt + 1, sizeof *gg);
-	if (!S.u || !b || !gg ||
+	if (!S.u || !S.t || !S.t1 || !S.sf || !b || !gg ||
 	    hodge_csr_select(c, &op->D[2], NULL, 0, r->map[2], S.nf,
 	    &S.Dx) < 0 || hodge_csr_transpose(c, &S.Dx, &S.DxT) < 0 ||
 	    hodge_csr_select(c, &op->M[2], r->map[2], S.nf, r->map[2], S.nf,
@@ -428,10 +456,10 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		/* b = D2_X S2_X^{-1} f - x */
 		memset(b, 0, S.nt * sizeof *b);
 		if (f) {
-			memcpy(S.u, f + (size_t)j * S.nf, S.nf * sizeof *S.u);
-			if (hodge_mass_solve(c, S.M, S.u, 1) < 0)
+			memcpy(S.sf, f + (size_t)j * S.nf, S.nf * sizeof *S.sf);
+			if (hodge_mass_solve(c, S.M, S.sf, 1) < 0)
 				goto out;
-			hodge_csr_mul(&S.Dx, S.u, 1, b);
+			hodge_csr_mul(&S.Dx, S.sf, 1, b);
 		}
 		for (t = 0; x && t < S.nt; t++)
 			b[t] -= x[(size_t)j * S.nt + t];
@@ -443,12 +471,17 @@ hodge_saddle_solve(hodge_ctx *c, const hodge_ops *op, const hodge_restrict *r,
 		if (g)
 			memcpy(g + (size_t)j * S.nt, gg, S.nt * sizeof *g);
 		if (y) {
-			/* y = S2_X^{-1} (f - D2_X^T g) */
+			/* y = S2_X^{-1} (f - D2_X^T g), from sf - t (to
+			 * the mass solve's tolerance all the same: the two
+			 * solves' difference is not y to that precision
+			 * where they cancel) */
 			double *yj = y + (size_t)j * S.nf;
 			hodge_csr_tmul(&S.Dx, gg, 1, yj);
-			for (i = 0; i < S.nf; i++)
+			for (i = 0; i < S.nf; i++) {
 				yj[i] = (f ? f[(size_t)j * S.nf + i] : 0) - yj[i];
-			if (hodge_mass_solve(c, S.M, yj, 1) < 0)
+				S.u[i] = S.sf[i] - S.t[i];
+			}
+			if (hodge_mass_solve_from(c, S.M, yj, S.u, 1) < 0)
 				goto out;
 		}
 	}
@@ -484,6 +517,9 @@ out:
 	hodge_csr_free(&S.Mx);
 	hodge_csr_free(&L3);
 	free(S.u);
+	free(S.t);
+	free(S.t1);
+	free(S.sf);
 	free(S.comp);
 	free(S.kern);
 	free(K);
