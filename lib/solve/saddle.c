@@ -93,12 +93,12 @@ typedef struct {
 } saddle;
 
 /* y = K g = D2_X S2_X^{-1} D2_X^T g, with S->t1 = S2_X^{-1} D2_X^T g
- * from S->t (that of a g close by) */
+ * from x0 (S->t, that of a g close by; NULL: from 0) */
 static int
-kmul(hodge_ctx *c, saddle *S, const double *g, double *y)
+kmul(hodge_ctx *c, saddle *S, const double *g, const double *x0, double *y)
 {
 	hodge_csr_tmul(&S->Dx, g, 1, S->t1);
-	if (hodge_mass_solve_from(c, S->M, S->t1, S->t, 1) < 0)
+	if (hodge_mass_solve_from(c, S->M, S->t1, x0, 1) < 0)
 		return -1;
 	hodge_csr_mul(&S->Dx, S->t1, 1, y);
 	return 0;
@@ -168,7 +168,7 @@ out:
 	return rc;
 }
 
-/* The loops of MINRES run in one thread (its own, hodge_csr_mv1).
+/* The loops of MINRES run in one thread (its own, hodge_dot).
  * On 2 threads they took 4.0 and 7.3 s for the two solves at 290K
  * tets against 4.6 and 8.1 s, on a quiet machine; but with one core
  * busy elsewhere the ten parallel regions of each step wait on each
@@ -246,7 +246,7 @@ minres(hodge_ctx *c, saddle *S, const double *R, double *dg, double tol)
 	double *buf = hodge_calloc(c, (size_t)7 * n + 1, sizeof *buf);
 	double *r1, *r2, *y, *v, *w, *w1, *w2, *t;
 	double beta1, beta, oldb = 1, dbar = 0, epsln = 0, phibar, cs = -1;
-	double sn = 0;
+	double sn = 0, ib;
 
 	if (!buf)
 		return -1;
@@ -270,8 +270,9 @@ minres(hodge_ctx *c, saddle *S, const double *R, double *dg, double tol)
 	}
 	beta1 = beta = sqrt(beta1);
 	phibar = beta1;
+	ib = 1 / beta;
 	for (i = 0; i < n; i++)
-		v[i] = y[i] / beta;
+		v[i] = y[i] * ib;
 	for (it = 1; it <= SADDLE_MAXIT; it++) {
 		double alfa, oldeps, delta, gbar, gamma, phi, b2, ig;
 
@@ -310,9 +311,10 @@ minres(hodge_ctx *c, saddle *S, const double *R, double *dg, double tol)
 		/* w = (v - oldeps w1 - delta w2) / gamma, dg += phi w, and
 		 * the next v = y / beta */
 		ig = 1 / gamma;
+		ib = beta > 0 ? 1 / beta : 0;
 		for (i = 0; i < n; i++) {
 			w[i] = (v[i] - oldeps * w1[i] - delta * w2[i]) * ig;
-			v[i] = beta > 0 ? y[i] / beta : 0;
+			v[i] = y[i] * ib;
 		}
 		for (i = 0; i < nt; i++)
 			dg[i] += phi * w[nf + i];
@@ -363,8 +365,10 @@ solve(hodge_ctx *c, saddle *S, const double *b, double *g, double *rel)
 		S->rounds++;
 		for (t = 0; t < nt; t++)
 			g[t] += dg[t];
-		/* the true residual, with the exact K */
-		if (kmul(c, S, g, q) < 0)
+		/* the true residual, with the exact K (its mass solve
+		 * from the last kept g's; from 0 in the first round, as g
+		 * was 0: no product) */
+		if (kmul(c, S, g, round ? S->t : NULL, q) < 0)
 			goto out;
 		for (t = 0; t < nt; t++)
 			R[t] = b[t] - q[t];
